@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.20)
+project(deflect VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(DEFLECT_WERROR "Treat warnings in the project's own code as errors" OFF)
+option(DEFLECT_BENCH "Build the benchmarks" ON)
+
+find_package(TBB REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PNG REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+add_library(deflect_warnings INTERFACE)
+target_compile_options(deflect_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       $<$<BOOL:${DEFLECT_WERROR}>:-Werror>)
+
+file(GLOB_RECURSE DEFLECT_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+list(FILTER DEFLECT_LIB_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cpp$")
+add_library(deflect_lib STATIC ${DEFLECT_LIB_SOURCES})
+target_include_directories(deflect_lib PUBLIC src)
+target_compile_definitions(deflect_lib PUBLIC DEFLECT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(deflect_lib PUBLIC TBB::tbb nlohmann_json::nlohmann_json fmt::fmt PNG::PNG
+                      OpenEXR::OpenEXR PRIVATE deflect_warnings)
+
+add_executable(deflect src/cli/main.cpp)
+target_link_libraries(deflect PRIVATE deflect_lib deflect_warnings CLI11::CLI11)
+set_target_properties(deflect PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+if(DEFLECT_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+file(GLOB DEFLECT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(DEFLECT_BENCH_SOURCES)
+  add_executable(deflect_bench ${DEFLECT_BENCH_SOURCES})
+  target_link_libraries(deflect_bench PRIVATE deflect_lib deflect_warnings benchmark::benchmark)
+  target_compile_definitions(deflect_bench PRIVATE DEFLECT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

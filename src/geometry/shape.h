@@ -1,0 +1,35 @@
+#pragma once
+// Every object answers one question: the first hit on the segment [t0, t1] of a
+// straight ray. The curved-ray code is built on it, so analytic shapes, implicit
+// surfaces, CSG and (later) meshes are traced alike. Shapes form an open set
+// (meshes, volumes and CSG nest), hence a virtual interface rather than a variant.
+#include <memory>
+#include <optional>
+
+#include "geometry/bounds.h"
+
+namespace deflect {
+
+class Shape {
+ public:
+  virtual ~Shape() = default;
+
+  // Smallest t in `range` where the ray meets the surface. `ray.direction` is unit length.
+  virtual std::optional<double> intersect(const Ray& ray, Interval range) const = 0;
+  // Outward unit normal at a point on (or very near) the surface.
+  virtual Vec3 normal(const Vec3& p) const = 0;
+  // Whether p lies inside the solid (for CSG and references). Open surfaces
+  // such as planes call the side opposite the normal "inside".
+  virtual bool inside(const Vec3& p) const = 0;
+  // A box holding the surface; Bounds::infinite() for unbounded shapes.
+  virtual Bounds bounds() const = 0;
+  // Estimate of the signed distance to the surface: negative inside, zero on it,
+  // close to the Euclidean distance near it. CSG needs it to tell which child a
+  // surface point belongs to without remembering anything from intersect().
+  // The default only probes inside() along normal(); closed forms override it.
+  virtual double signed_distance(const Vec3& p) const;
+};
+
+using ShapePtr = std::unique_ptr<Shape>;
+
+}  // namespace deflect

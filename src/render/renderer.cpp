@@ -1,0 +1,84 @@
+#include "render/renderer.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <cmath>
+#include <memory>
+
+#include "render/progress.h"
+#include "render/shading.h"
+
+namespace deflect {
+namespace {
+
+constexpr int kTile = 16;
+
+std::uint64_t mix(std::uint64_t x) {  // splitmix64 finaliser
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+double unit(std::uint64_t x) { return static_cast<double>(x >> 11) * 0x1.0p-53; }
+
+}  // namespace
+
+std::pair<double, double> sample_offset(int i, int j, int s, int spp) {
+  if (spp <= 1) return {0.5, 0.5};
+  const int n = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(spp))));
+  const std::uint64_t h = mix((static_cast<std::uint64_t>(j) << 40) ^ (static_cast<std::uint64_t>(i) << 20) ^
+                              static_cast<std::uint64_t>(s));
+  const double cx = (s % n + unit(h)) / n;
+  const double cy = ((s / n) % n + unit(mix(h))) / n;
+  return {cx, cy};
+}
+
+Image render(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
+  const int W = scene.film.width, H = scene.film.height, spp = std::max(1, scene.film.spp);
+  Image image{W, H, std::vector<float>(static_cast<std::size_t>(W) * H * 4, 0.0f)};
+  const Tracer tracer(scene);
+  const Tolerance tolerance = scene.flattening_tolerance();
+  const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
+
+  ProgressBar progress(static_cast<std::size_t>(tiles_x) * tiles_y, options.progress);
+  const auto render_tile = [&](int tile) {
+    thread_local TraceScratch scratch;
+    const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+    for (int j = y0; j < std::min(H, y0 + kTile); ++j)
+      for (int i = x0; i < std::min(W, x0 + kTile); ++i) {
+        Vec3 sum{};
+        int covered = 0;
+        for (int s = 0; s < spp; ++s) {
+          const auto [sx, sy] = sample_offset(i, j, s, spp);
+          const Ray ray = scene.camera.generate(i + sx, j + sy, W, H);
+          if (auto hit = tracer.first_hit(ray, {0.0, std::numeric_limits<double>::infinity()}, tolerance,
+                                          scratch)) {
+            sum += shade(scene, tracer, *hit, ray.direction, scratch);
+            ++covered;
+          } else {
+            sum += scene.background;
+          }
+        }
+        float* px = &image.rgba[(static_cast<std::size_t>(j) * W + i) * 4];
+        for (int c = 0; c < 3; ++c) px[c] = static_cast<float>(sum[c] / spp);
+        px[3] = static_cast<float>(covered) / static_cast<float>(spp);
+      }
+    progress.advance();
+  };
+
+  const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
+      for (int t = r.begin(); t != r.end(); ++t) render_tile(t);
+    });
+  });
+  if (stats) stats->truncated_rays = tracer.truncated_rays();
+  return image;
+}
+
+}  // namespace deflect

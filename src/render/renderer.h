@@ -1,0 +1,24 @@
+#pragma once
+// Renders a scene in parallel tiles. Every pixel depends only on its own
+// coordinates, so the image is the same bytes for any number of threads.
+#include "image/image.h"
+#include "render/scene.h"
+
+namespace deflect {
+
+struct RenderOptions {
+  int threads = 0;        // 0: all cores
+  bool progress = false;  // draw a progress bar on stderr
+};
+
+struct RenderStats {
+  std::size_t truncated_rays = 0;  // rays whose flattening ran out of pieces
+};
+
+Image render(const Scene& scene, const RenderOptions& options, RenderStats* stats = nullptr);
+
+// Film offset (sx, sy) in [0,1)^2 of sample s of pixel (i, j): the centre for a
+// single sample, else stratified jitter from a hash (deterministic, thread-free).
+std::pair<double, double> sample_offset(int i, int j, int s, int spp);
+
+}  // namespace deflect

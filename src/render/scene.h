@@ -1,0 +1,43 @@
+#pragma once
+// A scene ready to render: built (and checked) by the scene loader, free of JSON.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/deflector_field.h"
+#include "geometry/shape.h"
+#include "render/camera.h"
+#include "render/light.h"
+#include "render/material.h"
+
+namespace deflect {
+
+struct SceneObject {
+  ShapePtr shape;
+  Material material;
+  Bounds bounds;  // cached shape->bounds()
+};
+
+struct Film {
+  int width = 512;
+  int height = 512;
+  int spp = 1;
+};
+
+struct Scene {
+  Camera camera;
+  Film film;
+  std::vector<SceneObject> objects;
+  std::vector<Light> lights;
+  DeflectorField field;
+  std::optional<double> tolerance;  // absolute; unset means camera.default_tolerance()
+  Vec3 background{{0.05, 0.05, 0.08}};
+  std::size_t max_pieces_per_ray = 1u << 16;
+
+  Tolerance flattening_tolerance() const {
+    return tolerance ? Tolerance{*tolerance, 0.0} : camera.default_tolerance(film.height);
+  }
+};
+
+}  // namespace deflect

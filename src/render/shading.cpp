@@ -1,0 +1,54 @@
+#include "render/shading.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace deflect {
+
+Vec3 apparent_normal(const Scene& scene, const SurfaceHit& hit, const Vec3& view_direction) {
+  const Vec3 object_normal = scene.objects[hit.object].shape->normal(hit.object_point);
+  Vec3 n = object_normal;
+  if (hit.curved) n = scene.field.jacobian(hit.view_point).transposed() * object_normal;
+  n = normalize(n);
+  return dot(n, view_direction) > 0 ? -n : n;
+}
+
+Vec3 shade(const Scene& scene, const Tracer& tracer, const SurfaceHit& hit, const Vec3& view_direction,
+           TraceScratch& scratch) {
+  const Material& m = scene.objects[hit.object].material;
+  const Vec3 albedo = m.albedo(hit.object_point);
+  const Vec3 n = apparent_normal(scene, hit, view_direction);
+  // Shadow rays leave from just above the apparent surface, scaled to the scene's size.
+  const double bias = 1e-6 * (1.0 + length(hit.view_point));
+  const Vec3 origin = hit.view_point + n * (64 * bias);
+  const Tolerance shadow_tolerance = scene.flattening_tolerance();
+
+  Vec3 color = albedo * m.ambient;
+  for (const Light& light : scene.lights) {
+    Vec3 to_light;
+    double distance = std::numeric_limits<double>::infinity();
+    Vec3 irradiance = light.intensity;
+    if (light.type == Light::Type::Point) {
+      to_light = light.position - origin;
+      distance = length(to_light);
+      if (distance <= 0) continue;
+      to_light = to_light / distance;
+      irradiance = irradiance / (distance * distance);
+    } else {
+      to_light = normalize(-light.direction);
+    }
+    const double cosine = dot(n, to_light);
+    if (cosine <= 0) continue;
+    const Ray shadow{origin, to_light};
+    if (tracer.first_hit(shadow, {0.0, distance * (1 - 1e-9)}, shadow_tolerance, scratch)) continue;
+    color += hadamard(albedo, irradiance) * (m.diffuse * cosine);
+    if (m.specular > 0) {
+      const Vec3 half = normalize(to_light - view_direction);
+      color += irradiance * (m.specular * std::pow(std::max(0.0, dot(n, half)), m.shininess));
+    }
+  }
+  return color;
+}
+
+}  // namespace deflect

@@ -1,0 +1,51 @@
+#pragma once
+// First hit of a deflected sight ray: straight parts are ordinary ray queries;
+// curved parts are flattened, each chord is a query limited to that chord, and
+// the hit is then refined onto the true curve so silhouettes carry no facets.
+#include <atomic>
+#include <cstdint>
+#include <optional>
+
+#include "core/curved_ray.h"
+#include "render/scene.h"
+
+namespace deflect {
+
+struct SurfaceHit {
+  double t = 0;              // parameter on the straight sight ray
+  std::uint32_t object = 0;
+  Vec3 view_point;           // L(t), in the viewed (deformed) world
+  Vec3 object_point;         // T_all(L(t)), on the undeformed surface
+  bool curved = false;       // found on a curved part
+};
+
+// Per-thread buffers for tracing.
+struct TraceScratch {
+  CurvedRayScratch curved;
+  std::vector<PolylineVertex> polyline;
+};
+
+class Tracer {
+ public:
+  explicit Tracer(const Scene& scene) : scene_(scene) {}
+
+  std::optional<SurfaceHit> first_hit(const Ray& ray, Interval range, const Tolerance& tolerance,
+                                      TraceScratch& scratch) const;
+
+  // Nearest hit of a straight ray over all objects.
+  std::optional<std::pair<double, std::uint32_t>> intersect_objects(const Ray& ray,
+                                                                    Interval range) const;
+
+  // Rays whose flattening hit the piece budget (the tolerance may not hold there).
+  std::size_t truncated_rays() const { return truncated_.load(std::memory_order_relaxed); }
+
+ private:
+  std::optional<SurfaceHit> hit_on_curved_part(const CurvedRay& curved, const RayPart& part,
+                                               const Tolerance& tolerance, TraceScratch& scratch) const;
+  double refine_on_curve(const CurvedRay& curved, std::uint32_t object, double t, double window) const;
+
+  const Scene& scene_;
+  mutable std::atomic<std::size_t> truncated_{0};
+};
+
+}  // namespace deflect

@@ -1,0 +1,51 @@
+#include "scene/chain.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace deflect {
+
+std::vector<Deflector> build_chain(const ChainSpec& spec) {
+  if (spec.points.size() < 2) throw std::invalid_argument("a chain needs at least two points");
+  if (!(spec.radius > 0)) throw std::invalid_argument("a chain's radius must be positive");
+  if (!(spec.spacing > 0 && spec.spacing < kFoldoverBound))
+    throw std::invalid_argument("a chain's spacing must lie in (0, 0.6495) of its radius");
+
+  // Walk the polyline from the tip back to the attachment point.
+  std::vector<Vec3> path(spec.points.rbegin(), spec.points.rend());
+  double total = 0;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) total += length(path[k + 1] - path[k]);
+  if (!(total > 0)) throw std::invalid_argument("a chain's points must not all coincide");
+
+  const auto steps = static_cast<std::size_t>(std::ceil(total / (spec.spacing * spec.radius)));
+  const double step = total / static_cast<double>(steps);
+  std::vector<Vec3> centers;
+  std::size_t segment = 0;
+  double segment_start = 0;  // arc length where `segment` begins
+  for (std::size_t k = 0; k <= steps; ++k) {
+    const double s = k == steps ? total : step * static_cast<double>(k);
+    while (segment + 2 < path.size() &&
+           segment_start + length(path[segment + 1] - path[segment]) < s) {
+      segment_start += length(path[segment + 1] - path[segment]);
+      ++segment;
+    }
+    const Vec3 a = path[segment], b = path[segment + 1];
+    const double len = length(b - a);
+    const double f = len > 0 ? std::clamp((s - segment_start) / len, 0.0, 1.0) : 0.0;
+    centers.push_back(a + (b - a) * f);
+  }
+
+  std::vector<Deflector> chain;
+  for (std::size_t k = 0; k < centers.size(); ++k) {
+    // The last deflector sits at the attachment point and points into the object,
+    // continuing the chain's final direction.
+    const Vec3 gravity = k + 1 < centers.size()
+                             ? centers[k + 1] - centers[k]
+                             : normalize(centers[k] - centers[k - 1]) * step;
+    chain.push_back({centers[k], gravity, spec.radius});
+  }
+  return chain;
+}
+
+}  // namespace deflect

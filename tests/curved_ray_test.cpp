@@ -1,0 +1,120 @@
+// The curved-ray split and the flattening bound, checked against dense sampling.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/curved_ray.h"
+
+namespace deflect {
+namespace {
+
+Vec3 random_unit(std::mt19937_64& rng) {
+  std::normal_distribution<double> n;
+  return normalize(Vec3{{n(rng), n(rng), n(rng)}});
+}
+
+std::vector<Deflector> random_field(std::mt19937_64& rng, int n, double spread, double strength) {
+  std::uniform_real_distribution<double> u(-spread, spread), r(0.3, 1.2), s(0.0, strength);
+  std::vector<Deflector> ds;
+  for (int k = 0; k < n; ++k) {
+    Deflector d;
+    d.center = {{u(rng), u(rng), u(rng)}};
+    d.radius = r(rng);
+    d.gravity = random_unit(rng) * (s(rng) * d.radius);
+    ds.push_back(d);
+  }
+  return ds;
+}
+
+// Distance from point p to the polyline.
+double distance_to_polyline(const Vec3& p, const std::vector<PolylineVertex>& poly) {
+  double best = 1e300;
+  for (std::size_t k = 0; k + 1 < poly.size(); ++k) {
+    const Vec3 a = poly[k].q, ab = poly[k + 1].q - a;
+    const double l2 = length_squared(ab);
+    const double f = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+    best = std::min(best, length(p - (a + ab * f)));
+  }
+  return best;
+}
+
+TEST(CurvedRay, StraightPartsLieOutsideEveryFieldAndPartsTileTheRange) {
+  std::mt19937_64 rng(21);
+  for (int trial = 0; trial < 50; ++trial) {
+    const auto ds = random_field(rng, 20, 3.0, 0.6);
+    const DeflectorField field(ds);
+    const Ray ray{{{-8, 0.3, 0.1}}, normalize(Vec3{{1, 0.05 * trial - 1, 0.02}})};
+    CurvedRayScratch scratch;
+    const CurvedRay curved(field, ray, {0.0, 20.0}, scratch);
+    double cursor = 0.0;
+    for (const RayPart& part : curved.parts()) {
+      EXPECT_DOUBLE_EQ(part.range.lo, cursor);
+      cursor = part.range.hi;
+      if (part.curved) continue;
+      for (int s = 1; s < 100; ++s) {
+        const Vec3 p = ray.at(part.range.lo + part.range.length() * s / 100.0);
+        for (const auto& d : ds) EXPECT_FALSE(length(p - d.center) < d.radius * (1 - 1e-9));
+      }
+    }
+    EXPECT_DOUBLE_EQ(cursor, 20.0);
+  }
+}
+
+TEST(CurvedRay, FlatteningStaysWithinToleranceOfDenselySampledCurve) {
+  std::mt19937_64 rng(22);
+  for (const double eps : {1e-2, 1e-3, 1e-4}) {
+    for (int trial = 0; trial < 30; ++trial) {
+      const auto ds = random_field(rng, 8, 1.0, 0.64);
+      const DeflectorField field(ds);
+      const Ray ray{random_unit(rng) * -6.0 + Vec3{{0.1, 0.2, 0.3}}, {}};
+      const Ray aimed{ray.origin, normalize(Vec3{{0, 0, 0}} - ray.origin + random_unit(rng) * 0.5)};
+      CurvedRayScratch scratch;
+      const CurvedRay curved(field, aimed, {0.0, 12.0}, scratch);
+      for (const RayPart& part : curved.parts()) {
+        if (!part.curved) continue;
+        std::vector<PolylineVertex> poly;
+        const FlattenStats stats = curved.flatten(part, {eps, 0.0}, 1u << 20, poly);
+        ASSERT_FALSE(stats.truncated);
+        ASSERT_EQ(poly.size(), stats.pieces + 1);
+        // Dense samples of the true curve, composed deflector by deflector here.
+        double worst = 0;
+        for (int s = 0; s <= 4000; ++s) {
+          Vec3 p = aimed.at(part.range.lo + part.range.length() * s / 4000.0);
+          for (const auto& d : ds) p = d.transform(p);
+          worst = std::max(worst, distance_to_polyline(p, poly));
+        }
+        EXPECT_LE(worst, eps) << "pieces " << stats.pieces;
+      }
+    }
+  }
+}
+
+TEST(CurvedRay, PiecesAdaptToCurvature) {
+  // Weaker gravity needs fewer pieces for the same tolerance.
+  const Ray ray{{{-3, 0.2, 0}}, {{1, 0, 0}}};
+  std::size_t previous = 0;
+  for (const double g : {0.05, 0.2, 0.6}) {
+    const DeflectorField field(std::vector<Deflector>{{{{0, 0, 0}}, {{0, g, 0}}, 1.0}});
+    CurvedRayScratch scratch;
+    const CurvedRay curved(field, ray, {0.0, 10.0}, scratch);
+    std::vector<PolylineVertex> poly;
+    ASSERT_EQ(curved.parts().size(), 3u);
+    const auto stats = curved.flatten(curved.parts()[1], {1e-4, 0.0}, 1u << 20, poly);
+    EXPECT_GT(stats.pieces, previous);
+    previous = stats.pieces;
+  }
+}
+
+TEST(CurvedRay, PieceBudgetIsReported) {
+  const DeflectorField field(std::vector<Deflector>{{{{0, 0, 0}}, {{0, 0.6, 0}}, 1.0}});
+  const Ray ray{{{-3, 0.2, 0}}, {{1, 0, 0}}};
+  CurvedRayScratch scratch;
+  const CurvedRay curved(field, ray, {0.0, 10.0}, scratch);
+  std::vector<PolylineVertex> poly;
+  const auto stats = curved.flatten(curved.parts()[1], {1e-9, 0.0}, 8, poly);
+  EXPECT_TRUE(stats.truncated);
+  EXPECT_LE(stats.pieces, 8u);
+}
+
+}  // namespace
+}  // namespace deflect
