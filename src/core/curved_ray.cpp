@@ -7,7 +7,9 @@ namespace deflect {
 namespace {
 
 constexpr double kInvSqrt3 = 0.57735026918962576;
-constexpr int kMaxDepth = 48;
+constexpr int kMaxDepth = 24;
+constexpr std::size_t kDirectPieces = 4;
+constexpr int kSplit = 4;
 
 // Maximum of u (1 - u^2) over [ua, ub] within [0, 1]: |grad S| = 4 u (1 - u^2) / R.
 double max_slope_factor(double ua, double ub) {
@@ -113,18 +115,30 @@ FlattenStats CurvedRay::flatten(const RayPart& part, const Tolerance& tolerance,
     const auto seg = stack.back();
     stack.pop_back();
     const double h = seg.t1 - seg.t0;
-    // Linear interpolation error of a C1, piecewise C2 curve: h^2/8 max|q''|.
-    const double error = curvature_bound(seg.t0, seg.t1) * h * h * 0.125;
-    const bool budget_left = stats.pieces + stack.size() + 1 < max_pieces;
-    if (error <= tolerance.at(seg.t0) || seg.depth >= kMaxDepth || !budget_left) {
-      if (error > tolerance.at(seg.t0)) stats.truncated = true;
-      out.push_back({seg.t1, point(seg.t1)});
-      ++stats.pieces;
+    const double eps = tolerance.at(seg.t0);
+    // Linear interpolation error of a C1, piecewise C2 curve: h^2/8 max|q''|,
+    // so chords no longer than sqrt(8 eps / M) meet the tolerance.
+    const double bound = curvature_bound(seg.t0, seg.t1);
+    const double needed = bound > 0 ? h * std::sqrt(bound / (8.0 * eps)) : 0.0;
+    const std::size_t budget = max_pieces - std::min(max_pieces, stats.pieces + stack.size());
+    // A few equal chords settle the segment under its own bound; beyond that the
+    // bound is likely loose, and quartering the segment tightens it locally.
+    if (needed <= kDirectPieces || seg.depth >= kMaxDepth || budget <= kDirectPieces) {
+      std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(needed)));
+      if (n > budget || n > kDirectPieces) {
+        stats.truncated = true;
+        n = std::max<std::size_t>(1, std::min(budget, kDirectPieces));
+      }
+      for (std::size_t k = 1; k <= n; ++k) {
+        const double t = k == n ? seg.t1 : seg.t0 + h * static_cast<double>(k) / static_cast<double>(n);
+        out.push_back({t, point(t)});
+      }
+      stats.pieces += n;
       continue;
     }
-    const double mid = 0.5 * (seg.t0 + seg.t1);
-    stack.push_back({mid, seg.t1, seg.depth + 1});
-    stack.push_back({seg.t0, mid, seg.depth + 1});
+    for (int k = kSplit; k-- > 0;)
+      stack.push_back({seg.t0 + h * k / kSplit, k + 1 == kSplit ? seg.t1 : seg.t0 + h * (k + 1) / kSplit,
+                       seg.depth + 1});
   }
   return stats;
 }

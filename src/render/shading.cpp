@@ -17,12 +17,20 @@ Vec3 apparent_normal(const Scene& scene, const SurfaceHit& hit, const Vec3& view
 Vec3 shade(const Scene& scene, const Tracer& tracer, const SurfaceHit& hit, const Vec3& view_direction,
            TraceScratch& scratch) {
   const Material& m = scene.objects[hit.object].material;
-  const Vec3 albedo = m.albedo(hit.object_point);
   const Vec3 n = apparent_normal(scene, hit, view_direction);
+  // Look the solid texture up a hair inside the surface: faces that lie on a
+  // checker boundary (a box face at y = 1) would otherwise flicker cell to cell.
+  const Vec3 inward = scene.objects[hit.object].shape->normal(hit.object_point);
+  const Vec3 albedo = m.albedo(hit.object_point - inward * (1e-7 * (1.0 + length(hit.object_point))));
   // Shadow rays leave from just above the apparent surface, scaled to the scene's size.
-  const double bias = 1e-6 * (1.0 + length(hit.view_point));
-  const Vec3 origin = hit.view_point + n * (64 * bias);
-  const Tolerance shadow_tolerance = scene.flattening_tolerance();
+  // Shadow rays need the accuracy of the pixel they shade, not more: their
+  // tolerance starts at the sight ray's tolerance at the hit. They leave from
+  // above the apparent surface by more than that, so a chord of the shadow ray
+  // cannot dip back under the surface it starts from.
+  const Tolerance sight = scene.flattening_tolerance();
+  const Tolerance shadow_tolerance{sight.at(hit.t), sight.per_distance};
+  const double bias = 64e-6 * (1.0 + length(hit.view_point)) + (hit.curved ? 2.0 * shadow_tolerance.absolute : 0.0);
+  const Vec3 origin = hit.view_point + n * bias;
 
   Vec3 color = albedo * m.ambient;
   for (const Light& light : scene.lights) {

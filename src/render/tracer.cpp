@@ -9,9 +9,10 @@ std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_objects(const 
   std::optional<std::pair<double, std::uint32_t>> best;
   for (std::uint32_t i = 0; i < scene_.objects.size(); ++i) {
     const SceneObject& o = scene_.objects[i];
-    const Interval clipped = o.bounds.clip(ray, range);
-    if (clipped.empty()) continue;
-    if (auto t = o.shape->intersect(ray, clipped)) {
+    // The box only rejects; the shape gets the full range, since its own
+    // arithmetic may place a hit a rounding error outside the clipped one.
+    if (o.bounds.clip(ray, range).empty()) continue;
+    if (auto t = o.shape->intersect(ray, range)) {
       best = {*t, i};
       range.hi = *t;
     }
@@ -60,35 +61,49 @@ std::optional<SurfaceHit> Tracer::hit_on_curved_part(const CurvedRay& curved, co
     if (!hit) continue;
     const double s = std::clamp(hit->first / len, 0.0, 1.0);
     double t = a.t + s * (b.t - a.t);
-    t = refine_on_curve(curved, hit->second, t, b.t - a.t);
+    t = refine_on_curve(curved, hit->second, t, a.t, b.t);
     t = std::clamp(t, part.range.lo, part.range.hi);
     return SurfaceHit{t, hit->second, curved.ray().at(t), curved.point(t), true};
   }
   return std::nullopt;
 }
 
-// Newton-like refinement with chords: intersect the object along a short chord
-// of the true curve around t, move t to the hit and shrink the chord. The chord
-// error falls with the square of its length, so a few rounds reach the curve.
-double Tracer::refine_on_curve(const CurvedRay& curved, std::uint32_t object, double t,
-                               double window) const {
-  const SceneObject& o = scene_.objects[object];
-  double w = 0.5 * window;
-  for (int round = 0; round < 8 && w > 1e-13 * (1.0 + std::abs(t)); ++round) {
-    const double lo = t - w, hi = t + w;
-    const Vec3 qa = curved.point(lo), qb = curved.point(hi);
-    const Vec3 chord = qb - qa;
-    const double len = length(chord);
-    if (len <= 0) break;
-    const Ray piece{qa, chord / len};
-    const auto s = o.shape->intersect(piece, {-0.5 * len, 1.5 * len});
-    if (!s) break;
-    const double next = lo + (*s / len) * (hi - lo);
-    const double step = std::abs(next - t);
-    t = next;
-    w = std::max(std::min(0.25 * w, 4.0 * step), 1e-14 * (1.0 + std::abs(t)));
+// The chord hit is within the tolerance of the curve; move it onto the curve by
+// finding the root of the surface's signed distance along q(t), bracketed by the
+// piece's ends (or by the chord estimate), with the Illinois variant of regula
+// falsi. Without a sign change the chord estimate stands: it is within tolerance.
+double Tracer::refine_on_curve(const CurvedRay& curved, std::uint32_t object, double t, double t0,
+                               double t1) const {
+  const Shape& shape = *scene_.objects[object].shape;
+  const auto f = [&](double u) { return shape.signed_distance(curved.point(u)); };
+  double lo = t0, hi = t1, f_lo = f(t0), f_hi = f(t1);
+  if ((f_lo > 0) == (f_hi > 0)) {
+    const double f_t = f(t);
+    if ((f_lo > 0) != (f_t > 0)) {
+      hi = t, f_hi = f_t;
+    } else if ((f_t > 0) != (f_hi > 0)) {
+      lo = t, f_lo = f_t;
+    } else {
+      return t;
+    }
   }
-  return t;
+  int side = 0;
+  for (int it = 0; it < 100 && hi - lo > 1e-13 * (1.0 + std::abs(lo)); ++it) {
+    const double m = f_lo == f_hi ? 0.5 * (lo + hi) : (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+    const double mid = (m > lo && m < hi) ? m : 0.5 * (lo + hi);
+    const double f_mid = f(mid);
+    if (f_mid == 0) return mid;
+    if ((f_mid > 0) == (f_lo > 0)) {
+      lo = mid, f_lo = f_mid;
+      if (side == -1) f_hi *= 0.5;
+      side = -1;
+    } else {
+      hi = mid, f_hi = f_mid;
+      if (side == 1) f_lo *= 0.5;
+      side = 1;
+    }
+  }
+  return 0.5 * (lo + hi);
 }
 
 }  // namespace deflect

@@ -1,7 +1,8 @@
 #pragma once
 // First hit of a deflected sight ray: straight parts are ordinary ray queries;
 // curved parts are flattened, each chord is a query limited to that chord, and
-// the hit is then refined onto the true curve so silhouettes carry no facets.
+// the hit is then refined onto the true curve (a root of the surface's signed
+// distance along T(L(t))) so silhouettes and shading carry no facets.
 #include <atomic>
 #include <cstdint>
 #include <optional>
@@ -42,7 +43,7 @@ class Tracer {
  private:
   std::optional<SurfaceHit> hit_on_curved_part(const CurvedRay& curved, const RayPart& part,
                                                const Tolerance& tolerance, TraceScratch& scratch) const;
-  double refine_on_curve(const CurvedRay& curved, std::uint32_t object, double t, double window) const;
+  double refine_on_curve(const CurvedRay& curved, std::uint32_t object, double t, double t0, double t1) const;
 
   const Scene& scene_;
   mutable std::atomic<std::size_t> truncated_{0};

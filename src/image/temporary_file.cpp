@@ -1,0 +1,66 @@
+#include "image/temporary_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+
+#include <fmt/format.h>
+
+namespace deflect {
+
+std::filesystem::path temporary_sibling(const std::filesystem::path& target) {
+  static std::atomic<unsigned long> counter{0};
+  const std::string name =
+      fmt::format(".{}.tmp-{}-{}", target.filename().string(), ::getpid(), counter++);
+  return target.parent_path() / name;
+}
+
+TemporaryFile::TemporaryFile(std::filesystem::path target)
+    : target_(std::move(target)), temp_(temporary_sibling(target_)) {}
+
+TemporaryFile::~TemporaryFile() {
+  if (!committed_) discard();
+}
+
+void TemporaryFile::discard() noexcept {
+  std::error_code ec;
+  std::filesystem::remove(temp_, ec);  // best effort: it may never have been created
+}
+
+void TemporaryFile::commit() {
+  if (committed_) return;
+  // Without fsync a crash shortly after the rename can leave the target
+  // empty on some file systems: the rename reached the disk, the data not.
+  const int fd = ::open(temp_.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    const int err = errno;
+    discard();
+    throw std::runtime_error(target_.string() + ": error: cannot finish writing (temporary file " +
+                             temp_.string() + ": " + std::strerror(err) + ")");
+  }
+  const bool synced = ::fsync(fd) == 0;
+  const int sync_err = errno;
+  ::close(fd);
+  if (!synced && sync_err != EINVAL) {  // EINVAL: this file system cannot sync
+    discard();
+    throw std::runtime_error(target_.string() + ": error: cannot flush to disk (" +
+                             std::strerror(sync_err) + ")");
+  }
+
+  std::error_code ec;
+  std::filesystem::rename(temp_, target_, ec);
+  if (ec) {
+    discard();
+    throw std::runtime_error(target_.string() + ": error: cannot replace the file (" +
+                             ec.message() + ")");
+  }
+  committed_ = true;
+}
+
+}  // namespace deflect

@@ -1,0 +1,39 @@
+#pragma once
+// Write-then-rename, so a reader (or a crash) never sees a half-written
+// output: data goes to a hidden file next to the target, which replaces the
+// target only once complete. Same folder = same file system = atomic rename.
+#include <filesystem>
+
+namespace deflect {
+
+// "<folder>/.<name>.tmp-<pid>-<counter>": unique per process and per call,
+// hidden, and easy to recognise (and delete) if a crash leaves one behind.
+std::filesystem::path temporary_sibling(const std::filesystem::path& target);
+
+// Owns a temporary sibling path. Nothing is created until the caller writes
+// to path(); the file is removed on destruction unless commit() succeeded.
+class TemporaryFile {
+ public:
+  explicit TemporaryFile(std::filesystem::path target);
+  ~TemporaryFile();
+  TemporaryFile(const TemporaryFile&) = delete;
+  TemporaryFile& operator=(const TemporaryFile&) = delete;
+
+  const std::filesystem::path& path() const { return temp_; }
+  const std::filesystem::path& target() const { return target_; }
+  bool committed() const { return committed_; }
+
+  // Flushes the written data to disk, then renames it over the target. On
+  // failure throws std::runtime_error, removes the temporary file and leaves
+  // the target as it was.
+  void commit();
+
+ private:
+  void discard() noexcept;
+
+  std::filesystem::path target_;
+  std::filesystem::path temp_;
+  bool committed_ = false;
+};
+
+}  // namespace deflect

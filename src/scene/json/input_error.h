@@ -1,0 +1,25 @@
+#pragma once
+// Errors in what the user gave us (scene files, --set overrides, paths). The
+// message is complete ("file:line:col: error: ...") so the command line can
+// print it as is and tell these apart from internal failures.
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "scene/json/source_loc.h"
+
+namespace deflect {
+
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+[[noreturn]] inline void fail_at(const SourceLoc& loc, std::string_view message) {
+  std::string text = loc.str();
+  text += ": error: ";
+  text += message;
+  throw InputError(text);
+}
+
+}  // namespace deflect

@@ -1,0 +1,251 @@
+#include "scene/json/json_document.h"
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <system_error>
+#include <type_traits>
+
+#include "scene/json/did_you_mean.h"
+#include "scene/json/input_error.h"
+#include "scene/json/json_reader.h"
+#include "scene/json/location_scanner.h"
+#include "scene/json/pointer.h"
+
+namespace deflect {
+namespace {
+
+// nlohmann's own DOM builder, except that a syntax error is recorded rather
+// than thrown: the thrown exceptions carry no byte offset for some errors
+// (number overflow, 406), and we want one for every error. Hiding the base's
+// parse_error works because sax_parse calls the handler statically, by type.
+class RecordingDomParser : public nlohmann::detail::json_sax_dom_parser<nlohmann::json> {
+ public:
+  explicit RecordingDomParser(nlohmann::json& result)
+      : nlohmann::detail::json_sax_dom_parser<nlohmann::json>(result, /*allow_exceptions=*/false) {}
+
+  template <class Exception>
+  bool parse_error(std::size_t position, const std::string& last_token, const Exception& ex) {
+    failed = true;
+    message = ex.what();
+    // Syntax errors point at the last character read (position is 1-based);
+    // an out-of-range number points just past itself, so go to its start.
+    if constexpr (std::is_same_v<Exception, nlohmann::detail::parse_error>) {
+      offset = position > 0 ? position - 1 : 0;
+    } else {
+      offset = position >= last_token.size() ? position - last_token.size() : 0;
+    }
+    return false;
+  }
+
+  bool failed = false;
+  std::size_t offset = 0;
+  std::string message;
+};
+
+// "[json.exception.parse_error.101] parse error at line 1, column 4: syntax
+// error ..." -> "syntax error ...": we print our own position in front.
+std::string bare_message(std::string what) {
+  if (!what.empty() && what[0] == '[') {
+    const std::size_t close = what.find("] ");
+    if (close != std::string::npos) what.erase(0, close + 2);
+  }
+  if (what.rfind("parse error", 0) == 0) {
+    const std::size_t colon = what.find(": ");
+    if (colon != std::string::npos) what.erase(0, colon + 2);
+  }
+  return what;
+}
+
+bool is_digits(std::string_view s) {
+  if (s.empty()) return false;
+  for (char c : s) {
+    if (c < '0' || c > '9') return false;
+  }
+  return true;
+}
+
+// A value "looks like JSON" when its first character can only start JSON
+// (or a mistyped number); then a parse failure is reported, not papered over
+// by turning the text into a string.
+bool looks_like_json(std::string_view text) {
+  const std::size_t first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string_view::npos) return false;
+  const char c = text[first];
+  return c == '{' || c == '[' || c == '"' || c == '-' || c == '+' || c == '.' ||
+         (c >= '0' && c <= '9');
+}
+
+}  // namespace
+
+JsonDocument JsonDocument::parse(std::string text, std::string file_name) {
+  JsonDocument doc;
+  doc.file_name_ = std::move(file_name);
+  doc.origins_.push_back(doc.file_name_);
+
+  RecordingDomParser handler(doc.json_);
+  nlohmann::json::sax_parse(text, &handler, nlohmann::json::input_format_t::json,
+                            /*strict=*/true, /*ignore_comments=*/true);
+  if (handler.failed) {
+    const TextPos at = position_at(text, handler.offset);
+    fail_at({doc.file_name_, at.line, at.column}, bare_message(handler.message));
+  }
+
+  const ScannedLocations scanned = scan_locations(text);
+  for (const auto& [pointer, pos] : scanned.values)
+    doc.values_[pointer] = {pos.line, pos.column, 0};
+  for (const auto& [pointer, pos] : scanned.keys) doc.keys_[pointer] = {pos.line, pos.column, 0};
+  return doc;
+}
+
+JsonDocument JsonDocument::load(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::error_code ec;
+  // Opening a folder "succeeds" on Linux and only reading fails; say it plainly.
+  if (std::filesystem::is_directory(path, ec)) {
+    fail_at({name}, "cannot open scene file (it is a folder)");
+  }
+  errno = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int err = errno;
+    fail_at({name}, std::string("cannot open scene file (") +
+                        (err != 0 ? std::strerror(err) : "unknown reason") + ")");
+  }
+  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) fail_at({name}, "cannot read scene file (read error)");
+  return parse(std::move(text), name);
+}
+
+SourceLoc JsonDocument::to_loc(const Mark& mark) const {
+  return {origins_[mark.origin], mark.line, mark.column};
+}
+
+SourceLoc JsonDocument::location(const std::string& pointer) const {
+  std::string p = pointer;
+  while (true) {
+    const auto it = values_.find(p);
+    if (it != values_.end()) return to_loc(it->second);
+    if (p.empty()) return {file_name_};
+    const std::size_t slash = p.rfind('/');
+    p.erase(slash == std::string::npos ? 0 : slash);
+  }
+}
+
+SourceLoc JsonDocument::key_location(const std::string& pointer) const {
+  const auto it = keys_.find(pointer);
+  return it != keys_.end() ? to_loc(it->second) : location(pointer);
+}
+
+void JsonDocument::forget_subtree(const std::string& pointer) {
+  for (auto* map : {&values_, &keys_}) {
+    map->erase(pointer);
+    const std::string prefix = pointer + "/";
+    auto it = map->lower_bound(prefix);
+    while (it != map->end() && it->first.compare(0, prefix.size(), prefix) == 0) {
+      it = map->erase(it);
+    }
+  }
+}
+
+void JsonDocument::apply_override(const std::string& assignment) {
+  const SourceLoc here{"--set " + assignment};
+  const std::size_t equals = assignment.find('=');
+  if (equals == std::string::npos) fail_at(here, "expected PATH=JSON (no '=' found)");
+  const std::string path = assignment.substr(0, equals);
+  const std::string value_text = assignment.substr(equals + 1);
+
+  // Split into segments, remembering where each ends so messages can quote
+  // the path exactly as typed up to the failing segment.
+  const std::size_t begin = (!path.empty() && path[0] == '/') ? 1 : 0;
+  std::vector<std::string> tokens;
+  std::vector<std::size_t> ends;
+  for (std::size_t start = begin;;) {
+    const std::size_t slash = path.find('/', start);
+    const std::size_t end = slash == std::string::npos ? path.size() : slash;
+    if (end == start) {
+      fail_at(here, path.size() == begin ? std::string("missing path before '='")
+                                         : "'" + path + "': empty path segment");
+    }
+    tokens.push_back(unescape_pointer_token(std::string_view(path).substr(start, end - start)));
+    ends.push_back(end);
+    if (slash == std::string::npos) break;
+    start = slash + 1;
+  }
+
+  nlohmann::json value;
+  try {
+    value = nlohmann::json::parse(value_text, nullptr, true, /*ignore_comments=*/true);
+  } catch (const nlohmann::json::exception& e) {
+    if (looks_like_json(value_text)) {
+      fail_at(here, path + ": invalid JSON value: " + bare_message(e.what()));
+    }
+    value = value_text;
+  }
+
+  nlohmann::json* node = &json_;
+  std::string pointer;
+  bool in_object = false;
+  for (std::size_t i = 0; i < tokens.size(); ++i) {
+    const std::string& token = tokens[i];
+    const std::string shown = path.substr(0, ends[i]);
+    const bool last = i + 1 == tokens.size();
+    if (node->is_object()) {
+      pointer = child_pointer(pointer, token);
+      in_object = true;
+      if (last) {
+        (*node)[token] = std::move(value);
+        break;
+      }
+      const auto it = node->find(token);
+      if (it == node->end()) {
+        std::vector<std::string> keys;
+        for (const auto& item : node->items()) keys.push_back(item.key());
+        const auto suggestion = closest_match(token, keys);
+        fail_at(here, shown + ": no such key" +
+                          (suggestion ? "; did you mean \"" + *suggestion + "\"?" : std::string()));
+      }
+      node = &*it;
+    } else if (node->is_array()) {
+      const std::size_t size = node->size();
+      std::size_t index = size;  // "-" appends, as in RFC 6902
+      if (token != "-") {
+        if (!is_digits(token) || (token.size() > 1 && token[0] == '0')) {
+          fail_at(here, shown + ": expected an array index, got \"" + token + "\"");
+        }
+        index = token.size() > 18 ? SIZE_MAX : static_cast<std::size_t>(std::stoull(token));
+      }
+      if (last ? index > size : index >= size) {
+        fail_at(here, shown + ": index " + token + " out of range (the array has " +
+                          std::to_string(size) + (size == 1 ? " element" : " elements") +
+                          (last ? "; " + std::to_string(size) + " appends)" : ")"));
+      }
+      pointer = element_pointer(pointer, index);
+      in_object = false;
+      if (last) {
+        if (index == size) {
+          node->push_back(std::move(value));
+        } else {
+          (*node)[index] = std::move(value);
+        }
+        break;
+      }
+      node = &(*node)[index];
+    } else {
+      const std::string parent = i == 0 ? std::string("the document") : path.substr(0, ends[i - 1]);
+      fail_at(here,
+              shown + ": " + parent + " is " + json_type_phrase(*node) + ", which has no members");
+    }
+  }
+
+  // The new value (and anything under it) now comes from the command line.
+  forget_subtree(pointer);
+  origins_.push_back("--set " + path);
+  const Mark mark{0, 0, origins_.size() - 1};
+  values_[pointer] = mark;
+  if (in_object) keys_[pointer] = mark;
+}
+
+}  // namespace deflect

@@ -1,0 +1,13 @@
+#pragma once
+#include <filesystem>
+#include <vector>
+
+#include "render/scene.h"
+#include "scene/json/json_document.h"
+
+namespace deflect {
+
+// Reads "/objects": shapes with their materials. Throws InputError.
+std::vector<SceneObject> read_objects(const JsonDocument& doc, const std::filesystem::path& base_dir);
+
+}  // namespace deflect

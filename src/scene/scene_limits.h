@@ -1,0 +1,56 @@
+#pragma once
+// Sizes that come from outside are bounded before anything is allocated.
+#include <fmt/format.h>
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "render/scene.h"
+#include "scene/json/input_error.h"
+#include "scene/json/json_reader.h"
+
+namespace deflect {
+
+inline constexpr int kMaxFilmSide = 32768;
+inline constexpr long long kMaxFilmPixels = 1LL << 28;  // 268 megapixels: 4 GiB of float RGBA
+inline constexpr int kMaxSpp = 65536;
+inline constexpr std::size_t kMaxDeflectors = 1'000'000;
+inline constexpr int kMaxCsgDepth = 64;
+
+inline void check_film_limits(const Film& f, const ObjectReader& r) {
+  if (f.width < 1 || f.width > kMaxFilmSide)
+    fail_at(r.loc("width"), fmt::format("/film/width: {} is outside 1..{}", f.width, kMaxFilmSide));
+  if (f.height < 1 || f.height > kMaxFilmSide)
+    fail_at(r.loc("height"), fmt::format("/film/height: {} is outside 1..{}", f.height, kMaxFilmSide));
+  if (static_cast<long long>(f.width) * f.height > kMaxFilmPixels)
+    fail_at(r.loc("width"), fmt::format("/film: {}x{} pixels exceeds the limit of {} pixels", f.width, f.height,
+                                        kMaxFilmPixels));
+  if (f.spp < 1 || f.spp > kMaxSpp)
+    fail_at(r.loc("spp"), fmt::format("/film/spp: {} is outside 1..{}", f.spp, kMaxSpp));
+}
+
+// A required array of numbers or of 3-vectors, each element checked.
+inline std::vector<double> read_number_list(ObjectReader& r, const std::string& key) {
+  (void)r.required(key);
+  std::vector<double> out;
+  const std::string at = r.pointer(key);
+  for (std::size_t k = 0, n = read_array_size(r.document(), at); k < n; ++k)
+    out.push_back(read_number(r.document(), at + "/" + std::to_string(k)));
+  return out;
+}
+inline std::vector<Vec3> read_vec3_list(ObjectReader& r, const std::string& key) {
+  (void)r.required(key);
+  std::vector<Vec3> out;
+  const std::string at = r.pointer(key);
+  for (std::size_t k = 0, n = read_array_size(r.document(), at); k < n; ++k)
+    out.push_back(read_vec3(r.document(), at + "/" + std::to_string(k)));
+  return out;
+}
+
+inline void check_deflector_count(std::size_t n, const ObjectReader& r) {
+  if (n > kMaxDeflectors)
+    fail_at(r.loc(""), fmt::format("/deflectors: more than {} deflectors", kMaxDeflectors));
+}
+
+}  // namespace deflect

@@ -1,0 +1,30 @@
+#pragma once
+// Scene files: JSON (comments allowed) -> checked description -> Scene.
+// Every error names file:line:col and the JSON path of the offending value.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "render/scene.h"
+
+namespace deflect {
+
+struct LoadOptions {
+  bool allow_foldover = false;         // render deflectors past the one-to-one bound
+  std::vector<std::string> overrides;  // "--set PATH=JSON" assignments, applied in order
+};
+
+struct LoadedScene {
+  Scene scene;
+  std::vector<std::string> warnings;
+  std::string json;  // the scene after overrides, compact, for output metadata
+};
+
+// Throws InputError (a fully formatted message) on any bad input.
+LoadedScene load_scene(const std::filesystem::path& file, const LoadOptions& options = {});
+// The same from text already in memory; `name` is used in messages and
+// relative paths resolve against `base_dir`.
+LoadedScene load_scene_text(std::string text, const std::string& name,
+                            const std::filesystem::path& base_dir, const LoadOptions& options = {});
+
+}  // namespace deflect

@@ -1,0 +1,217 @@
+// The deflect executable end to end: exit codes, messages, and that bad input
+// never leaves a file behind.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("deflect_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  static std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  Result run(const std::string& args, const std::string& stdin_text = "") {
+    const fs::path in = write("stdin.txt", stdin_text);
+    const std::string cmd = std::string(DEFLECT_BINARY) + " " + args + " <" + in.string() + " >" +
+                            (dir_ / "stdout.txt").string() + " 2>" + (dir_ / "stderr.txt").string();
+    const int status = std::system(cmd.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_ / "stdout.txt"), slurp(dir_ / "stderr.txt")};
+  }
+  std::vector<std::string> files() const {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+  fs::path dir_;
+};
+
+const char* kGood = R"({
+  // a small scene
+  "film": {"width": 24, "height": 16},
+  "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}],
+  "deflectors": [{"center": [1, 0, 0], "gravity": [-0.3, 0, 0], "radius": 0.8}]
+})";
+
+TEST_F(Cli, RendersPngAndExr) {
+  const auto scene = write("s.json", kGood);
+  EXPECT_EQ(run(scene.string() + " -o " + (dir_ / "a.png").string()).code, 2) << "render needs its subcommand";
+  const Result r = run("render " + scene.string() + " -o " + (dir_ / "a.png").string() + " --quiet");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "a.png"));
+  EXPECT_EQ(run("render " + scene.string() + " -o " + (dir_ / "a.exr").string() + " -q").code, 0);
+  EXPECT_TRUE(fs::exists(dir_ / "a.exr"));
+  EXPECT_EQ(r.err, "") << "--quiet prints nothing";
+}
+
+TEST_F(Cli, SyntaxErrorNamesLineAndColumn) {
+  const auto scene = write("bad.json", "{\n  \"film\": {\"width\": 24,,}\n}\n");
+  const Result r = run("render " + scene.string() + " -o " + (dir_ / "o.png").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("bad.json:2:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("error:"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "o.png"));
+}
+
+TEST_F(Cli, UnknownKeySuggestsTheRightOne) {
+  const auto scene = write("typo.json", R"({"objects": [
+    {"type": "sphere", "center": [0, 0, 0], "raduis": 1}]})");
+  const Result r = run("validate " + scene.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("typo.json:2:45"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/objects/0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("did you mean \"radius\""), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, WrongTypesAndMissingKeysAreNamed) {
+  const auto scene = write("t.json", R"({"camera": {"fov": "wide"}})");
+  Result r = run("validate " + scene.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("/camera/fov"), std::string::npos) << r.err;
+  const auto missing = write("m.json", R"({"objects": [{"type": "box", "min": [0, 0, 0]}]})");
+  r = run("validate " + missing.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("\"max\""), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, FoldoverIsRefusedUnlessAllowed) {
+  const auto scene = write("fold.json", R"({"film": {"width": 8, "height": 8},
+    "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}],
+    "deflectors": [{"center": [1, 0, 0], "gravity": [0.3, 0, 0], "radius": 1},
+                   {"center": [1, 0, 0], "gravity": [0, 0.7, 0], "radius": 1}]})");
+  const fs::path out = dir_ / "fold.png";
+  Result r = run("render " + scene.string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("/deflectors/1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("0.7000"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("0.6495"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--allow-foldover"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  r = run("render " + scene.string() + " -o " + out.string() + " --allow-foldover -q");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(out));
+}
+
+TEST_F(Cli, BadUsageExitsTwoAndWritesNothing) {
+  const auto scene = write("s.json", kGood);
+  EXPECT_EQ(run("render " + scene.string() + " -o " + (dir_ / "o.bmp").string()).code, 2);
+  EXPECT_EQ(run("render " + scene.string()).code, 2);
+  EXPECT_EQ(run("render " + scene.string() + " -o x.png --bogus").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+  EXPECT_EQ(run("render " + scene.string() + " -o x.png --width -3").code, 2);
+  EXPECT_EQ(run("--help").code, 0);
+  EXPECT_EQ(files(), (std::vector<std::string>{"s.json", "stderr.txt", "stdin.txt", "stdout.txt"}));
+}
+
+TEST_F(Cli, FailedRenderLeavesEarlierOutputUntouched) {
+  const fs::path out = write("keep.png", "previous image");
+  const auto bad = write("bad.json", R"({"film": {"width": 0}})");
+  const Result r = run("render " + bad.string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("/film/width"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(out), "previous image");
+  EXPECT_EQ(run("render " + (dir_ / "missing.json").string() + " -o " + out.string()).code, 1);
+  EXPECT_EQ(slurp(out), "previous image");
+  EXPECT_EQ(files(), (std::vector<std::string>{"bad.json", "keep.png", "stderr.txt", "stdin.txt", "stdout.txt"}));
+}
+
+TEST_F(Cli, SetOverridesValues) {
+  const auto scene = write("s.json", kGood);
+  Result r = run("validate " + scene.string() + " --set deflectors/0/gravity=[0,0.7,0]");
+  EXPECT_EQ(r.code, 1) << "the override breaks the bound";
+  EXPECT_NE(r.err.find("0.8750"), std::string::npos) << r.err;
+  r = run("validate " + scene.string() + " --set deflectors/5/gravity=[0,0,0]");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("deflectors/5"), std::string::npos) << r.err;
+  r = run("validate " + scene.string() + " --set film/width=33");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("33x16"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, TransformPrintsTheCompositeAndItsInverse) {
+  const auto scene = write("s.json", R"({"deflectors": [
+    {"center": [0, 0, 0], "gravity": [0.2, 0.1, 0], "radius": 1},
+    {"center": [0.5, 0, 0], "gravity": [0, -0.3, 0.1], "radius": 0.8}]})");
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.2, 1.2);
+  std::string input;
+  std::vector<std::array<double, 3>> points;
+  for (int k = 0; k < 50; ++k) {
+    points.push_back({u(rng), u(rng), u(rng)});
+    char line[128];
+    std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n", points.back()[0], points.back()[1], points.back()[2]);
+    input += line;
+  }
+  const Result forward = run("transform " + scene.string(), input);
+  ASSERT_EQ(forward.code, 0) << forward.err;
+  // Reference: the two deflectors composed by hand.
+  std::istringstream got(forward.out);
+  for (const auto& p : points) {
+    std::array<double, 3> q = p;
+    const double c[2][3] = {{0, 0, 0}, {0.5, 0, 0}}, g[2][3] = {{0.2, 0.1, 0}, {0, -0.3, 0.1}}, R[2] = {1, 0.8};
+    for (int d = 0; d < 2; ++d) {
+      const double r2 = (q[0] - c[d][0]) * (q[0] - c[d][0]) + (q[1] - c[d][1]) * (q[1] - c[d][1]) +
+                        (q[2] - c[d][2]) * (q[2] - c[d][2]);
+      const double s = r2 < R[d] * R[d] ? std::pow(1 - r2 / (R[d] * R[d]), 2) : 0.0;
+      for (int i = 0; i < 3; ++i) q[i] += g[d][i] * s;
+    }
+    double x, y, z;
+    ASSERT_TRUE(got >> x >> y >> z);
+    EXPECT_NEAR(x, q[0], 1e-14);
+    EXPECT_NEAR(y, q[1], 1e-14);
+    EXPECT_NEAR(z, q[2], 1e-14);
+  }
+  const Result back = run("transform --inverse " + scene.string(), forward.out);
+  ASSERT_EQ(back.code, 0) << back.err;
+  std::istringstream again(back.out);
+  for (const auto& p : points) {
+    double x, y, z;
+    ASSERT_TRUE(again >> x >> y >> z);
+    EXPECT_NEAR(x, p[0], 1e-11);
+    EXPECT_NEAR(y, p[1], 1e-11);
+    EXPECT_NEAR(z, p[2], 1e-11);
+  }
+  const Result bad = run("transform " + scene.string(), "1 2 3\n1 two 3\n");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("<stdin>:2:1: error"), std::string::npos) << bad.err;
+}
+
+TEST_F(Cli, ValidatePrintsASummary) {
+  const auto scene = write("s.json", kGood);
+  const Result r = run("validate " + scene.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("deflectors  1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("objects     1"), std::string::npos) << r.out;
+}
+
+}  // namespace

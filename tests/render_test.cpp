@@ -1,0 +1,121 @@
+// Renders checked against independent answers: a brute-force ray marcher written
+// here for the box-bump silhouette, bit-identity for zero gravity, thread independence.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "render/renderer.h"
+#include "scene/scene_loader.h"
+
+namespace deflect {
+namespace {
+
+const char* kBoxBump = R"({
+  "camera": {"type": "perspective", "position": [1.2, 0.6, 6], "look_at": [1.0, 0, 0], "up": [0, 1, 0], "fov": 30},
+  "film": {"width": 96, "height": 72, "spp": 1},
+  "objects": [{"type": "box", "min": [-1, -1, -1], "max": [1, 1, 1]}],
+  "deflectors": [{"center": [1.3, 0.1, 0.1], "gravity": [-0.5, 0, 0], "radius": 0.8}]
+})";
+
+LoadedScene load(const std::string& text, std::vector<std::string> overrides = {}) {
+  return load_scene_text(text, "test.json", ".", LoadOptions{false, std::move(overrides)});
+}
+
+// Independent reference: march the straight sight ray in tiny fixed steps, map
+// each point by T written out here, and test whether it lies inside the box.
+bool reference_covered(const Ray& ray) {
+  const Vec3 c{{1.3, 0.1, 0.1}}, g{{-0.5, 0, 0}};
+  const double R = 0.8;
+  for (double t = 0; t < 14; t += 2e-4) {
+    Vec3 p = ray.at(t);
+    const double r2 = length_squared(p - c);
+    if (r2 < R * R) p = p + g * std::pow(1 - r2 / (R * R), 2);
+    if (std::abs(p[0]) <= 1 && std::abs(p[1]) <= 1 && std::abs(p[2]) <= 1) return true;
+  }
+  return false;
+}
+
+TEST(Render, BoxBumpCoverageMatchesBruteForceMarching) {
+  const LoadedScene loaded = load(kBoxBump);
+  const Scene& s = loaded.scene;
+  const Image image = render(s, {});
+  const int W = s.film.width, H = s.film.height;
+  std::vector<int> ref(W * H);
+  int inside_bump = 0;
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      const Ray ray = s.camera.generate(i + 0.5, j + 0.5, W, H);
+      ref[j * W + i] = reference_covered(ray);
+      // Pixels the undeformed box would not cover: the bump itself.
+      bool box = false;
+      for (double t = 0; t < 14 && !box; t += 2e-3) {
+        const Vec3 p = ray.at(t);
+        box = std::abs(p[0]) <= 1 && std::abs(p[1]) <= 1 && std::abs(p[2]) <= 1;
+      }
+      inside_bump += ref[j * W + i] && !box;
+    }
+  EXPECT_GT(inside_bump, 40) << "the reference shows no bump; the test scene is wrong";
+
+  int mismatches = 0;
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      const bool covered = image.rgba[(j * W + i) * 4 + 3] > 0.5f;
+      if (covered == static_cast<bool>(ref[j * W + i])) continue;
+      ++mismatches;
+      // A disagreement may only sit on the reference's silhouette.
+      bool edge = false;
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const int x = std::clamp(i + di, 0, W - 1), y = std::clamp(j + dj, 0, H - 1);
+          edge = edge || ref[y * W + x] != ref[j * W + i];
+        }
+      EXPECT_TRUE(edge) << "pixel " << i << "," << j << " disagrees away from the silhouette";
+    }
+  EXPECT_LE(mismatches, 3);
+}
+
+TEST(Render, ZeroGravityDeflectorIsBitIdenticalToNone) {
+  const std::string plain = R"({
+    "film": {"width": 48, "height": 40, "spp": 2},
+    "camera": {"position": [3, 2, 5], "look_at": [0, 0, 0]},
+    "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1,
+                 "material": {"checker": {"scale": 0.3}, "specular": 0.4}},
+                {"type": "plane", "point": [0, -1, 0], "normal": [0, 1, 0]}],
+    "lights": [{"type": "point", "position": [4, 5, 3], "intensity": [40, 40, 40]}])";
+  const Image without = render(load(plain + "}").scene, {});
+  const Image with = render(
+      load(plain + R"(, "deflectors": [{"center": [0.5, 0.5, 0.5], "gravity": [0, 0, 0], "radius": 1.2}]})").scene,
+      {});
+  ASSERT_EQ(without.rgba.size(), with.rgba.size());
+  EXPECT_EQ(0, std::memcmp(without.rgba.data(), with.rgba.data(), with.rgba.size() * sizeof(float)));
+}
+
+TEST(Render, SameBytesForAnyThreadCount) {
+  const LoadedScene loaded = load(kBoxBump, {"film/spp=3"});
+  const Image one = render(loaded.scene, {1, false});
+  const Image two = render(loaded.scene, {2, false});
+  const Image many = render(loaded.scene, {7, false});
+  EXPECT_EQ(0, std::memcmp(one.rgba.data(), two.rgba.data(), one.rgba.size() * sizeof(float)));
+  EXPECT_EQ(0, std::memcmp(one.rgba.data(), many.rgba.data(), one.rgba.size() * sizeof(float)));
+}
+
+TEST(Camera, FollowsTheDocumentedConvention) {
+  Camera c;
+  c.position = {{0, 0, 0}};
+  c.look_at = {{0, 0, -1}};
+  c.fov = 90;
+  // Pixel (0, 0) at offset (0, 0) is the top-left corner: x = -W/H, y = 1 (tan 45 = 1).
+  const Ray corner = c.generate(0, 0, 200, 100);
+  const Vec3 expected = normalize(Vec3{{-2, 1, -1}});
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(corner.direction[k], expected[k], 1e-12);
+  c.type = Camera::Type::Orthographic;
+  c.height = 4;
+  const Ray o = c.generate(200, 100, 200, 100);  // bottom-right corner
+  EXPECT_NEAR(o.origin[0], 4, 1e-12);
+  EXPECT_NEAR(o.origin[1], -2, 1e-12);
+  EXPECT_NEAR(o.direction[2], -1, 1e-12);
+}
+
+}  // namespace
+}  // namespace deflect
