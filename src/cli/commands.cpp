@@ -66,7 +66,10 @@ int run_render(const RenderArgs& args, int argc, char** argv) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     std::string command_line;
-    for (int k = 0; k < argc; ++k) command_line += (k ? " " : "") + std::string(argv[k]);
+    for (int k = 0; k < argc; ++k) {
+      if (k > 0) command_line += ' ';
+      command_line += argv[k];
+    }
     write_image_atomically(image, output,
                            {{"Software", std::string("deflect ") + DEFLECT_VERSION},
                             {"deflect:command", command_line},

@@ -34,7 +34,11 @@ CurvedRay::CurvedRay(const DeflectorField& field, const Ray& ray, Interval range
   auto& crossings = scratch_.crossings;
   crossings.clear();
   field_.bvh().for_each_along(ray_, range, [&](std::uint32_t i) {
-    if (auto overlap = field_.deflectors()[i].ray_overlap(ray_)) {
+    // A deflector without gravity is the identity: its ball bends nothing, so
+    // the ray stays straight (and bit-identical to a scene without it).
+    const Deflector& d = field_.deflectors()[i];
+    if (d.gravity == Vec3{}) return;
+    if (auto overlap = d.ray_overlap(ray_)) {
       const Interval inside = overlap->intersect(range);
       if (!inside.empty() && inside.length() > 0) crossings.push_back({i, inside});
     }

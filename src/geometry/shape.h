@@ -28,6 +28,13 @@ class Shape {
   // surface point belongs to without remembering anything from intersect().
   // The default only probes inside() along normal(); closed forms override it.
   virtual double signed_distance(const Vec3& p) const;
+  // Whether signed_distance() has a reliable sign on both sides of the surface:
+  // the tracer then refines curved hits by its root. Open meshes say no.
+  virtual bool has_signed_distance() const { return true; }
+  // Outward unit normal where `ray` meets the surface at t (a hit of intersect()).
+  // Shapes whose normal depends on the primitive hit (meshes, with interpolated
+  // normals) re-derive it from the ray; the rest use normal(p).
+  virtual Vec3 normal_at(const Ray& ray, double t) const { return normal(ray.at(t)); }
 };
 
 using ShapePtr = std::unique_ptr<Shape>;

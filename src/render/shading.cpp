@@ -6,8 +6,14 @@
 
 namespace deflect {
 
-Vec3 apparent_normal(const Scene& scene, const SurfaceHit& hit, const Vec3& view_direction) {
-  const Vec3 object_normal = scene.objects[hit.object].shape->normal(hit.object_point);
+Vec3 object_normal(const Scene& scene, const SurfaceHit& hit) {
+  const Shape& shape = *scene.objects[hit.object].shape;
+  const double probe = 1e-6 * (1.0 + length(hit.object_point));
+  return shape.normal_at({hit.object_point - hit.object_direction * probe, hit.object_direction}, probe);
+}
+
+Vec3 apparent_normal(const Scene& scene, const SurfaceHit& hit, const Vec3& object_normal,
+                     const Vec3& view_direction) {
   Vec3 n = object_normal;
   if (hit.curved) n = scene.field.jacobian(hit.view_point).transposed() * object_normal;
   n = normalize(n);
@@ -17,11 +23,11 @@ Vec3 apparent_normal(const Scene& scene, const SurfaceHit& hit, const Vec3& view
 Vec3 shade(const Scene& scene, const Tracer& tracer, const SurfaceHit& hit, const Vec3& view_direction,
            TraceScratch& scratch) {
   const Material& m = scene.objects[hit.object].material;
-  const Vec3 n = apparent_normal(scene, hit, view_direction);
+  const Vec3 n_object = object_normal(scene, hit);
+  const Vec3 n = apparent_normal(scene, hit, n_object, view_direction);
   // Look the solid texture up a hair inside the surface: faces that lie on a
   // checker boundary (a box face at y = 1) would otherwise flicker cell to cell.
-  const Vec3 inward = scene.objects[hit.object].shape->normal(hit.object_point);
-  const Vec3 albedo = m.albedo(hit.object_point - inward * (1e-7 * (1.0 + length(hit.object_point))));
+  const Vec3 albedo = m.albedo(hit.object_point - n_object * (1e-7 * (1.0 + length(hit.object_point))));
   // Shadow rays leave from just above the apparent surface, scaled to the scene's size.
   // Shadow rays need the accuracy of the pixel they shade, not more: their
   // tolerance starts at the sight ray's tolerance at the hit. They leave from

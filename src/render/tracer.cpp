@@ -26,7 +26,7 @@ std::optional<SurfaceHit> Tracer::first_hit(const Ray& ray, Interval range, cons
     auto hit = intersect_objects(ray, range);
     if (!hit) return std::nullopt;
     const Vec3 p = ray.at(hit->first);
-    return SurfaceHit{hit->first, hit->second, p, p, false};
+    return SurfaceHit{hit->first, hit->second, p, p, ray.direction, false};
   }
   const CurvedRay curved(scene_.field, ray, range, scratch.curved);
   for (const RayPart& part : curved.parts()) {
@@ -36,7 +36,7 @@ std::optional<SurfaceHit> Tracer::first_hit(const Ray& ray, Interval range, cons
     }
     if (auto hit = intersect_objects(ray, part.range)) {
       const Vec3 p = ray.at(hit->first);
-      return SurfaceHit{hit->first, hit->second, p, p, false};
+      return SurfaceHit{hit->first, hit->second, p, p, ray.direction, false};
     }
   }
   return std::nullopt;
@@ -63,7 +63,11 @@ std::optional<SurfaceHit> Tracer::hit_on_curved_part(const CurvedRay& curved, co
     double t = a.t + s * (b.t - a.t);
     t = refine_on_curve(curved, hit->second, t, a.t, b.t);
     t = std::clamp(t, part.range.lo, part.range.hi);
-    return SurfaceHit{t, hit->second, curved.ray().at(t), curved.point(t), true};
+    // The curve's direction at the hit, for shapes that re-derive their normal from a ray.
+    const double dt = 1e-7 * (b.t - a.t) + 1e-12;
+    Vec3 tangent = normalize(curved.point(t + dt) - curved.point(t - dt));
+    if (!(length(tangent) > 0.5)) tangent = piece.direction;
+    return SurfaceHit{t, hit->second, curved.ray().at(t), curved.point(t), tangent, true};
   }
   return std::nullopt;
 }
@@ -75,6 +79,7 @@ std::optional<SurfaceHit> Tracer::hit_on_curved_part(const CurvedRay& curved, co
 double Tracer::refine_on_curve(const CurvedRay& curved, std::uint32_t object, double t, double t0,
                                double t1) const {
   const Shape& shape = *scene_.objects[object].shape;
+  if (!shape.has_signed_distance()) return refine_by_chords(curved, shape, t, t1 - t0);
   const auto f = [&](double u) { return shape.signed_distance(curved.point(u)); };
   double lo = t0, hi = t1, f_lo = f(t0), f_hi = f(t1);
   if ((f_lo > 0) == (f_hi > 0)) {
@@ -104,6 +109,25 @@ double Tracer::refine_on_curve(const CurvedRay& curved, std::uint32_t object, do
     }
   }
   return 0.5 * (lo + hi);
+}
+
+// For shapes without a reliable inside/outside (open meshes): intersect the shape
+// along ever shorter chords of the true curve centred on the current estimate.
+// A chord of length 2w strays about w^2 |q''| / 2 from the curve, so shrinking w
+// eightfold per round quickly reaches the curve.
+double Tracer::refine_by_chords(const CurvedRay& curved, const Shape& shape, double t, double window) const {
+  double w = 0.5 * window;
+  for (int round = 0; round < 12 && w > 1e-12 * (1.0 + std::abs(t)); ++round) {
+    const Vec3 qa = curved.point(t - w), qb = curved.point(t + w);
+    const Vec3 chord = qb - qa;
+    const double len = length(chord);
+    if (!(len > 0)) break;
+    const auto s = shape.intersect({qa, chord / len}, {0.0, len});
+    if (!s) break;  // the estimate stands: it is within the flattening tolerance
+    t = (t - w) + (*s / len) * (2 * w);
+    w *= 0.125;
+  }
+  return t;
 }
 
 }  // namespace deflect

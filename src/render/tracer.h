@@ -17,6 +17,7 @@ struct SurfaceHit {
   std::uint32_t object = 0;
   Vec3 view_point;           // L(t), in the viewed (deformed) world
   Vec3 object_point;         // T_all(L(t)), on the undeformed surface
+  Vec3 object_direction;     // unit direction of the (chord of the) ray there, in object space
   bool curved = false;       // found on a curved part
 };
 
@@ -44,6 +45,7 @@ class Tracer {
   std::optional<SurfaceHit> hit_on_curved_part(const CurvedRay& curved, const RayPart& part,
                                                const Tolerance& tolerance, TraceScratch& scratch) const;
   double refine_on_curve(const CurvedRay& curved, std::uint32_t object, double t, double t0, double t1) const;
+  double refine_by_chords(const CurvedRay& curved, const Shape& shape, double t, double window) const;
 
   const Scene& scene_;
   mutable std::atomic<std::size_t> truncated_{0};

@@ -150,6 +150,15 @@ const nlohmann::json* ObjectReader::lookup(const std::string& key) {
 const nlohmann::json& ObjectReader::lookup_required(const std::string& key) {
   const nlohmann::json* value = lookup(key);
   if (value == nullptr) {
+    // A misspelt key is the likeliest cause: point at it rather than the object.
+    for (const auto& [name, unused] : object_->items()) {
+      if (std::find(known_.begin(), known_.end(), name) != known_.end()) continue;
+      if (closest_match(name, {key})) {
+        fail_at(doc_.key_location(child_pointer(pointer_, name)),
+                fmt::format("{}: unknown key \"{}\"; did you mean \"{}\"? (\"{}\" is required)",
+                            display_pointer(child_pointer(pointer_, name)), name, key, key));
+      }
+    }
     fail_at(doc_.location(pointer_),
             display_pointer(pointer_) + ": missing required key \"" + key + "\"");
   }
