@@ -17,20 +17,28 @@ find_package(fmt REQUIRED)
 find_package(PNG REQUIRED)
 find_package(OpenEXR REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(assimp REQUIRED)
+# OpenImageIO's CMake package insists on its command-line tools; pkg-config does not.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 add_library(deflect_warnings INTERFACE)
 target_compile_options(deflect_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        $<$<BOOL:${DEFLECT_WERROR}>:-Werror>)
 
 file(GLOB_RECURSE DEFLECT_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-list(FILTER DEFLECT_LIB_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cpp$")
+list(FILTER DEFLECT_LIB_SOURCES EXCLUDE REGEX ".*/src/cli/.*")
 add_library(deflect_lib STATIC ${DEFLECT_LIB_SOURCES})
 target_include_directories(deflect_lib PUBLIC src)
 target_compile_definitions(deflect_lib PUBLIC DEFLECT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(deflect_lib PUBLIC TBB::tbb nlohmann_json::nlohmann_json fmt::fmt PNG::PNG
-                      OpenEXR::OpenEXR PRIVATE deflect_warnings)
+                      OpenEXR::OpenEXR embree assimp::assimp PkgConfig::OIIO
+                      PRIVATE deflect_warnings)
 
-add_executable(deflect src/cli/main.cpp)
+# The command line: one file per subcommand, kept out of the library.
+file(GLOB DEFLECT_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+add_executable(deflect ${DEFLECT_CLI_SOURCES})
 target_link_libraries(deflect PRIVATE deflect_lib deflect_warnings CLI11::CLI11)
 set_target_properties(deflect PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

@@ -1,6 +1,8 @@
 #pragma once
 // Shared inputs for the benchmarks: a deterministic random source, deflectors
 // scattered over a region at a chosen density, and the box-bump example scene.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <numbers>
@@ -54,13 +56,14 @@ constexpr double unit_ball_volume() {
 // How a set of deflectors fills a region.
 struct ScatterSpec {
   Vec3 lo, hi;                // centres lie uniformly in this box
-  double mean_overlap = 1.0;  // expected number of fields holding a point of the box
+  double mean_overlap = 1.0;  // fields holding a point of the box, on average (nominal)
   double strength = 0.3;      // |G| / R of every deflector, random direction
 };
 
 // n deflectors, all of one radius, chosen so that the fields' total volume is
-// mean_overlap times the box: 10 big ones and 10,000 small ones cover the same
-// region equally densely, and a point meets about as many fields either way.
+// mean_overlap times the box; centres are uniform in the box. 10 big ones and
+// 10,000 small ones cover the region about equally densely (big balls lose more
+// of their volume over the box's faces, so 10 come out a little sparser).
 inline std::vector<Deflector> scatter_deflectors(std::size_t n, const ScatterSpec& spec, std::uint64_t seed) {
   double volume = 1.0;
   for (std::size_t i = 0; i < 3; ++i) volume *= spec.hi[i] - spec.lo[i];

@@ -1,0 +1,39 @@
+#include "cli/command.h"
+
+#include <iostream>
+#include <memory>
+
+#include "scene/json/input_error.h"
+
+namespace deflect::cli {
+
+std::string joined_command_line(int argc, char** argv) {
+  std::string line;
+  for (int k = 0; k < argc; ++k) {
+    if (k > 0) line += ' ';
+    line += argv[k];
+  }
+  return line;
+}
+
+void add_scene_options(CLI::App& app, SceneArgs& args) {
+  app.add_option("scene", args.scene, "Scene file (JSON, comments allowed)")->required();
+  app.add_flag("--allow-foldover", args.allow_foldover,
+               "Accept deflectors that break the bound |G| < 0.6495 R (space folds over), with a warning");
+  app.add_option("--set", args.overrides,
+                 "Override a scene value, e.g. --set deflectors/0/gravity=[0,0.3,0] (repeatable)")
+      ->type_name("PATH=JSON");
+}
+
+int report_errors(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const InputError& e) {
+    std::cerr << e.what() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "deflect: error: " << e.what() << "\n";
+  }
+  return kExitBadInput;
+}
+
+}  // namespace deflect::cli

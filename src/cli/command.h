@@ -1,0 +1,40 @@
+#pragma once
+// Each subcommand lives in its own file and registers itself on the app;
+// main() only parses and runs the one that was chosen.
+// Exit codes: 0 success, 1 bad input (with a clear message), 2 bad usage.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace deflect::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitBadInput = 1;
+inline constexpr int kExitUsage = 2;
+
+struct Subcommand {
+  CLI::App* app = nullptr;
+  std::function<int()> run;  // called after parsing when `app` was chosen
+};
+
+// The full command line, for output metadata.
+std::string joined_command_line(int argc, char** argv);
+
+Subcommand add_render_command(CLI::App& parent, int argc, char** argv);
+Subcommand add_transform_command(CLI::App& parent);
+Subcommand add_validate_command(CLI::App& parent);
+
+// Options every scene-reading command shares.
+struct SceneArgs {
+  std::string scene;
+  bool allow_foldover = false;
+  std::vector<std::string> overrides;
+};
+void add_scene_options(CLI::App& app, SceneArgs& args);
+
+// Runs `body`, turning input errors into a message and exit code 1.
+int report_errors(const std::function<int()>& body);
+
+}  // namespace deflect::cli

@@ -1,0 +1,87 @@
+// deflect render SCENE -o OUT: the image, written atomically (temporary file, then rename).
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+#include "cli/command.h"
+#include "image/image_writer.h"
+#include "render/progress.h"
+#include "render/renderer.h"
+#include "scene/json/input_error.h"
+#include "scene/scene_loader.h"
+
+namespace deflect::cli {
+namespace {
+
+struct RenderArgs {
+  SceneArgs scene;
+  std::string output;
+  std::optional<int> width, height, spp, threads;
+  bool quiet = false;
+};
+
+int run_render(const RenderArgs& args, const std::string& command_line) {
+  const std::filesystem::path output(args.output);
+  try {
+    (void)image_format_for(output);  // refuse an unknown extension before any work
+  } catch (const InputError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitUsage;
+  }
+  const std::filesystem::path folder = output.has_parent_path() ? output.parent_path() : ".";
+  if (!std::filesystem::is_directory(folder)) {
+    std::cerr << fmt::format("{}: error: the output folder '{}' does not exist\n", args.output, folder.string());
+    return kExitBadInput;
+  }
+  return report_errors([&] {
+    LoadOptions options{args.scene.allow_foldover, args.scene.overrides};
+    if (args.width) options.overrides.push_back(fmt::format("film/width={}", *args.width));
+    if (args.height) options.overrides.push_back(fmt::format("film/height={}", *args.height));
+    if (args.spp) options.overrides.push_back(fmt::format("film/spp={}", *args.spp));
+    const LoadedScene loaded = load_scene(args.scene.scene, options);
+    for (const auto& w : loaded.warnings) std::cerr << w << "\n";
+
+    RenderOptions render_options;
+    render_options.threads = args.threads.value_or(0);
+    render_options.progress = !args.quiet && ProgressBar::stderr_is_terminal();
+    const auto start = std::chrono::steady_clock::now();
+    RenderStats stats;
+    const Image image = render(loaded.scene, render_options, &stats);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    write_image_atomically(image, output,
+                           {{"Software", std::string("deflect ") + DEFLECT_VERSION},
+                            {"deflect:command", command_line},
+                            {"deflect:scene", loaded.json}});
+    if (stats.truncated_rays > 0)
+      std::cerr << fmt::format(
+          "deflect: warning: {} rays reached the limit of {} flattening pieces (max_pieces_per_ray); their "
+          "curves may stray beyond the tolerance\n",
+          stats.truncated_rays, loaded.scene.max_pieces_per_ray);
+    if (!args.quiet)
+      std::cerr << fmt::format("deflect: wrote {} ({}x{}, {} spp) in {:.2f} s\n", args.output, image.width,
+                               image.height, loaded.scene.film.spp, seconds);
+    return kExitOk;
+  });
+}
+
+}  // namespace
+
+Subcommand add_render_command(CLI::App& parent, int argc, char** argv) {
+  auto args = std::make_shared<RenderArgs>();
+  auto* app = parent.add_subcommand(
+      "render", "Render a scene (.png: 8-bit sRGB RGBA, alpha = coverage; .exr: linear float RGBA)");
+  add_scene_options(*app, args->scene);
+  app->add_option("-o,--output", args->output, "Output image, .png or .exr")->required();
+  app->add_option("--width", args->width, "Override film/width (pixels)")->check(CLI::PositiveNumber);
+  app->add_option("--height", args->height, "Override film/height (pixels)")->check(CLI::PositiveNumber);
+  app->add_option("--spp", args->spp, "Override film/spp (samples per pixel)")->check(CLI::PositiveNumber);
+  app->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
+  app->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary line");
+  const std::string command_line = joined_command_line(argc, argv);
+  return {app, [args, command_line] { return run_render(*args, command_line); }};
+}
+
+}  // namespace deflect::cli

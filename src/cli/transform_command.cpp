@@ -1,0 +1,64 @@
+// deflect transform SCENE [--inverse]: points "x y z" on stdin -> T_all(p) (or
+// its inverse) on stdout, 17 significant digits, one point per line.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "cli/command.h"
+#include "scene/scene_loader.h"
+
+namespace deflect::cli {
+namespace {
+
+struct TransformArgs {
+  SceneArgs scene;
+  bool inverse = false;
+};
+
+int run_transform(const TransformArgs& args) {
+  return report_errors([&] {
+    const LoadedScene loaded = load_scene(args.scene.scene, {args.scene.allow_foldover, args.scene.overrides});
+    for (const auto& w : loaded.warnings) std::cerr << w << "\n";
+    const DeflectorField& field = loaded.scene.field;
+    std::string line, out;
+    for (int line_number = 1; std::getline(std::cin, line); ++line_number) {
+      const auto first = line.find_first_not_of(" \t\r");
+      if (first == std::string::npos || line[first] == '#') continue;  // blank lines and comments
+      std::istringstream in(line);
+      Vec3 p;
+      std::string extra;
+      const bool ok = (in >> p[0] >> p[1] >> p[2]) && !(in >> extra) && std::isfinite(p[0]) &&
+                      std::isfinite(p[1]) && std::isfinite(p[2]);
+      if (!ok) {
+        std::cout << out << std::flush;  // the points before the bad line are still answered
+        std::cerr << fmt::format("<stdin>:{}:{}: error: expected three finite numbers 'x y z', got '{}'\n",
+                                 line_number, first + 1, line.substr(first));
+        return kExitBadInput;
+      }
+      const Vec3 q = args.inverse ? field.inverse(p) : field.transform(p);
+      out += fmt::format("{:.17g} {:.17g} {:.17g}\n", q[0], q[1], q[2]);
+      if (out.size() > (1u << 16)) {
+        std::cout << out;
+        out.clear();
+      }
+    }
+    std::cout << out << std::flush;
+    return kExitOk;
+  });
+}
+
+}  // namespace
+
+Subcommand add_transform_command(CLI::App& parent) {
+  auto args = std::make_shared<TransformArgs>();
+  auto* app = parent.add_subcommand(
+      "transform", "Read points 'x y z' from stdin, print T_all(p) with 17 significant digits");
+  add_scene_options(*app, args->scene);
+  app->add_flag("--inverse", args->inverse, "Print T_all^-1(p) instead");
+  return {app, [args] { return run_transform(*args); }};
+}
+
+}  // namespace deflect::cli

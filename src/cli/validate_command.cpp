@@ -1,0 +1,45 @@
+// deflect validate SCENE: check a scene and print a summary; exit 0 or 1.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <iostream>
+#include <memory>
+
+#include "cli/command.h"
+#include "scene/scene_loader.h"
+
+namespace deflect::cli {
+namespace {
+
+int run_validate(const SceneArgs& args) {
+  return report_errors([&] {
+    const LoadedScene loaded = load_scene(args.scene, {args.allow_foldover, args.overrides});
+    for (const auto& w : loaded.warnings) std::cerr << w << "\n";
+    const Scene& s = loaded.scene;
+    double strongest = 0;
+    for (const auto& d : s.field.deflectors()) strongest = std::max(strongest, d.strength());
+    std::cout << fmt::format("{}: valid\n", args.scene)
+              << fmt::format("  camera      {} at ({:g}, {:g}, {:g})\n",
+                             s.camera.type == Camera::Type::Perspective ? "perspective" : "orthographic",
+                             s.camera.position[0], s.camera.position[1], s.camera.position[2])
+              << fmt::format("  film        {}x{}, {} spp\n", s.film.width, s.film.height, s.film.spp)
+              << fmt::format("  objects     {}\n", s.objects.size())
+              << fmt::format("  lights      {}\n", s.lights.size())
+              << fmt::format("  deflectors  {} (strongest |G|/R = {:.4f}, bound {:.4f})\n", s.field.size(),
+                             strongest, kFoldoverBound)
+              << (s.tolerance ? fmt::format("  tolerance   {:g} world units\n", *s.tolerance)
+                              : std::string("  tolerance   default: a quarter of a pixel's footprint\n"));
+    return kExitOk;
+  });
+}
+
+}  // namespace
+
+Subcommand add_validate_command(CLI::App& parent) {
+  auto args = std::make_shared<SceneArgs>();
+  auto* app = parent.add_subcommand("validate", "Check a scene file and print a summary; exit 0 if valid, 1 if not");
+  add_scene_options(*app, *args);
+  return {app, [args] { return run_validate(*args); }};
+}
+
+}  // namespace deflect::cli
