@@ -25,6 +25,8 @@ std::string joined_command_line(int argc, char** argv);
 Subcommand add_render_command(CLI::App& parent, int argc, char** argv);
 Subcommand add_transform_command(CLI::App& parent);
 Subcommand add_validate_command(CLI::App& parent);
+Subcommand add_bake_command(CLI::App& parent, int argc, char** argv);  // bake_command.cpp (meshes)
+Subcommand add_warp_command(CLI::App& parent, int argc, char** argv);  // warp_command.cpp (2-D images)
 
 // Options every scene-reading command shares.
 struct SceneArgs {

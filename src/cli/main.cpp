@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
       add_render_command(app, argc, argv),
       add_transform_command(app),
       add_validate_command(app),
+      add_bake_command(app, argc, argv),
+      add_warp_command(app, argc, argv),
   };
 
   try {
