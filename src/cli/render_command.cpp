@@ -37,10 +37,10 @@ int run_render(const RenderArgs& args, const std::string& command_line) {
     return kExitBadInput;
   }
   return report_errors([&] {
-    LoadOptions options{args.scene.allow_foldover, args.scene.overrides};
-    if (args.width) options.overrides.push_back(fmt::format("film/width={}", *args.width));
-    if (args.height) options.overrides.push_back(fmt::format("film/height={}", *args.height));
-    if (args.spp) options.overrides.push_back(fmt::format("film/spp={}", *args.spp));
+    LoadOptions options(args.scene.allow_foldover, args.scene.overrides);
+    options.film_width = args.width;
+    options.film_height = args.height;
+    options.film_spp = args.spp;
     const LoadedScene loaded = load_scene(args.scene.scene, options);
     for (const auto& w : loaded.warnings) std::cerr << w << "\n";
 

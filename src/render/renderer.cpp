@@ -29,12 +29,20 @@ double unit(std::uint64_t x) { return static_cast<double>(x >> 11) * 0x1.0p-53; 
 
 std::pair<double, double> sample_offset(int i, int j, int s, int spp) {
   if (spp <= 1) return {0.5, 0.5};
-  const int n = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(spp))));
-  const std::uint64_t h = mix((static_cast<std::uint64_t>(j) << 40) ^ (static_cast<std::uint64_t>(i) << 20) ^
-                              static_cast<std::uint64_t>(s));
-  const double cx = (s % n + unit(h)) / n;
-  const double cy = ((s / n) % n + unit(mix(h))) / n;
-  return {cx, cy};
+  // Hammersley points ((s + 1/2) / spp, radical inverse of s) are stratified for
+  // any count; a per-pixel toroidal shift from a hash decorrelates neighbours.
+  std::uint32_t bits = static_cast<std::uint32_t>(s);
+  bits = (bits << 16) | (bits >> 16);
+  bits = ((bits & 0x55555555u) << 1) | ((bits & 0xAAAAAAAAu) >> 1);
+  bits = ((bits & 0x33333333u) << 2) | ((bits & 0xCCCCCCCCu) >> 2);
+  bits = ((bits & 0x0F0F0F0Fu) << 4) | ((bits & 0xF0F0F0F0u) >> 4);
+  bits = ((bits & 0x00FF00FFu) << 8) | ((bits & 0xFF00FF00u) >> 8);
+  const double radical = static_cast<double>(bits) * 0x1.0p-32;
+  const std::uint64_t h = mix((static_cast<std::uint64_t>(j) << 32) ^ static_cast<std::uint64_t>(i));
+  double x = (s + 0.5) / spp + unit(h), y = radical + unit(mix(h));
+  x -= std::floor(x);
+  y -= std::floor(y);
+  return {x, y};
 }
 
 Image render(const Scene& scene, const RenderOptions& options, RenderStats* stats) {

@@ -1,5 +1,7 @@
 #include "scene/chain.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -18,7 +20,12 @@ std::vector<Deflector> build_chain(const ChainSpec& spec) {
   for (std::size_t k = 0; k + 1 < path.size(); ++k) total += length(path[k + 1] - path[k]);
   if (!(total > 0)) throw std::invalid_argument("a chain's points must not all coincide");
 
-  const auto steps = static_cast<std::size_t>(std::ceil(total / (spec.spacing * spec.radius)));
+  const double count = std::ceil(total / (spec.spacing * spec.radius));
+  if (!(count <= static_cast<double>(spec.max_deflectors)))
+    throw std::invalid_argument(
+        fmt::format("the chain would need more than {} deflectors; enlarge its radius or shorten it",
+                    spec.max_deflectors));
+  const auto steps = static_cast<std::size_t>(count);
   const double step = total / static_cast<double>(steps);
   std::vector<Vec3> centers;
   std::size_t segment = 0;

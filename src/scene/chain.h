@@ -13,6 +13,7 @@ struct ChainSpec {
   std::vector<Vec3> points;  // attachment point first, tip last
   double radius = 0.5;
   double spacing = 0.5;      // centre spacing as a fraction of the radius (< 0.6495)
+  std::size_t max_deflectors = 1'000'000;  // refuse longer chains before allocating
 };
 
 // Throws std::invalid_argument when the polyline is degenerate or spacing is out of range.

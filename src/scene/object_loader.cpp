@@ -49,18 +49,27 @@ const char* kShapeTypes[] = {"sphere", "box", "plane", "cylinder", "torus", "qua
 ShapePtr read_shape(const JsonDocument& doc, ObjectReader& r, int depth) {
   const std::string type = r.required_string("type");
   const std::string where = r.path();
-  if (type == "sphere") return std::make_unique<Sphere>(r.required_vec3("center"), positive(r, "radius"));
+  // Keys are read into locals first: argument evaluation order is unspecified,
+  // and error messages should not depend on the compiler.
+  if (type == "sphere") {
+    const Vec3 center = r.required_vec3("center");
+    return std::make_unique<Sphere>(center, positive(r, "radius"));
+  }
   if (type == "box") {
     const Vec3 lo = r.required_vec3("min"), hi = r.required_vec3("max");
     for (int i = 0; i < 3; ++i)
       if (!(lo[i] < hi[i])) fail_at(r.loc("max"), where + "/max: must exceed min in every coordinate");
     return std::make_unique<Box>(lo, hi);
   }
-  if (type == "plane")
-    return std::make_unique<Plane>(r.vec3("point", {}), nonzero(r, "normal", {{0, 1, 0}}));
-  if (type == "cylinder")
-    return std::make_unique<Cylinder>(r.vec3("center", {}), nonzero(r, "axis", {{0, 1, 0}}),
-                                      positive(r, "radius"), positive(r, "height"));
+  if (type == "cylinder") {
+    const Vec3 center = r.vec3("center", {}), axis = nonzero(r, "axis", {{0, 1, 0}});
+    const double radius = positive(r, "radius");
+    return std::make_unique<Cylinder>(center, axis, radius, positive(r, "height"));
+  }
+  if (type == "plane") {
+    const Vec3 point = r.vec3("point", {});
+    return std::make_unique<Plane>(point, nonzero(r, "normal", {{0, 1, 0}}));
+  }
   if (type == "torus") {
     const Vec3 center = r.vec3("center", {}), axis = nonzero(r, "axis", {{0, 1, 0}});
     const double major = positive(r, "major_radius"), minor = positive(r, "minor_radius");
@@ -79,6 +88,8 @@ ShapePtr read_shape(const JsonDocument& doc, ObjectReader& r, int depth) {
       ObjectReader b(doc, r.pointer("clip"));
       clip = Bounds{b.required_vec3("min"), b.required_vec3("max")};
       b.finish();
+      for (int i = 0; i < 3; ++i)
+        if (!(clip->lo[i] <= clip->hi[i])) fail_at(b.loc("max"), b.path() + "/max: must not be below min");
     }
     return std::make_unique<Quadric>(a, clip);
   }

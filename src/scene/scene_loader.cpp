@@ -114,6 +114,7 @@ std::vector<Deflector> read_deflectors(const JsonDocument& doc, const LoadOption
       spec.points = read_vec3_list(r, "points");
       spec.radius = r.required_number("radius");
       spec.spacing = r.number("spacing", spec.spacing);
+      spec.max_deflectors = kMaxDeflectors - std::min(kMaxDeflectors, out.size());
       r.finish();
       if (spec.points.size() < 2) fail_at(r.loc("points"), where + "/points: a chain needs at least two points");
       if (!(spec.radius > 0)) fail_at(r.loc("radius"), where + "/radius: must be positive");
@@ -145,6 +146,13 @@ std::vector<Deflector> read_deflectors(const JsonDocument& doc, const LoadOption
 
 LoadedScene build(JsonDocument& doc, const std::filesystem::path& base_dir, const LoadOptions& options) {
   for (const auto& assignment : options.overrides) doc.apply_override(assignment);
+  const std::pair<const char*, std::optional<int>> film_flags[] = {
+      {"width", options.film_width}, {"height", options.film_height}, {"spp", options.film_spp}};
+  for (const auto& [key, value] : film_flags) {
+    if (!value) continue;
+    if (!doc.json().contains("film")) doc.json()["film"] = json::object();
+    doc.apply_override(fmt::format("film/{}={}", key, *value));
+  }
   LoadedScene loaded;
   Scene& s = loaded.scene;
   ObjectReader root(doc, "");

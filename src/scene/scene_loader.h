@@ -2,6 +2,7 @@
 // Scene files: JSON (comments allowed) -> checked description -> Scene.
 // Every error names file:line:col and the JSON path of the offending value.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,8 +11,14 @@
 namespace deflect {
 
 struct LoadOptions {
+  LoadOptions() = default;
+  LoadOptions(bool allow, std::vector<std::string> assignments)
+      : allow_foldover(allow), overrides(std::move(assignments)) {}
+
   bool allow_foldover = false;         // render deflectors past the one-to-one bound
   std::vector<std::string> overrides;  // "--set PATH=JSON" assignments, applied in order
+  // --width, --height, --spp: applied after the overrides, creating "film" if absent.
+  std::optional<int> film_width, film_height, film_spp;
 };
 
 struct LoadedScene {
