@@ -10,6 +10,11 @@ endif()
 
 option(DEFLECT_WERROR "Treat warnings in the project's own code as errors" OFF)
 option(DEFLECT_BENCH "Build the benchmarks" ON)
+option(DEFLECT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(DEFLECT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(TBB REQUIRED)
 find_package(nlohmann_json REQUIRED)

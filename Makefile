@@ -3,7 +3,9 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure demo test bench clean
+SANITIZE_BUILD ?= build-sanitize
+
+.PHONY: all deps configure demo test test-sanitize bench clean
 
 all: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -22,8 +24,15 @@ demo: all
 test: all
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# The whole test suite under ASan + UBSan, in its own lean build (no benchmarks).
+test-sanitize: deps
+	@test -f $(SANITIZE_BUILD)/CMakeCache.txt || cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+		-DDEFLECT_SANITIZE=ON -DDEFLECT_BENCH=OFF $(CMAKE_FLAGS)
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
+
 bench: all
 	$(BUILD)/bench/deflect_bench --benchmark_min_time=0.2
 
 clean:
-	rm -rf $(BUILD) out
+	rm -rf $(BUILD) $(SANITIZE_BUILD) out
