@@ -20,6 +20,7 @@ find_package(TBB REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(fmt REQUIRED)
 find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)  # volumes: .nii.gz and gzip-encoded NRRD
 find_package(OpenEXR REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(embree 3 REQUIRED)
@@ -38,7 +39,7 @@ add_library(deflect_lib STATIC ${DEFLECT_LIB_SOURCES})
 target_include_directories(deflect_lib PUBLIC src)
 target_compile_definitions(deflect_lib PUBLIC DEFLECT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(deflect_lib PUBLIC TBB::tbb nlohmann_json::nlohmann_json fmt::fmt PNG::PNG
-                      OpenEXR::OpenEXR embree assimp::assimp PkgConfig::OIIO
+                      OpenEXR::OpenEXR embree assimp::assimp PkgConfig::OIIO ZLIB::ZLIB
                       PRIVATE deflect_warnings)
 
 # The command line: one file per subcommand, kept out of the library.

@@ -1,17 +1,81 @@
-// deflect bake: work in progress; replaced by the full command.
+// deflect bake SCENE -o OUT.(obj|ply): each mesh as it appears in the deformed
+// space (T_all^-1 of it), refined to the scene's tolerance, written atomically.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "cli/command.h"
+#include "mesh/bake_scene.h"
+#include "mesh/mesh_writer.h"
+#include "scene/json/input_error.h"
+#include "scene/scene_loader.h"
 
 namespace deflect::cli {
+namespace {
 
-Subcommand add_bake_command(CLI::App& parent, int, char**) {
-  auto* app = parent.add_subcommand("bake", "Write each mesh as it appears in the deformed space (.obj or .ply) (not available yet)");
-  app->allow_extras();
-  return {app, [] {
-            std::cerr << "deflect: error: 'bake' is not available in this build yet\n";
-            return kExitUsage;
-          }};
+struct BakeArgs {
+  SceneArgs scene;
+  std::string output;
+  std::size_t max_triangles = 4'000'000;
+  bool quiet = false;
+};
+
+int run_bake(const BakeArgs& args, const std::string& command_line) {
+  const std::filesystem::path output(args.output);
+  try {
+    (void)mesh_format_for(output);  // refuse an unknown extension before any work
+  } catch (const InputError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitUsage;
+  }
+  const std::filesystem::path folder = output.has_parent_path() ? output.parent_path() : ".";
+  if (!std::filesystem::is_directory(folder)) {
+    std::cerr << fmt::format("{}: error: the output folder '{}' does not exist\n", args.output, folder.string());
+    return kExitBadInput;
+  }
+  return report_errors([&] {
+    const LoadedScene loaded = load_scene(args.scene.scene, {args.scene.allow_foldover, args.scene.overrides});
+    for (const auto& w : loaded.warnings) std::cerr << w << "\n";
+    const auto start = std::chrono::steady_clock::now();
+    SceneBakeStats stats;
+    const std::vector<NamedMesh> meshes = bake_scene(loaded.scene, args.max_triangles, &stats);
+    if (meshes.empty()) {
+      std::cerr << fmt::format("{}: error: the scene has no meshes to bake (objects of \"type\": \"mesh\")\n",
+                               args.scene.scene);
+      return kExitBadInput;
+    }
+    write_meshes_atomically(meshes, output, fmt::format("deflect {} bake: {}", DEFLECT_VERSION, command_line));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (stats.budget_reached)
+      std::cerr << fmt::format(
+          "deflect: warning: refinement stopped at the budget of {} triangles (--max-triangles); the baked "
+          "surface may stray beyond the tolerance in places\n",
+          args.max_triangles);
+    if (!args.quiet)
+      std::cerr << fmt::format("deflect: wrote {} ({} mesh{}, {} -> {} triangles) in {:.2f} s\n", args.output,
+                               stats.meshes, stats.meshes == 1 ? "" : "es", stats.input_triangles,
+                               stats.output_triangles, seconds);
+    return kExitOk;
+  });
+}
+
+}  // namespace
+
+Subcommand add_bake_command(CLI::App& parent, int argc, char** argv) {
+  auto args = std::make_shared<BakeArgs>();
+  auto* app = parent.add_subcommand(
+      "bake", "Write each mesh as it appears in the deformed space (.obj or .ply), refined to the scene's tolerance");
+  add_scene_options(*app, args->scene);
+  app->add_option("-o,--output", args->output, "Output mesh, .obj or .ply")->required();
+  app->add_option("--max-triangles", args->max_triangles,
+                  "Budget for the refined meshes, all together (default 4000000)")
+      ->check(CLI::PositiveNumber);
+  app->add_flag("-q,--quiet", args->quiet, "No summary line");
+  const std::string command_line = joined_command_line(argc, argv);
+  return {app, [args, command_line] { return run_bake(*args, command_line); }};
 }
 
 }  // namespace deflect::cli

@@ -10,6 +10,7 @@
 
 #include "render/progress.h"
 #include "render/shading.h"
+#include "volume/volume_integrator.h"
 
 namespace deflect {
 namespace {
@@ -55,21 +56,29 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
   ProgressBar progress(static_cast<std::size_t>(tiles_x) * tiles_y, options.progress);
   const auto render_tile = [&](int tile) {
     thread_local TraceScratch scratch;
+    thread_local VolumeScratch volume_scratch;
     const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
     for (int j = y0; j < std::min(H, y0 + kTile); ++j)
       for (int i = x0; i < std::min(W, x0 + kTile); ++i) {
         Vec3 sum{};
-        int covered = 0;
+        double covered = 0;
         for (int s = 0; s < spp; ++s) {
           const auto [sx, sy] = sample_offset(i, j, s, spp);
           const Ray ray = scene.camera.generate(i + sx, j + sy, W, H);
-          if (auto hit = tracer.first_hit(ray, {0.0, std::numeric_limits<double>::infinity()}, tolerance,
-                                          scratch)) {
-            sum += shade(scene, tracer, *hit, ray.direction, scratch);
-            ++covered;
-          } else {
-            sum += scene.background;
+          const double far = std::numeric_limits<double>::infinity();
+          // Without objects no hit is possible: skip flattening rays for nothing.
+          const auto hit = scene.objects.empty() ? std::nullopt : tracer.first_hit(ray, {0.0, far}, tolerance, scratch);
+          const Vec3 behind = hit ? shade(scene, tracer, *hit, ray.direction, scratch) : scene.background;
+          if (scene.volumes.empty()) {
+            sum += behind;
+            covered += hit ? 1 : 0;
+            continue;
           }
+          // Volumes in front of the surface (or of the background), composited over it:
+          // the surface hit ends the integration, alpha is the accumulated opacity.
+          const VolumeLayer v = integrate_volumes(scene, ray, hit ? hit->t : far, tolerance, volume_scratch);
+          sum += v.color + behind * (1.0 - v.alpha);
+          covered += hit ? 1.0 : v.alpha;
         }
         float* px = &image.rgba[(static_cast<std::size_t>(j) * W + i) * 4];
         for (int c = 0; c < 3; ++c) px[c] = static_cast<float>(sum[c] / spp);

@@ -10,6 +10,7 @@
 #include "render/camera.h"
 #include "render/light.h"
 #include "render/material.h"
+#include "volume/scene_volume.h"
 
 namespace deflect {
 
@@ -29,6 +30,7 @@ struct Scene {
   Camera camera;
   Film film;
   std::vector<SceneObject> objects;
+  std::vector<SceneVolume> volumes;  // rendered along the same (curved) sight rays
   std::vector<Light> lights;
   DeflectorField field;
   std::optional<double> tolerance;  // absolute; unset means camera.default_tolerance()

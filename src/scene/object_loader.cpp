@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 
 #include "geometry/shapes.h"
+#include "mesh/mesh_object.h"
 #include "scene/json/did_you_mean.h"
 #include "scene/json/input_error.h"
 #include "scene/json/json_reader.h"
 #include "scene/scene_limits.h"
+#include "volume/volume_loader.h"
 
 namespace deflect {
 namespace {
@@ -44,7 +46,7 @@ Material read_material(const JsonDocument& doc, const std::string& pointer) {
   return m;
 }
 
-const char* kShapeTypes[] = {"sphere", "box", "plane", "cylinder", "torus", "quadric", "metaballs", "csg"};
+const char* kShapeTypes[] = {"sphere", "box", "plane", "cylinder", "torus", "quadric", "metaballs", "csg", "mesh", "volume"};
 
 ShapePtr read_shape(const JsonDocument& doc, ObjectReader& r, int depth) {
   const std::string type = r.required_string("type");
@@ -107,6 +109,10 @@ ShapePtr read_shape(const JsonDocument& doc, ObjectReader& r, int depth) {
     if (!(k >= 0)) fail_at(r.loc("smoothness"), where + "/smoothness: must not be negative");
     return std::make_unique<Metaballs>(std::move(balls), k);
   }
+  // Top-level meshes are read by read_objects; a mesh may be open, so it has
+  // no inside for CSG to combine.
+  if (type == "mesh") fail_at(r.loc("type"), where + "/type: a mesh cannot be a CSG child");
+  if (type == "volume") fail_at(r.loc("type"), where + "/type: a volume is not a surface (only top-level objects)");
   if (type == "csg") {
     if (depth >= kMaxCsgDepth)
       fail_at(r.loc("type"), fmt::format("{}: CSG nested deeper than {} levels", where, kMaxCsgDepth));
@@ -139,16 +145,31 @@ ShapePtr read_shape(const JsonDocument& doc, ObjectReader& r, int depth) {
 
 }  // namespace
 
-std::vector<SceneObject> read_objects(const JsonDocument& doc, const std::filesystem::path& base_dir) {
-  (void)base_dir;  // meshes and volumes (later) resolve their files against it
+std::vector<SceneObject> read_objects(const JsonDocument& doc, const std::filesystem::path& base_dir,
+                                     std::vector<SceneVolume>* volumes) {
   std::vector<SceneObject> objects;
   if (!doc.json().contains("objects")) return objects;
   const std::size_t n = read_array_size(doc, "/objects");
   for (std::size_t k = 0; k < n; ++k) {
     ObjectReader r(doc, fmt::format("/objects/{}", k));
     SceneObject o;
-    o.shape = read_shape(doc, r, 0);
+    const nlohmann::json* type = r.find("type");
+    if (type && type->is_string() && *type == "volume") {
+      if (!volumes) fail_at(r.loc("type"), r.path() + ": volumes are not allowed here");
+      volumes->push_back(read_volume(r, base_dir, [&](ObjectReader& s) { return read_shape(doc, s, 0); }));
+      continue;
+    }
+    std::optional<Vec3> file_color;  // a mesh file's own colour, unless the material names one
+    if (type && type->is_string() && *type == "mesh") {
+      MeshObject mesh = read_mesh_object(r, base_dir);
+      o.shape = std::move(mesh.shape);
+      file_color = mesh.file_color;
+    } else {
+      o.shape = read_shape(doc, r, 0);
+    }
     if (r.has("material")) o.material = read_material(doc, r.pointer("material"));
+    if (const nlohmann::json* m = r.find("material"); file_color && !(m && m->contains("color")))
+      o.material.color = *file_color;
     (void)r.string("name", "");
     r.finish();
     o.bounds = o.shape->bounds();

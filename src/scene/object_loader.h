@@ -7,7 +7,9 @@
 
 namespace deflect {
 
-// Reads "/objects": shapes with their materials. Throws InputError.
-std::vector<SceneObject> read_objects(const JsonDocument& doc, const std::filesystem::path& base_dir);
+// Reads "/objects": shapes with their materials; "volume" objects go to
+// `volumes` (refused when it is null). Throws InputError.
+std::vector<SceneObject> read_objects(const JsonDocument& doc, const std::filesystem::path& base_dir,
+                                      std::vector<SceneVolume>* volumes = nullptr);
 
 }  // namespace deflect

@@ -175,7 +175,7 @@ LoadedScene build(JsonDocument& doc, const std::filesystem::path& base_dir, cons
   s.film = read_film(doc);
   s.lights = read_lights(doc, s.camera);
   s.field = DeflectorField(read_deflectors(doc, options, loaded.warnings));
-  s.objects = read_objects(doc, base_dir);
+  s.objects = read_objects(doc, base_dir, &s.volumes);
   loaded.json = doc.json().dump();
   return loaded;
 }

@@ -1,0 +1,264 @@
+#include "mesh/bake.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "mesh/bake_error.h"
+#include "mesh/position_key.h"
+
+namespace deflect {
+namespace {
+
+// Edge states in the edge map; an edge that is not in the map is kept.
+constexpr std::int32_t kKeep = -1;
+constexpr std::int32_t kSplit = -2;
+constexpr int kMaxPasses = 64;
+
+std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
+  return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+}
+
+class Baker {
+ public:
+  Baker(const TriangleMesh& mesh, const DeflectorField& field, const BakeSettings& settings)
+      : field_(field), error_(field, settings), original_(mesh.positions), normals_(mesh.normals) {
+    baked_.reserve(original_.size());
+    for (const Vec3& p : original_) baked_.push_back(field_.inverse(p));
+    // Vertices at one position (split along a crease for their normals) share
+    // a point id, and edges are decided by point ids: the triangles on both
+    // sides of a crease then agree on every split too.
+    std::unordered_map<PositionKey, std::uint32_t, PositionHash> point_of;
+    point_.reserve(original_.size());
+    for (const Vec3& p : original_)
+      point_.push_back(point_of.try_emplace(PositionKey::of(p), static_cast<std::uint32_t>(point_of.size())).first->second);
+    points_ = static_cast<std::uint32_t>(point_of.size());
+    partition(mesh);
+  }
+
+  void run(BakeStats& stats, std::size_t max_triangles) {
+    for (int pass = 0; pass < kMaxPasses; ++pass) {
+      if (!mark()) break;
+      close_marks();
+      std::size_t next = frozen_count_;
+      for (const Tri& t : tris_) next += 1 + static_cast<std::size_t>(marked_edges(t));
+      if (next > max_triangles) {
+        stats.budget_reached = true;  // this pass is not applied: the mesh stays crack-free
+        break;
+      }
+      split();
+      ++stats.passes;
+    }
+  }
+
+  TriangleMesh result(const TriangleMesh& input) const {
+    TriangleMesh out;
+    out.base_color = input.base_color;
+    out.positions = baked_;
+    out.normals.resize(baked_.size());
+    for (std::size_t i = 0; i < baked_.size(); ++i) {
+      // The renderer shades a deflected hit with J(p)^T n at the viewed point p;
+      // so do we. Outside every field J = I: keep the normal bit for bit.
+      if (field_.primary(baked_[i]) == DeflectorField::kNone) {
+        out.normals[i] = normals_[i];
+        continue;
+      }
+      const Vec3 n = field_.jacobian(baked_[i]).transposed() * normals_[i];
+      out.normals[i] = length(n) > 0 ? normalize(n) : normals_[i];
+    }
+    out.triangles.reserve(frozen_count_ + tris_.size());
+    for (std::size_t k = 0; k < frozen_.size(); ++k)
+      if (!thawed_[k]) out.triangles.push_back(frozen_[k]);
+    for (const Tri& t : tris_) out.triangles.push_back(t.v);
+    return out;
+  }
+
+ private:
+  struct Tri {
+    std::array<std::uint32_t, 3> v;
+    bool settled;  // its edges and inside were checked and need no split
+  };
+
+  std::uint64_t point_edge(std::uint32_t a, std::uint32_t b) const { return edge_key(point_[a], point_[b]); }
+  std::uint64_t edge_of(const Tri& t, int e) const { return point_edge(t.v[e], t.v[(e + 1) % 3]); }
+
+  // Only triangles a field reaches can need splitting for their own sake; the
+  // rest are frozen and never looked at, unless a neighbour's mark reaches one
+  // of their edges (then they thaw). A big mesh with a few small fields so
+  // costs little more than the fields' neighbourhoods.
+  void partition(const TriangleMesh& mesh) {
+    for (const auto& v : mesh.triangles) {
+      const Vec3 &a = original_[v[0]], &b = original_[v[1]], &c = original_[v[2]];
+      if (error_.reaches(min(a, min(b, c)), max(a, max(b, c)))) {
+        tris_.push_back({v, false});
+        continue;
+      }
+      for (int e = 0; e < 3; ++e) frozen_by_edge_.emplace(point_edge(v[e], v[(e + 1) % 3]), frozen_.size());
+      frozen_.push_back(v);
+    }
+    thawed_.assign(frozen_.size(), false);
+    frozen_count_ = frozen_.size();
+  }
+
+  std::int32_t state(std::uint64_t edge) const {
+    const auto it = edges_.find(edge);
+    return it == edges_.end() ? kKeep : it->second;
+  }
+  bool marked(std::uint64_t edge) const { return state(edge) != kKeep; }
+
+  int marked_edges(const Tri& t) const {
+    int k = 0;
+    for (int e = 0; e < 3; ++e) k += marked(edge_of(t, e));
+    return k;
+  }
+
+  void mark_edge(std::uint64_t edge) {
+    std::int32_t& s = edges_[edge];
+    if (s != kKeep) return;
+    s = kSplit;
+    // A frozen triangle on this edge must be cut too: it joins the active ones.
+    const auto [first, last] = frozen_by_edge_.equal_range(edge);
+    for (auto it = first; it != last; ++it)
+      if (!thawed_[it->second]) {
+        thawed_[it->second] = true;
+        --frozen_count_;
+        tris_.push_back({frozen_[it->second], true});  // far from every field: nothing of its own to split
+      }
+  }
+
+  // Decides every undecided edge, marks all edges of triangles that need
+  // splitting inside. Returns whether anything is marked.
+  bool mark() {
+    bool any = false;
+    for (std::size_t k = 0; k < tris_.size(); ++k) {
+      if (tris_[k].settled) continue;
+      const Tri t = tris_[k];  // a copy: mark_edge may grow tris_
+      int n = 0;
+      for (int e = 0; e < 3; ++e) {
+        const std::uint32_t a = t.v[e], b = t.v[(e + 1) % 3];
+        const std::uint64_t edge = point_edge(a, b);
+        const auto [it, inserted] = edges_.try_emplace(edge, kKeep);
+        if (inserted && error_.edge_needs_split(original_[a], original_[b], baked_[a], baked_[b])) {
+          it->second = kKeep;
+          mark_edge(edge);
+        }
+        n += marked(edge);
+      }
+      if (n == 0 && error_.triangle_needs_split(original_[t.v[0]], original_[t.v[1]], original_[t.v[2]],
+                                               baked_[t.v[0]], baked_[t.v[1]], baked_[t.v[2]])) {
+        for (int e = 0; e < 3; ++e) mark_edge(edge_of(t, e));
+        n = 3;
+      }
+      tris_[k].settled = n == 0;
+      any = any || n > 0;
+    }
+    return any;
+  }
+
+  // Which edge (0: a b, 1: b c, 2: c a) is longest; ties go to the larger
+  // point-edge key, so the choice never depends on the corners' order.
+  int longest_edge(const Tri& t) const {
+    int best = 0;
+    double best_len = -1;
+    for (int e = 0; e < 3; ++e) {
+      const double len = length_squared(original_[t.v[(e + 1) % 3]] - original_[t.v[e]]);
+      if (len > best_len || (len == best_len && edge_of(t, e) > edge_of(t, best))) best = e, best_len = len;
+    }
+    return best;
+  }
+
+  // Rivara's closure: every triangle with a marked edge has its longest edge
+  // marked too. Marking an edge can oblige the neighbour across it, so repeat
+  // until nothing changes (each round moves to longer edges, so it ends).
+  void close_marks() {
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (std::size_t k = 0; k < tris_.size(); ++k) {
+        const Tri t = tris_[k];
+        const std::uint64_t longest = edge_of(t, longest_edge(t));
+        if (marked(longest) || marked_edges(t) == 0) continue;
+        mark_edge(longest);
+        changed = true;
+      }
+    }
+  }
+
+  // The vertex halfway along a b: one per pair of vertices (they carry the
+  // normals), one point id per pair of points (the same position, bit for bit).
+  std::uint32_t midpoint(std::uint32_t a, std::uint32_t b) {
+    const auto [it, inserted] = midpoints_.try_emplace(edge_key(a, b), static_cast<std::uint32_t>(original_.size()));
+    if (!inserted) return it->second;
+    std::int32_t& point = edges_[point_edge(a, b)];
+    if (point < 0) point = static_cast<std::int32_t>(points_++);
+    const Vec3 p = (original_[a] + original_[b]) * 0.5;
+    const Vec3 n = normalize(normals_[a] + normals_[b]);
+    original_.push_back(p);
+    normals_.push_back(length(n) > 0 ? n : normals_[a]);
+    baked_.push_back(field_.inverse(p));
+    point_.push_back(static_cast<std::uint32_t>(point));
+    return it->second;
+  }
+
+  // Cuts every triangle along its marked edges, the longest first, keeping the winding.
+  void split() {
+    std::vector<Tri> out;
+    out.reserve(tris_.size() * 2);
+    for (const Tri& t : tris_) {
+      if (marked_edges(t) == 0) {
+        out.push_back(t);
+        continue;
+      }
+      // Rotate so the longest edge (marked, by the closure) is a b; c is opposite.
+      const int r = longest_edge(t);
+      const std::uint32_t a = t.v[r], b = t.v[(r + 1) % 3], c = t.v[(r + 2) % 3];
+      const bool cut_bc = marked(point_edge(b, c)), cut_ca = marked(point_edge(c, a));
+      const std::uint32_t m = midpoint(a, b);
+      if (cut_bc) {
+        const std::uint32_t mbc = midpoint(b, c);
+        out.push_back({{m, b, mbc}, false});
+        out.push_back({{m, mbc, c}, false});
+      } else {
+        out.push_back({{m, b, c}, false});
+      }
+      if (cut_ca) {
+        const std::uint32_t mca = midpoint(c, a);
+        out.push_back({{a, m, mca}, false});
+        out.push_back({{mca, m, c}, false});
+      } else {
+        out.push_back({{a, m, c}, false});
+      }
+    }
+    tris_ = std::move(out);
+  }
+
+  const DeflectorField& field_;
+  DeformationError error_;
+  std::vector<Vec3> original_, normals_, baked_;  // per vertex: on the undeformed mesh, and T^-1 of it
+  std::vector<std::uint32_t> point_;              // per vertex: its position's id
+  std::uint32_t points_ = 0;
+  std::vector<Tri> tris_;                             // the triangles refinement works on
+  std::vector<std::array<std::uint32_t, 3>> frozen_;  // those it has not needed yet
+  std::vector<bool> thawed_;                          // per frozen triangle: moved to tris_
+  std::size_t frozen_count_ = 0;                      // frozen and not thawed
+  std::unordered_multimap<std::uint64_t, std::size_t> frozen_by_edge_;
+  // Per edge between point ids: kKeep, kSplit, or (once split) the midpoint's point id.
+  std::unordered_map<std::uint64_t, std::int32_t> edges_;
+  std::unordered_map<std::uint64_t, std::uint32_t> midpoints_;  // per edge between vertices
+};
+
+}  // namespace
+
+TriangleMesh bake_mesh(const TriangleMesh& mesh, const DeflectorField& field, const BakeSettings& settings,
+                       BakeStats* stats) {
+  BakeStats local;
+  local.input_triangles = mesh.triangle_count();
+  Baker baker(mesh, field, settings);
+  baker.run(local, settings.max_triangles);
+  TriangleMesh out = baker.result(mesh);
+  local.output_triangles = out.triangle_count();
+  if (stats) *stats = local;
+  return out;
+}
+
+}  // namespace deflect

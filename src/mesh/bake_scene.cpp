@@ -1,0 +1,39 @@
+#include "mesh/bake_scene.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "mesh/mesh_shape.h"
+
+namespace deflect {
+
+std::vector<NamedMesh> bake_scene(const Scene& scene, std::size_t max_triangles, SceneBakeStats* stats) {
+  std::vector<std::pair<std::size_t, const MeshShape*>> meshes;
+  std::size_t total = 0;
+  for (std::size_t k = 0; k < scene.objects.size(); ++k)
+    if (const auto* mesh = dynamic_cast<const MeshShape*>(scene.objects[k].shape.get())) {
+      meshes.emplace_back(k, mesh);
+      total += mesh->mesh().triangle_count();
+    }
+  SceneBakeStats local;
+  std::vector<NamedMesh> out;
+  for (const auto& [index, shape] : meshes) {
+    const TriangleMesh& mesh = shape->mesh();
+    BakeSettings settings;
+    settings.tolerance = scene.flattening_tolerance();
+    settings.eye = scene.camera.position;
+    const double share = static_cast<double>(mesh.triangle_count()) / static_cast<double>(total);
+    settings.max_triangles = std::max(mesh.triangle_count(), static_cast<std::size_t>(share * max_triangles));
+    BakeStats s;
+    out.push_back({fmt::format("object_{}", index), bake_mesh(mesh, scene.field, settings, &s)});
+    ++local.meshes;
+    local.input_triangles += s.input_triangles;
+    local.output_triangles += s.output_triangles;
+    local.budget_reached = local.budget_reached || s.budget_reached;
+  }
+  if (stats) *stats = local;
+  return out;
+}
+
+}  // namespace deflect

@@ -1,0 +1,27 @@
+#pragma once
+// Polygon meshes from files, through assimp: OBJ, PLY, STL, OFF, glTF/GLB,
+// Collada and the other formats assimp reads. The whole file becomes one
+// triangle mesh: node transforms are applied (instances duplicated), polygons
+// triangulated, points and lines dropped.
+#include <filesystem>
+#include <stdexcept>
+
+#include "mesh/triangle_mesh.h"
+
+namespace deflect {
+
+// Thrown for a file that cannot be read, is broken, or holds no triangles.
+// The message names the file.
+class MeshImportError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Normals: the file's own where it has vertex normals (STL's are facet
+// normals, so STL files count as having none); otherwise generated with
+// generate_normals (mesh_normals.h). Base colour: the diffuse (or glTF base)
+// colour of the material covering the most triangles, unless that material is
+// one assimp made up (formats without materials, files naming none).
+TriangleMesh import_mesh(const std::filesystem::path& file);
+
+}  // namespace deflect

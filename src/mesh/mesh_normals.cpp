@@ -1,0 +1,88 @@
+#include "mesh/mesh_normals.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <unordered_map>
+
+#include "mesh/position_key.h"
+
+namespace deflect {
+namespace {
+
+// Interior angle of the triangle at corner k, the weight of its face normal there.
+double corner_angle(const TriangleMesh& m, const std::array<std::uint32_t, 3>& tri, int k) {
+  const Vec3& p = m.positions[tri[k]];
+  const Vec3 a = normalize(m.positions[tri[(k + 1) % 3]] - p);
+  const Vec3 b = normalize(m.positions[tri[(k + 2) % 3]] - p);
+  return std::acos(std::clamp(dot(a, b), -1.0, 1.0));
+}
+
+}  // namespace
+
+bool normalize_normals(TriangleMesh& mesh) {
+  if (mesh.normals.size() != mesh.positions.size()) return false;
+  for (Vec3& n : mesh.normals) {
+    const double l = length(n);
+    if (!(l > 0) || !std::isfinite(l)) return false;
+    n = n / l;
+  }
+  return true;
+}
+
+void generate_normals(TriangleMesh& mesh, double crease_degrees) {
+  const std::size_t nt = mesh.triangles.size();
+  std::vector<Vec3> face(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto& tri = mesh.triangles[t];
+    face[t] = normalize(cross(mesh.positions[tri[1]] - mesh.positions[tri[0]],
+                              mesh.positions[tri[2]] - mesh.positions[tri[0]]));
+  }
+  // Corners grouped by the position they sit at.
+  std::unordered_map<PositionKey, std::uint32_t, PositionHash> group_of;
+  std::vector<std::uint32_t> corner_group(nt * 3);
+  for (std::size_t c = 0; c < nt * 3; ++c) {
+    const auto [it, inserted] =
+        group_of.try_emplace(PositionKey::of(mesh.positions[mesh.triangles[c / 3][c % 3]]),
+                             static_cast<std::uint32_t>(group_of.size()));
+    corner_group[c] = it->second;
+  }
+  std::vector<std::uint32_t> start(group_of.size() + 1, 0), members(nt * 3);
+  for (std::uint32_t g : corner_group) ++start[g + 1];
+  for (std::size_t g = 0; g < group_of.size(); ++g) start[g + 1] += start[g];
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t c = 0; c < nt * 3; ++c) members[fill[corner_group[c]]++] = static_cast<std::uint32_t>(c);
+
+  const double cos_crease = std::cos(crease_degrees * std::numbers::pi / 180.0);
+  TriangleMesh out;
+  out.base_color = mesh.base_color;
+  out.triangles.resize(nt);
+  // Corners at one position with bit-identical normals share a vertex: the same
+  // faces summed in the same order give the same bits.
+  std::map<std::pair<std::uint32_t, std::array<double, 3>>, std::uint32_t> vertex_of;
+  for (std::size_t c = 0; c < nt * 3; ++c) {
+    const std::size_t t = c / 3;
+    const std::uint32_t g = corner_group[c];
+    Vec3 n{};
+    for (std::uint32_t k = start[g]; k < start[g + 1]; ++k) {
+      const std::uint32_t other = members[k];
+      const Vec3& f = face[other / 3];
+      if (dot(f, face[t]) >= cos_crease)
+        n += f * corner_angle(mesh, mesh.triangles[other / 3], static_cast<int>(other % 3));
+    }
+    n = length(n) > 0 ? normalize(n) : face[t];
+    if (!(length(n) > 0)) n = Vec3{{0, 0, 1}};  // a degenerate face alone at its position
+    const Vec3& p = mesh.positions[mesh.triangles[t][c % 3]];
+    const auto [it, inserted] =
+        vertex_of.try_emplace({g, n.v}, static_cast<std::uint32_t>(out.positions.size()));
+    if (inserted) {
+      out.positions.push_back(p);
+      out.normals.push_back(n);
+    }
+    out.triangles[t][c % 3] = it->second;
+  }
+  mesh = std::move(out);
+}
+
+}  // namespace deflect

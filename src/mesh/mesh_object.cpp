@@ -1,0 +1,72 @@
+#include "mesh/mesh_object.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "mesh/mesh_import.h"
+#include "mesh/mesh_shape.h"
+#include "mesh/mesh_subdivide.h"
+#include "mesh/mesh_transform.h"
+#include "scene/json/input_error.h"
+
+namespace deflect {
+namespace {
+
+// "scale": a number (uniform) or a 3-vector; no component may be zero.
+Vec3 read_scale(ObjectReader& t) {
+  Vec3 scale{{1, 1, 1}};
+  if (const nlohmann::json* value = t.find("scale")) {
+    scale = value->is_number() ? splat<3>(t.number("scale", 1.0)) : read_vec3(t.document(), t.pointer("scale"));
+    for (int i = 0; i < 3; ++i)
+      if (!(scale[i] != 0)) t.fail("scale", "must not be zero (in any component)");
+  }
+  return scale;
+}
+
+MeshTransform read_transform(ObjectReader& r) {
+  MeshTransform transform;
+  if (!r.has("transform")) return transform;
+  ObjectReader t(r.document(), r.pointer("transform"));
+  transform.translate = t.vec3("translate", transform.translate);
+  transform.rotate_degrees = t.vec3("rotate", transform.rotate_degrees);
+  transform.scale = read_scale(t);
+  t.finish();
+  return transform;
+}
+
+}  // namespace
+
+MeshObject read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir) {
+  (void)r.required_string("type");
+  const std::string file = r.required_string("file");
+  if (file.empty()) r.fail("file", "must name a mesh file");
+  const std::filesystem::path path = std::filesystem::path(file).is_absolute() ? std::filesystem::path(file)
+                                                                               : base_dir / file;
+  const MeshTransform transform = read_transform(r);
+  const int subdivide = r.integer("subdivide", 0);
+  if (subdivide < 0 || subdivide > 10) r.fail("subdivide", "must lie in 0..10");
+
+  TriangleMesh mesh;
+  try {
+    mesh = import_mesh(path);
+  } catch (const MeshImportError& e) {
+    r.fail("file", e.what());
+  }
+  const double growth = std::pow(4.0, subdivide);
+  if (static_cast<double>(mesh.triangle_count()) * growth > static_cast<double>(kMaxMeshTriangles))
+    r.fail("subdivide", fmt::format("{} triangles subdivided {} times exceed the limit of {} triangles",
+                                    mesh.triangle_count(), subdivide, kMaxMeshTriangles));
+  subdivide_midpoint(mesh, subdivide);
+  apply_transform(mesh, transform);
+  MeshObject out;
+  out.file_color = mesh.base_color;
+  try {
+    out.shape = std::make_unique<MeshShape>(std::move(mesh));
+  } catch (const std::exception& e) {
+    r.fail("file", fmt::format("mesh file '{}': {}", path.string(), e.what()));
+  }
+  return out;
+}
+
+}  // namespace deflect

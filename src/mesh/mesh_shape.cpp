@@ -1,0 +1,181 @@
+#include "mesh/mesh_shape.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "mesh/closest_point.h"
+#include "mesh/embree_device.h"
+
+namespace deflect {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+float to_float(double x) { return x >= FLT_MAX ? kInf : static_cast<float>(x); }
+
+// The ray as Embree wants it. The limits are widened by a few float steps each
+// way: rounding them to float must not open a gap between consecutive pieces
+// of a curved ray; hits are clamped back into the double range afterwards.
+// (A multiply rather than std::nextafter: this runs for every query.)
+void fill_ray(RTCRayHit& rh, const Ray& ray, Interval range) {
+  constexpr float kWiden = 0x1.0p-22f;  // two float steps, relative
+  const float lo = to_float(range.lo), hi = to_float(range.hi);
+  rh.ray.org_x = static_cast<float>(ray.origin[0]);
+  rh.ray.org_y = static_cast<float>(ray.origin[1]);
+  rh.ray.org_z = static_cast<float>(ray.origin[2]);
+  rh.ray.dir_x = static_cast<float>(ray.direction[0]);
+  rh.ray.dir_y = static_cast<float>(ray.direction[1]);
+  rh.ray.dir_z = static_cast<float>(ray.direction[2]);
+  rh.ray.tnear = lo > 0.0f ? lo - lo * kWiden : 0.0f;  // Embree wants tnear >= 0
+  rh.ray.tfar = hi + std::abs(hi) * kWiden + FLT_MIN;  // infinity stays infinity
+  rh.ray.time = 0.0f;
+  rh.ray.mask = ~0u;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+}
+
+struct ClosestSearch {
+  const TriangleMesh* mesh;
+  Vec3 p;
+  std::uint32_t triangle = 0;
+  double u = 0, v = 0, distance = std::numeric_limits<double>::infinity();
+};
+
+// Embree calls this for every triangle whose box the shrinking query sphere meets.
+bool closest_callback(RTCPointQueryFunctionArguments* args) {
+  auto& s = *static_cast<ClosestSearch*>(args->userPtr);
+  const auto& tri = s.mesh->triangles[args->primID];
+  const TrianglePoint c = closest_point_on_triangle(s.p, s.mesh->positions[tri[0]], s.mesh->positions[tri[1]],
+                                                    s.mesh->positions[tri[2]]);
+  const double d = length(c.point - s.p);
+  if (!(d < s.distance)) return false;
+  s.triangle = args->primID, s.u = c.u, s.v = c.v, s.distance = d;
+  args->query->radius = std::nextafter(static_cast<float>(d), kInf);
+  return true;
+}
+
+}  // namespace
+
+MeshShape::MeshShape(TriangleMesh mesh) : mesh_(std::move(mesh)) {
+  if (mesh_.triangles.empty()) throw std::invalid_argument("a mesh needs at least one triangle");
+  if (mesh_.normals.size() != mesh_.positions.size())
+    throw std::invalid_argument("a mesh needs one normal per vertex");
+  const RTCDevice device = embree_device();
+  bounds_ = mesh_.bounds();
+  // The BVH holds float vertices, a rounding error away from the doubles.
+  const Vec3 pad = splat<3>(1e-6 * (1.0 + length(bounds_.hi - bounds_.lo) +
+                                    std::max(length(bounds_.lo), length(bounds_.hi))));
+  bounds_.lo = bounds_.lo - pad;
+  bounds_.hi = bounds_.hi + pad;
+
+  RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh_.positions.size()));
+  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh_.triangles.size()));
+  if (!vertices || !indices) {
+    rtcReleaseGeometry(geometry);
+    check_embree("allocating the mesh buffers");
+    throw std::runtime_error("Embree could not allocate the mesh buffers");
+  }
+  for (std::size_t i = 0; i < mesh_.positions.size(); ++i)
+    for (int k = 0; k < 3; ++k) vertices[3 * i + k] = static_cast<float>(mesh_.positions[i][k]);
+  for (std::size_t i = 0; i < mesh_.triangles.size(); ++i)
+    for (int k = 0; k < 3; ++k) indices[3 * i + k] = mesh_.triangles[i][k];
+  rtcCommitGeometry(geometry);
+  scene_ = rtcNewScene(device);
+  rtcAttachGeometry(scene_, geometry);
+  rtcReleaseGeometry(geometry);  // the scene holds it now
+  rtcCommitScene(scene_);        // once: the mesh never changes afterwards
+  check_embree("building the mesh BVH");
+}
+
+MeshShape::~MeshShape() {
+  if (scene_) rtcReleaseScene(scene_);
+}
+
+// The hot path: one Embree query, nothing allocated, nothing shared written.
+std::optional<double> MeshShape::intersect(const Ray& ray, Interval range) const {
+  if (const auto hit = first_hit(ray, range)) return hit->t;
+  return std::nullopt;
+}
+
+std::optional<MeshShape::Hit> MeshShape::first_hit(const Ray& ray, Interval range) const {
+  if (range.empty()) return std::nullopt;
+  RTCRayHit rh;
+  fill_ray(rh, ray, range);
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  rtcIntersect1(scene_, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  return Hit{std::clamp(static_cast<double>(rh.ray.tfar), range.lo, range.hi), rh.hit.primID, rh.hit.u, rh.hit.v};
+}
+
+Vec3 MeshShape::interpolated_normal(std::uint32_t triangle, double u, double v) const {
+  const auto& tri = mesh_.triangles[triangle];
+  const Vec3 n = mesh_.normals[tri[0]] * (1 - u - v) + mesh_.normals[tri[1]] * u + mesh_.normals[tri[2]] * v;
+  if (length(n) > 1e-12) return normalize(n);
+  // Opposing vertex normals cancel (a fold): the face normal is the honest answer.
+  const Vec3& a = mesh_.positions[tri[0]];
+  return normalize(cross(mesh_.positions[tri[1]] - a, mesh_.positions[tri[2]] - a));
+}
+
+MeshShape::Closest MeshShape::closest(const Vec3& p) const {
+  ClosestSearch search{&mesh_, p};
+  RTCPointQuery query;
+  query.x = static_cast<float>(p[0]);
+  query.y = static_cast<float>(p[1]);
+  query.z = static_cast<float>(p[2]);
+  query.time = 0.0f;
+  query.radius = kInf;
+  RTCPointQueryContext context;
+  rtcInitPointQueryContext(&context);
+  rtcPointQuery(scene_, &query, &context, closest_callback, &search);
+  return {search.triangle, search.u, search.v, search.distance};
+}
+
+Vec3 MeshShape::normal(const Vec3& p) const {
+  const Closest c = closest(p);
+  return interpolated_normal(c.triangle, c.u, c.v);
+}
+
+Vec3 MeshShape::normal_at(const Ray& ray, double t) const {
+  // Find the triangle again from the ray: a window around t wide enough for
+  // float rounding of the BVH, narrow enough not to reach another surface.
+  const double w = 1e-5 * (1.0 + std::abs(t) + length(ray.origin));
+  if (auto hit = first_hit(ray, {std::max(0.0, t - w), t + w})) return interpolated_normal(hit->triangle, hit->u, hit->v);
+  return normal(ray.at(t));  // grazing: the closest triangle says it instead
+}
+
+bool MeshShape::inside(const Vec3& p) const {
+  // Directions that no axis-aligned or diagonal edge lies along.
+  static const Vec3 kDirections[3] = {normalize(Vec3{{0.5381, 0.6729, 0.5077}}),
+                                      normalize(Vec3{{-0.7433, 0.2281, 0.6289}}),
+                                      normalize(Vec3{{0.1937, -0.8417, 0.5041}})};
+  const double step = 1e-6 * (1.0 + length(p) + length(bounds_.hi - bounds_.lo));
+  int votes = 0;
+  for (const Vec3& d : kDirections) {
+    int crossings = 0;
+    double t0 = 0;
+    while (crossings < 1'000'000) {
+      const auto hit = first_hit({p, d}, {t0, std::numeric_limits<double>::infinity()});
+      if (!hit) break;
+      ++crossings;
+      t0 = hit->t + step;
+    }
+    votes += crossings & 1;
+  }
+  return votes >= 2;
+}
+
+double MeshShape::signed_distance(const Vec3& p) const {
+  const double d = closest(p).distance;
+  return inside(p) ? -d : d;
+}
+
+}  // namespace deflect

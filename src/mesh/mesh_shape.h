@@ -1,0 +1,64 @@
+#pragma once
+// A triangle mesh as a Shape, traced through an Embree 3 BVH. The tracer asks
+// intersect() for straight parts of sight rays and for each flattened piece of
+// a curved part (a short [t0, t1]); Embree's tnear/tfar limit the query to
+// that piece, so either costs one rtcIntersect1. Vertex positions live in the
+// BVH as floats (Embree's format); the double-precision mesh is kept for
+// normals, for point queries and for baking.
+#include <embree3/rtcore.h>
+
+#include <optional>
+
+#include "geometry/shape.h"
+#include "mesh/triangle_mesh.h"
+
+namespace deflect {
+
+class MeshShape final : public Shape {
+ public:
+  // Builds and commits the BVH once. Throws std::runtime_error if Embree fails
+  // and std::invalid_argument for a mesh without triangles.
+  explicit MeshShape(TriangleMesh mesh);
+  ~MeshShape() override;
+  MeshShape(const MeshShape&) = delete;
+  MeshShape& operator=(const MeshShape&) = delete;
+
+  // Thread-safe: each call uses its own RTCIntersectContext.
+  std::optional<double> intersect(const Ray& ray, Interval range) const override;
+  // The interpolated normal of the closest triangle (a point query).
+  Vec3 normal(const Vec3& p) const override;
+  // The hit triangle's vertex normals, interpolated with the hit's barycentrics.
+  Vec3 normal_at(const Ray& ray, double t) const override;
+  // Ray-crossing parity (majority of three directions); meaningful for closed meshes.
+  bool inside(const Vec3& p) const override;
+  Bounds bounds() const override { return bounds_; }
+  // Distance to the closest triangle, negative where inside() holds.
+  double signed_distance(const Vec3& p) const override;
+  // Meshes may be open, so the sign is unreliable: the tracer refines curved
+  // hits by shrinking chords instead.
+  bool has_signed_distance() const override { return false; }
+
+  const TriangleMesh& mesh() const { return mesh_; }
+  // The committed Embree scene, for benchmarks that call Embree directly.
+  RTCScene embree_scene() const { return scene_; }
+
+ private:
+  struct Hit {
+    double t;
+    std::uint32_t triangle;
+    double u, v;
+  };
+  struct Closest {
+    std::uint32_t triangle;
+    double u, v, distance;
+  };
+  std::optional<Hit> first_hit(const Ray& ray, Interval range) const;
+  Closest closest(const Vec3& p) const;
+  Vec3 interpolated_normal(std::uint32_t triangle, double u, double v) const;
+
+  TriangleMesh mesh_;
+  Bounds bounds_;
+  RTCScene scene_ = nullptr;
+};
+
+}  // namespace deflect

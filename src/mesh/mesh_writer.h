@@ -1,0 +1,32 @@
+#pragma once
+// Writing baked meshes: Wavefront OBJ (text: v, vn, f v//vn, one "o" per mesh)
+// or PLY (binary little-endian: float x y z nx ny nz, uint triangle lists, all
+// meshes merged). Hand-written rather than assimp's exporter: both are a few
+// lines, and we control precision, names and atomicity.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mesh/triangle_mesh.h"
+
+namespace deflect {
+
+enum class MeshFormat { Obj, Ply };
+
+// The format for `path`'s extension (case-insensitive .obj or .ply). Throws
+// InputError "<path>: error: unsupported output format ..." otherwise, so a
+// command can refuse a bad output path before doing any work.
+MeshFormat mesh_format_for(const std::filesystem::path& path);
+
+struct NamedMesh {
+  std::string name;
+  TriangleMesh mesh;
+};
+
+// Writes a temporary sibling and renames it over `out` once complete: a failed
+// write (missing folder, full disk) throws std::runtime_error, leaves no file
+// behind and leaves an existing `out` untouched.
+void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::filesystem::path& out,
+                             const std::string& comment);
+
+}  // namespace deflect

@@ -1,0 +1,27 @@
+#include "render/interrupt.h"
+
+#include <atomic>
+#include <csignal>
+
+namespace deflect {
+namespace {
+
+std::atomic<int> received{0};
+static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs a lock-free atomic");
+
+extern "C" void record_signal(int signal) { received.store(signal, std::memory_order_relaxed); }
+
+}  // namespace
+
+void install_interrupt_handlers() {
+  struct sigaction action {};
+  action.sa_handler = record_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+int interrupt_signal() { return received.load(std::memory_order_relaxed); }
+bool interrupted() { return interrupt_signal() != 0; }
+
+}  // namespace deflect

@@ -1,0 +1,279 @@
+// NRRD (teem.sourceforge.net/nrrd/format.html): a text header of "field: value"
+// lines, then the data after a blank line (.nrrd) or in another file (.nhdr).
+// Only what a 3-D scalar volume needs is interpreted; descriptive fields
+// (content, kinds, labels, units, ...) are accepted and ignored.
+#include <fmt/format.h>
+
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "volume/volume_readers.h"
+
+namespace deflect {
+namespace {
+
+struct TypeName {
+  const char* name;
+  ScalarType type;
+};
+constexpr TypeName kTypeNames[] = {
+    {"uchar", ScalarType::UInt8},          {"unsigned char", ScalarType::UInt8},   {"uint8", ScalarType::UInt8},
+    {"uint8_t", ScalarType::UInt8},        {"signed char", ScalarType::Int8},      {"int8", ScalarType::Int8},
+    {"int8_t", ScalarType::Int8},          {"short", ScalarType::Int16},           {"short int", ScalarType::Int16},
+    {"signed short", ScalarType::Int16},   {"signed short int", ScalarType::Int16}, {"int16", ScalarType::Int16},
+    {"int16_t", ScalarType::Int16},        {"ushort", ScalarType::UInt16},         {"unsigned short", ScalarType::UInt16},
+    {"unsigned short int", ScalarType::UInt16}, {"uint16", ScalarType::UInt16},    {"uint16_t", ScalarType::UInt16},
+    {"int", ScalarType::Int32},            {"signed int", ScalarType::Int32},      {"int32", ScalarType::Int32},
+    {"int32_t", ScalarType::Int32},        {"uint", ScalarType::UInt32},           {"unsigned int", ScalarType::UInt32},
+    {"uint32", ScalarType::UInt32},        {"uint32_t", ScalarType::UInt32},       {"longlong", ScalarType::Int64},
+    {"long long", ScalarType::Int64},      {"int64", ScalarType::Int64},           {"int64_t", ScalarType::Int64},
+    {"ulonglong", ScalarType::UInt64},     {"unsigned long long", ScalarType::UInt64}, {"uint64", ScalarType::UInt64},
+    {"uint64_t", ScalarType::UInt64},      {"float", ScalarType::Float32},         {"double", ScalarType::Float64},
+};
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return {};
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+struct Field {
+  std::string value;
+  int line = 0;
+};
+
+struct ParsedHeader {
+  std::map<std::string, Field> fields;
+  std::uint64_t data_start = 0;  // byte after the blank line ending the header
+  bool ended_by_blank_line = false;
+};
+
+ParsedHeader parse_header(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) fail_volume(file, "cannot open the file");
+  ParsedHeader out;
+  std::string line;
+  if (!std::getline(in, line)) fail_volume(file, "truncated: the file is empty");
+  line = trim(line);
+  if (line.size() != 8 || line.compare(0, 7, "NRRD000") != 0 || line[7] < '1' || line[7] > '5')
+    fail_volume(file, "not a NRRD file: the first line is not \"NRRD0001\"..\"NRRD0005\"");
+  constexpr std::size_t kMaxHeader = 1 << 20;  // a header this long is binary data read as text
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (static_cast<std::size_t>(in.tellg()) > kMaxHeader)
+      fail_volume(file, "inconsistent: no blank line ends the header within its first MiB");
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) {
+      out.ended_by_blank_line = true;
+      out.data_start = static_cast<std::uint64_t>(in.tellg());
+      return out;
+    }
+    if (line[0] == '#') continue;
+    if (line.find(":=") != std::string::npos && line.find(":=") < line.find(": ")) continue;  // key/value pair
+    const auto colon = line.find(": ");
+    if (colon == std::string::npos)
+      fail_volume(file, fmt::format("line {}: expected \"field: value\", got \"{}\"", number, line));
+    std::string key = line.substr(0, colon);
+    for (char& c : key) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    // Old spellings are the same fields.
+    if (key == "datafile") key = "data file";
+    if (key == "lineskip") key = "line skip";
+    if (key == "byteskip") key = "byte skip";
+    out.fields[key] = {trim(line.substr(colon + 2)), number};
+  }
+  return out;  // ended by EOF: fine for a detached header
+}
+
+class HeaderReader {
+ public:
+  HeaderReader(const std::filesystem::path& file, const ParsedHeader& h) : file_(file), h_(h) {}
+
+  const Field* find(const std::string& key) const {
+    const auto it = h_.fields.find(key);
+    return it == h_.fields.end() ? nullptr : &it->second;
+  }
+  const Field& required(const std::string& key) const {
+    if (const Field* f = find(key)) return *f;
+    fail_volume(file_, fmt::format("inconsistent: the header lacks the required field \"{}\"", key));
+  }
+  [[noreturn]] void fail(const Field& f, const std::string& what) const {
+    fail_volume(file_, fmt::format("line {}: {}", f.line, what));
+  }
+  std::vector<double> numbers(const Field& f, std::size_t n, const char* what) const {
+    std::istringstream s(f.value);
+    std::vector<double> out;
+    std::string token;
+    while (s >> token) {
+      if (token == "nan" || token == "NaN") {
+        out.push_back(std::nan(""));
+        continue;
+      }
+      try {
+        std::size_t used = 0;
+        out.push_back(std::stod(token, &used));
+        if (used != token.size()) throw std::invalid_argument(token);
+      } catch (const std::exception&) {
+        fail(f, fmt::format("{}: \"{}\" is not a number", what, token));
+      }
+    }
+    if (out.size() != n) fail(f, fmt::format("{}: expected {} values, got {}", what, n, out.size()));
+    return out;
+  }
+  // "(a,b,c)" groups, or "none".
+  std::vector<Vec3> vectors(const Field& f, std::size_t n, const char* what) const {
+    std::vector<Vec3> out;
+    std::size_t pos = 0;
+    const std::string& v = f.value;
+    while ((pos = v.find_first_not_of(" \t", pos)) != std::string::npos) {
+      if (v.compare(pos, 4, "none") == 0)
+        fail(f, fmt::format("{}: a \"none\" axis is not spatial; only 3-D scalar volumes are supported", what));
+      if (v[pos] != '(') fail(f, fmt::format("{}: expected \"(x,y,z)\"", what));
+      const auto close = v.find(')', pos);
+      if (close == std::string::npos) fail(f, fmt::format("{}: unclosed \"(\"", what));
+      std::string inner = v.substr(pos + 1, close - pos - 1);
+      for (char& c : inner)
+        if (c == ',') c = ' ';
+      const std::vector<double> xyz = numbers({inner, f.line}, 3, what);
+      out.push_back({{xyz[0], xyz[1], xyz[2]}});
+      pos = close + 1;
+    }
+    if (out.size() != n) fail(f, fmt::format("{}: expected {} vectors, got {}", what, n, out.size()));
+    return out;
+  }
+
+ private:
+  const std::filesystem::path& file_;
+  const ParsedHeader& h_;
+};
+
+// Sign flips that take a NRRD space to RAS (x right, y anterior, z superior).
+Vec3 to_ras(const std::filesystem::path& file, const Field* space, const HeaderReader& r) {
+  if (!space) return splat<3>(1.0);
+  std::string s = space->value;
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (s == "right-anterior-superior" || s == "ras" || s == "scanner-xyz" || s == "3d-right-handed" ||
+      s == "3d-left-handed")
+    return splat<3>(1.0);
+  if (s == "left-anterior-superior" || s == "las") return {{-1, 1, 1}};
+  if (s == "left-posterior-superior" || s == "lps") return {{-1, -1, 1}};
+  (void)file;
+  r.fail(*space, fmt::format("unsupported space \"{}\" (use a 3-D space: right-anterior-superior, "
+                             "left-anterior-superior, left-posterior-superior, scanner-xyz, 3D-right-handed)",
+                             space->value));
+}
+
+}  // namespace
+
+VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions& options) {
+  const ParsedHeader parsed = parse_header(file);
+  const HeaderReader r(file, parsed);
+
+  const Field& dimension = r.required("dimension");
+  if (dimension.value != "3")
+    r.fail(dimension, fmt::format("dimension {}: only 3-D scalar volumes are supported", dimension.value));
+  const Field& type_field = r.required("type");
+  const TypeName* type = nullptr;
+  for (const TypeName& t : kTypeNames)
+    if (type_field.value == t.name) type = &t;
+  if (!type) r.fail(type_field, fmt::format("unsupported type \"{}\" (scalar integer and float types only)",
+                                            type_field.value));
+  VoxelLayout layout;
+  layout.type = type->type;
+  const Field& sizes_field = r.required("sizes");
+  const std::vector<double> sizes = r.numbers(sizes_field, 3, "sizes");
+  for (int a = 0; a < 3; ++a) {
+    if (!(sizes[a] >= 1) || sizes[a] != std::floor(sizes[a]) || sizes[a] > 9.2e18)
+      r.fail(sizes_field, fmt::format("sizes: {} is not a positive whole number", sizes[a]));
+    layout.size[a] = static_cast<std::int64_t>(sizes[a]);
+  }
+
+  const Field& encoding = r.required("encoding");
+  if (encoding.value == "raw") {
+    layout.compression = Compression::None;
+  } else if (encoding.value == "gzip" || encoding.value == "gz") {
+    layout.compression = Compression::Gzip;
+  } else {
+    r.fail(encoding, fmt::format("unsupported encoding \"{}\" (use raw or gzip)", encoding.value));
+  }
+  if (const Field* endian = r.find("endian")) {
+    if (endian->value == "little") layout.endian = Endian::Little;
+    else if (endian->value == "big") layout.endian = Endian::Big;
+    else r.fail(*endian, fmt::format("endian \"{}\" must be little or big", endian->value));
+  } else if (scalar_size(layout.type) > 1) {
+    fail_volume(file, "inconsistent: the header lacks the field \"endian\", which multi-byte types need");
+  }
+
+  Affine3 affine;
+  const Field* space = r.find("space");
+  if (const Field* dims = r.find("space dimension"); dims && dims->value != "3")
+    r.fail(*dims, "space dimension: only 3-D spaces are supported");
+  if (const Field* directions = r.find("space directions")) {
+    const std::vector<Vec3> d = r.vectors(*directions, 3, "space directions");
+    for (int c = 0; c < 3; ++c)
+      for (int row = 0; row < 3; ++row) affine.linear(row, c) = d[c][row];
+  } else if (const Field* spacings = r.find("spacings")) {
+    const std::vector<double> s = r.numbers(*spacings, 3, "spacings");
+    for (int a = 0; a < 3; ++a) affine.linear(a, a) = std::isnan(s[a]) ? 1.0 : s[a];
+  }
+  if (const Field* origin = r.find("space origin")) affine.offset = r.vectors(*origin, 1, "space origin")[0];
+  const Vec3 flip = to_ras(file, space, r);
+  for (int row = 0; row < 3; ++row) {
+    for (int c = 0; c < 3; ++c) affine.linear(row, c) *= flip[row];
+    affine.offset[row] *= flip[row];
+  }
+  check_invertible(file, affine);
+
+  // Where the data lives: after the header, or in the named file.
+  std::filesystem::path data = file;
+  std::uint64_t start = parsed.data_start;
+  if (const Field* data_file = r.find("data file")) {
+    if (data_file->value == "LIST" || data_file->value.find('%') != std::string::npos ||
+        data_file->value.find(' ') != std::string::npos)
+      r.fail(*data_file, "unsupported: data split over several files; use a single data file");
+    data = std::filesystem::path(data_file->value).is_absolute() ? std::filesystem::path(data_file->value)
+                                                                  : file.parent_path() / data_file->value;
+    start = 0;
+  } else if (!parsed.ended_by_blank_line) {
+    fail_volume(file, "truncated: the header never ends (no blank line) and names no \"data file\"");
+  }
+  if (const Field* line_skip = r.find("line skip")) {
+    const double n = r.numbers(*line_skip, 1, "line skip")[0];
+    if (!(n >= 0) || n != std::floor(n)) r.fail(*line_skip, "line skip must be a whole number >= 0");
+    std::ifstream in(data, std::ios::binary);
+    in.seekg(static_cast<std::streamoff>(start));
+    std::string skipped;
+    for (double k = 0; k < n; ++k)
+      if (!std::getline(in, skipped)) fail_volume(data, "truncated: fewer lines than \"line skip\" asks for");
+    start = static_cast<std::uint64_t>(in.tellg());
+  }
+  layout.file_offset = start;
+  if (const Field* byte_skip = r.find("byte skip")) {
+    const double n = r.numbers(*byte_skip, 1, "byte skip")[0];
+    const std::uint64_t needed = static_cast<std::uint64_t>(layout.size[0]) * layout.size[1] * layout.size[2] *
+                                 scalar_size(layout.type);
+    if (n == -1) {
+      // The data are the file's last bytes (raw only, by the format's rules).
+      if (layout.compression != Compression::None) r.fail(*byte_skip, "byte skip -1 is only allowed with raw encoding");
+      std::error_code ec;
+      const std::uint64_t size = std::filesystem::file_size(data, ec);
+      if (ec) fail_volume(data, "cannot read the file: " + ec.message());
+      if (size < start + needed)
+        fail_volume(file, fmt::format("truncated: {} {} voxels need {} bytes, but the file has {}",
+                                      size_text(layout.size), scalar_name(layout.type), needed, size - start));
+      layout.offset = size - start - needed;
+    } else {
+      if (!(n >= 0) || n != std::floor(n)) r.fail(*byte_skip, "byte skip must be -1 or a whole number >= 0");
+      layout.offset = static_cast<std::uint64_t>(n);
+    }
+  }
+  if (data == file) return VolumeGrid(layout.size, read_voxels(data, layout, options), affine);
+  try {
+    return VolumeGrid(layout.size, read_voxels(data, layout, options), affine);
+  } catch (const VolumeFileError& e) {
+    fail_volume(file, std::string("its data file ") + e.what());  // name the header the user gave too
+  }
+}
+
+}  // namespace deflect

@@ -1,0 +1,36 @@
+#include "volume/ray_legs.h"
+
+#include <limits>
+
+namespace deflect {
+
+RayLegStats build_ray_legs(const DeflectorField& field, const Ray& ray, double t_end, const Tolerance& tolerance,
+                           std::size_t max_pieces, RayLegScratch& scratch, std::vector<RayLeg>& out) {
+  out.clear();
+  RayLegStats stats;
+  if (field.empty()) {
+    out.push_back({0.0, t_end, {}, {}, 0.0, t_end, false});
+    return stats;
+  }
+  const CurvedRay curved(field, ray, {0.0, t_end}, scratch.curved);
+  double s = 0;
+  for (const RayPart& part : curved.parts()) {
+    if (!part.curved) {
+      const double length = part.range.hi - part.range.lo;
+      out.push_back({part.range.lo, part.range.hi, {}, {}, s, length, false});
+      s += length;
+      continue;
+    }
+    auto& poly = scratch.polyline;
+    poly.clear();
+    stats.truncated |= curved.flatten(part, tolerance, max_pieces, poly).truncated;
+    for (std::size_t k = 0; k + 1 < poly.size(); ++k) {
+      const double length = deflect::length(poly[k + 1].q - poly[k].q);
+      out.push_back({poly[k].t, poly[k + 1].t, poly[k].q, poly[k + 1].q, s, length, true});
+      s += length;
+    }
+  }
+  return stats;
+}
+
+}  // namespace deflect

@@ -1,0 +1,35 @@
+#pragma once
+// A sight ray as a volume sees it: a chain of straight legs in the volume's
+// (undeformed) space. A straight part of the ray is one leg, q = L(t); a
+// curved part is its flattened polyline, one leg per chord, along which q and
+// t both move linearly. Each leg knows the arc length s of q from the start of
+// the ray, so samples can sit at equal distances along the whole curve.
+#include <vector>
+
+#include "core/curved_ray.h"
+
+namespace deflect {
+
+struct RayLeg {
+  double t0 = 0, t1 = 0;  // sight-ray parameters at the leg's ends
+  Vec3 q0, q1;            // the points shown there (curved legs; straight legs use L(t))
+  double s0 = 0;          // arc length of q from the ray's start to q0
+  double length = 0;      // arc length of the leg (t1 - t0 for a straight leg; may be infinite)
+  bool curved = false;
+};
+
+struct RayLegScratch {
+  CurvedRayScratch curved;
+  std::vector<PolylineVertex> polyline;
+};
+
+struct RayLegStats {
+  bool truncated = false;  // a curved part ran out of flattening pieces
+};
+
+// The legs of `ray` (unit direction) over [0, t_end). Curved parts are
+// flattened within `tolerance`, at most `max_pieces` chords each.
+RayLegStats build_ray_legs(const DeflectorField& field, const Ray& ray, double t_end, const Tolerance& tolerance,
+                           std::size_t max_pieces, RayLegScratch& scratch, std::vector<RayLeg>& out);
+
+}  // namespace deflect

@@ -1,0 +1,22 @@
+#include "volume/scene_volume.h"
+
+#include <stdexcept>
+
+namespace deflect {
+
+SceneVolume::SceneVolume(std::shared_ptr<const VolumeGrid> grid, VolumeSettings settings)
+    : grid_(std::move(grid)), settings_(std::move(settings)) {
+  if (!grid_) throw std::invalid_argument("SceneVolume needs a grid");
+  if (!(settings_.step > 0)) throw std::invalid_argument("the step must be positive");
+  bricks_ = std::make_shared<const BrickMap>(*grid_);
+  table_ = TransferTable(settings_.transfer, settings_.step);
+  visible_.resize(bricks_->count());
+  for (std::size_t b = 0; b < visible_.size(); ++b)
+    visible_[b] = table_.any_opacity(bricks_->min(b), bricks_->max(b)) ? 1 : 0;
+  // Iso-surfaces shade one point per ray: finite differences suffice there.
+  if (settings_.mode == VolumeMode::Dvr && settings_.shading.enabled)
+    gradients_ = std::make_shared<const GradientField>(*grid_);
+  specular_ = SpecularTable(settings_.shading.shininess);
+}
+
+}  // namespace deflect

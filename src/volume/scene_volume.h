@@ -1,0 +1,69 @@
+#pragma once
+// A volume ready to render: the grid (shared, since scenes are copied and one
+// file may back several volumes), its brick ranges, and the settings the
+// scene gave, with everything derived from them baked once at load time.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "volume/brick_map.h"
+#include "volume/gradient_field.h"
+#include "volume/transfer_function.h"
+#include "volume/transfer_table.h"
+#include "volume/volume_grid.h"
+#include "volume/specular_table.h"
+
+namespace deflect {
+
+enum class VolumeMode {
+  Dvr,  // emission-absorption, front to back
+  Mip,  // maximum intensity along the ray
+  Iso,  // the first crossing of iso_value, shaded as a surface
+};
+
+// Blinn-Phong terms for gradient shading (dvr: optional; iso: always).
+struct VolumeShading {
+  bool enabled = true;
+  double ambient = 0.25;
+  double diffuse = 0.75;
+  double specular = 0.2;
+  double shininess = 24.0;
+};
+
+struct VolumeSettings {
+  VolumeMode mode = VolumeMode::Dvr;
+  TransferFunction transfer;
+  double step = 0.5;        // sample spacing in voxel lengths
+  double iso_value = 0.5;   // iso mode
+  VolumeShading shading;
+  std::string name;
+};
+
+class SceneVolume {
+ public:
+  SceneVolume(std::shared_ptr<const VolumeGrid> grid, VolumeSettings settings);
+
+  const VolumeGrid& grid() const { return *grid_; }
+  const std::shared_ptr<const VolumeGrid>& grid_ptr() const { return grid_; }
+  const BrickMap& bricks() const { return *bricks_; }
+  const VolumeSettings& settings() const { return settings_; }
+  const TransferTable& table() const { return table_; }
+  // dvr: whether brick b holds any value of non-zero opacity.
+  bool brick_visible(std::size_t b) const { return visible_[b] != 0; }
+  // Shaded dvr: the gradients at the voxels (null otherwise).
+  const GradientField* gradients() const { return gradients_.get(); }
+  const SpecularTable& specular() const { return specular_; }
+  // The sample spacing in world units.
+  double world_step() const { return settings_.step * grid_->voxel_length(); }
+
+ private:
+  std::shared_ptr<const VolumeGrid> grid_;
+  std::shared_ptr<const BrickMap> bricks_;
+  VolumeSettings settings_;
+  TransferTable table_;
+  std::vector<std::uint8_t> visible_;
+  std::shared_ptr<const GradientField> gradients_;
+  SpecularTable specular_;
+};
+
+}  // namespace deflect

@@ -1,0 +1,195 @@
+#include "volume/volume_integrator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "volume/volume_lighting.h"
+#include "volume/volume_march.h"
+
+namespace deflect {
+namespace {
+
+// Past this accumulated opacity what lies behind changes no 8-bit pixel.
+constexpr double kOpaque = 1.0 - 1.0 / 512.0;
+
+// The apparent normal at sight-ray parameter t: J^T grad V (paper 4.4, exactly).
+Vec3 apparent_gradient(const Scene& scene, const VolumeGrid& grid, const Vec3& index_point, const Ray& ray, double t,
+                       bool curved) {
+  const Vec3 g = grid.world_gradient(index_point);
+  return curved ? scene.field.jacobian(ray.at(t)).transposed() * g : g;
+}
+
+// J at sight-ray parameters along one leg, interpolated between its ends:
+// the chord is within the flattening tolerance of the curve, and shading
+// needs the Jacobian at many samples per chord but only two exact values.
+class LegJacobian {
+ public:
+  LegJacobian(const DeflectorField& field, const Ray& ray) : field_(field), ray_(ray) {}
+  Mat3 at(const RayLeg& leg, double t) {
+    if (&leg != leg_) {
+      // Consecutive chords share a vertex: reuse the far end's Jacobian.
+      j0_ = leg_ && leg_->t1 == leg.t0 ? j1_ : field_.jacobian(ray_.at(leg.t0));
+      j1_ = field_.jacobian(ray_.at(leg.t1));
+      leg_ = &leg;
+    }
+    const double f = leg.t1 > leg.t0 ? (t - leg.t0) / (leg.t1 - leg.t0) : 0.0;
+    Mat3 j;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) j(r, c) = j0_(r, c) + f * (j1_(r, c) - j0_(r, c));
+    return j;
+  }
+
+ private:
+  const DeflectorField& field_;
+  const Ray& ray_;
+  const RayLeg* leg_ = nullptr;
+  Mat3 j0_, j1_;
+};
+
+VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const std::vector<RayLeg>& legs,
+                          const Ray& ray) {
+  const VolumeGrid& grid = volume.grid();
+  const TransferTable& table = volume.table();
+  const GradientField* gradients = volume.gradients();  // null: unshaded
+  const VolumeLighting lighting(scene.lights, volume.settings().shading, volume.specular(), ray.direction);
+  LegJacobian jacobian(scene.field, ray);
+  VolumeLayer out;
+  double r = 0, g = 0, b = 0, a = 0;
+  march_volume(
+      volume, legs, ray, [&](std::size_t brick) { return !volume.brick_visible(brick); },
+      [&](const MarchSample& s) {
+        const int i = table.index(grid.sample(s.x, s.y, s.z));
+        const TransferTable::Entry& e = table.entry(i);
+        if (!(e.alpha > 0)) return true;
+        // A sample standing for a ray-space length other than one step.
+        const double alpha = s.leg->curved ? -std::expm1(-table.optical_depth(i) * s.dt_ds) : e.alpha;
+        Vec3 c{{e.r, e.g, e.b}};
+        if (gradients) {
+          Vec3 normal = gradients->sample(s.x, s.y, s.z);
+          if (s.leg->curved) normal = jacobian.at(*s.leg, s.t).transposed() * normal;  // J^T grad V
+          c = lighting.shade(c, normal, ray.at(s.t), true);
+        }
+        if (a == 0) out.t_first = s.t;
+        const double w = (1.0 - a) * alpha;
+        r += w * c[0], g += w * c[1], b += w * c[2];
+        a += w;
+        return a < kOpaque;
+      });
+  out.color = {{r, g, b}};
+  out.alpha = a;
+  return out;
+}
+
+VolumeLayer integrate_mip(const SceneVolume& volume, const std::vector<RayLeg>& legs, const Ray& ray) {
+  const VolumeGrid& grid = volume.grid();
+  const BrickMap& bricks = volume.bricks();
+  float best = -std::numeric_limits<float>::infinity();
+  double t_best = 0;
+  march_volume(
+      volume, legs, ray, [&](std::size_t brick) { return bricks.max(brick) <= best; },
+      [&](const MarchSample& s) {
+        const float v = grid.sample(s.x, s.y, s.z);
+        if (v > best) best = v, t_best = s.t;
+        return true;
+      });
+  VolumeLayer out;
+  if (!std::isfinite(best)) return out;
+  const TransferFunction& tf = volume.settings().transfer;
+  out.alpha = tf.opacity(best);
+  out.color = tf.color(best) * out.alpha;
+  out.t_first = t_best;
+  return out;
+}
+
+VolumeLayer integrate_iso(const Scene& scene, const SceneVolume& volume, const std::vector<RayLeg>& legs,
+                          const Ray& ray) {
+  const VolumeGrid& grid = volume.grid();
+  const BrickMap& bricks = volume.bricks();
+  const float iso = static_cast<float>(volume.settings().iso_value);
+  const Vec3 extent = grid.index_extent();
+  // The value the ray shows at t, on the true curve T_all(L(t)).
+  const auto index_point = [&](double t) {
+    Vec3 p = grid.world_to_index().apply(scene.field.transform(ray.at(t)));
+    for (int a = 0; a < 3; ++a) p[a] = std::clamp(p[a], 0.0, extent[a]);
+    return p;
+  };
+  int side = -1;  // unknown; then 0 below the iso-value, 1 at or above
+  double t_prev = 0, t_hit = 0;
+  bool found = false, curved = false;  // curved: whether to carry the gradient through J^T
+  march_volume(
+      volume, legs, ray,
+      [&](std::size_t brick) { return side == 0 ? bricks.max(brick) < iso : side == 1 && bricks.min(brick) >= iso; },
+      [&](const MarchSample& s) {
+        const int now = grid.sample(s.x, s.y, s.z) >= iso ? 1 : 0;
+        if (side >= 0 && now != side) {
+          // Illinois regula falsi on f(t) = V(q(t)) - iso between the samples.
+          double lo = t_prev, hi = s.t;
+          double f_lo = grid.sample(index_point(lo)) - iso, f_hi = grid.sample(index_point(hi)) - iso;
+          int last = 0;
+          for (int it = 0; it < 40 && hi - lo > 1e-7 * (1.0 + hi); ++it) {
+            const double m = f_lo == f_hi ? 0.5 * (lo + hi) : (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+            const double mid = m > lo && m < hi ? m : 0.5 * (lo + hi);
+            const double f = grid.sample(index_point(mid)) - iso;
+            if ((f >= 0) == (f_lo >= 0)) {
+              lo = mid, f_lo = f;
+              if (last == -1) f_hi *= 0.5;
+              last = -1;
+            } else {
+              hi = mid, f_hi = f;
+              if (last == 1) f_lo *= 0.5;
+              last = 1;
+            }
+          }
+          t_hit = 0.5 * (lo + hi);
+          found = true;
+          curved = !scene.field.empty();  // J is the identity outside the fields
+          return false;
+        }
+        side = now;
+        t_prev = s.t;
+        return true;
+      });
+  VolumeLayer out;
+  if (!found) return out;
+  const Vec3 albedo = volume.settings().transfer.color(iso);
+  const Vec3 normal = apparent_gradient(scene, grid, index_point(t_hit), ray, t_hit, curved);
+  const VolumeLighting lighting(scene.lights, volume.settings().shading, volume.specular(), ray.direction);
+  out.color = lighting.shade(albedo, normal, ray.at(t_hit), false);
+  out.alpha = 1.0;
+  out.t_first = t_hit;
+  return out;
+}
+
+}  // namespace
+
+VolumeLayer integrate_volume(const Scene& scene, const SceneVolume& volume, const std::vector<RayLeg>& legs,
+                             const Ray& ray) {
+  switch (volume.settings().mode) {
+    case VolumeMode::Dvr: return integrate_dvr(scene, volume, legs, ray);
+    case VolumeMode::Mip: return integrate_mip(volume, legs, ray);
+    case VolumeMode::Iso: return integrate_iso(scene, volume, legs, ray);
+  }
+  return {};
+}
+
+VolumeLayer integrate_volumes(const Scene& scene, const Ray& ray, double t_end, const Tolerance& tolerance,
+                              VolumeScratch& scratch) {
+  build_ray_legs(scene.field, ray, t_end, tolerance, scene.max_pieces_per_ray, scratch.leg_scratch, scratch.legs);
+  if (scene.volumes.size() == 1) return integrate_volume(scene, scene.volumes.front(), scratch.legs, ray);
+  auto& layers = scratch.layers;
+  layers.clear();
+  for (const SceneVolume& v : scene.volumes) {
+    const VolumeLayer layer = integrate_volume(scene, v, scratch.legs, ray);
+    if (layer.alpha > 0) layers.push_back(layer);
+  }
+  std::sort(layers.begin(), layers.end(), [](const auto& x, const auto& y) { return x.t_first < y.t_first; });
+  VolumeLayer out;
+  for (const VolumeLayer& layer : layers) {
+    if (out.alpha == 0) out.t_first = layer.t_first;
+    out.color += layer.color * (1.0 - out.alpha);
+    out.alpha += layer.alpha * (1.0 - out.alpha);
+  }
+  return out;
+}
+
+}  // namespace deflect

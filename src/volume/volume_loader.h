@@ -1,0 +1,24 @@
+#pragma once
+// The "volume" object of a scene file:
+//   {"type": "volume", "file": "head.nii.gz" | "source": {"voxelize": {...}},
+//    "mode": "dvr" | "mip" | "iso", "transfer_function": "skin" | {...},
+//    "step": 0.5, "iso_value": 80, "shading": true | {...}, "raw": {...},
+//    "max_memory_mb": 4096, "name": "..."}
+// docs/volumes.md documents every key. Errors throw InputError located in the
+// scene file; problems inside a volume file also name that file.
+#include <filesystem>
+#include <functional>
+
+#include "geometry/shape.h"
+#include "scene/json/json_reader.h"
+#include "volume/scene_volume.h"
+
+namespace deflect {
+
+// Reads a shape object (the scene loader's own reader), for voxelize sources.
+using ShapeReader = std::function<ShapePtr(ObjectReader&)>;
+
+// Reads the volume object `r` (whose "type" is "volume") and finishes it.
+SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, const ShapeReader& read_shape);
+
+}  // namespace deflect

@@ -1,0 +1,114 @@
+#pragma once
+// Walks the samples of one volume along a sight ray's legs: samples sit at arc
+// lengths s_k = (k + 1/2) h from the ray's start, h the volume's step, so they
+// are equidistant in the volume's own space along straight and curved parts
+// alike, and a ray leaving one leg continues the same lattice on the next.
+// Straight legs go brick by brick: a brick the caller calls skippable is
+// crossed without sampling, any other is sampled in one tight run. The chords
+// of curved parts are short (a sample or two each), so there each sample just
+// checks its brick.
+#include <cmath>
+#include <limits>
+
+#include "geometry/bounds.h"
+#include "volume/ray_legs.h"
+#include "volume/scene_volume.h"
+
+namespace deflect {
+
+struct MarchSample {
+  float x, y, z;      // index-space position, inside the grid's extent
+  double t;           // sight-ray parameter
+  double dt_ds;       // ray-space length per unit of arc length here (1 outside fields)
+  const RayLeg* leg;  // the leg it lies on
+};
+
+inline bool box_holds(const Vec3& extent, const Vec3& p) {
+  return p[0] >= 0 && p[1] >= 0 && p[2] >= 0 && p[0] <= extent[0] && p[1] <= extent[1] && p[2] <= extent[2];
+}
+
+// skip(brick) -> bool; visit(const MarchSample&) -> bool (false stops the march).
+template <typename Skip, typename Visit>
+void march_volume(const SceneVolume& volume, const std::vector<RayLeg>& legs, const Ray& ray, Skip&& skip,
+                  Visit&& visit) {
+  const VolumeGrid& grid = volume.grid();
+  const BrickMap& bricks = volume.bricks();
+  const Affine3& to_index = grid.world_to_index();
+  const Vec3 extent = grid.index_extent();
+  const Bounds box{{}, extent};
+  const double h = volume.world_step();
+  const float ex = static_cast<float>(extent[0]), ey = static_cast<float>(extent[1]), ez = static_cast<float>(extent[2]);
+  const Ray index_ray{to_index.apply(ray.origin), to_index.apply_direction(ray.direction)};
+  // The index-space end of the previous chord: the next chord starts there.
+  const RayLeg* previous = nullptr;
+  Vec3 previous_end;
+
+  for (const RayLeg& leg : legs) {
+    Vec3 p0, dp;  // index point at the leg's start, and its change per unit of s
+    double dt_ds = 1.0;
+    if (!leg.curved) {
+      p0 = index_ray.at(leg.t0);
+      dp = index_ray.direction;
+      previous = nullptr;
+    } else {
+      p0 = previous && previous->t1 == leg.t0 ? previous_end : to_index.apply(leg.q0);
+      previous_end = to_index.apply(leg.q1);
+      previous = &leg;
+      if (!(leg.length > 0)) continue;
+      dp = (previous_end - p0) / leg.length;
+      dt_ds = (leg.t1 - leg.t0) / leg.length;
+    }
+    // Chords wholly inside the volume need no clipping.
+    Interval inside{0.0, leg.length};
+    if (!leg.curved || !box_holds(extent, p0) || !box_holds(extent, previous_end)) {
+      inside = box.clip({p0, dp}, inside);
+      if (!(inside.lo < inside.hi)) continue;
+    }
+    const double u_end = inside.hi;  // arc length into the leg where it leaves the volume
+    double k = std::ceil((leg.s0 + inside.lo) / h - 0.5);
+
+    if (leg.curved) {
+      for (double u = (k + 0.5) * h - leg.s0; u < u_end; u += h) {
+        const float x = std::clamp(static_cast<float>(p0[0] + dp[0] * u), 0.0f, ex);
+        const float y = std::clamp(static_cast<float>(p0[1] + dp[1] * u), 0.0f, ey);
+        const float z = std::clamp(static_cast<float>(p0[2] + dp[2] * u), 0.0f, ez);
+        if (skip(bricks.brick_of(x, y, z))) continue;
+        if (!visit(MarchSample{x, y, z, leg.t0 + u * dt_ds, dt_ds, &leg})) return;
+      }
+      continue;
+    }
+    for (;;) {
+      double u = (k + 0.5) * h - leg.s0;
+      if (!(u < u_end)) break;
+      Vec3 p = p0 + dp * u;
+      for (int a = 0; a < 3; ++a) p[a] = std::clamp(p[a], 0.0, extent[a]);  // rounding at the faces
+      const auto cell = bricks.brick_coords(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]));
+      // Where the leg leaves this brick.
+      double exit = std::numeric_limits<double>::infinity();
+      for (int a = 0; a < 3; ++a) {
+        const double lo = cell[a] * BrickMap::kBrick;
+        if (dp[a] > 0) exit = std::min(exit, (lo + BrickMap::kBrick - p[a]) / dp[a]);
+        else if (dp[a] < 0) exit = std::min(exit, (lo - p[a]) / dp[a]);
+      }
+      const double u_stop = std::min(u + std::max(exit, 0.0), u_end);
+      // The lattice samples before u_stop; at least this one, so the walk advances.
+      const double last = std::max(k, std::ceil((leg.s0 + u_stop) / h - 0.5) - 1.0);
+      if (skip(bricks.brick_index(cell))) {
+        k = last + 1.0;
+        continue;
+      }
+      // Float steps within one brick: a run is at most a few dozen samples.
+      const float step = static_cast<float>(h);
+      float x = static_cast<float>(p[0]), y = static_cast<float>(p[1]), z = static_cast<float>(p[2]);
+      const float dx = static_cast<float>(dp[0]) * step, dy = static_cast<float>(dp[1]) * step,
+                  dz = static_cast<float>(dp[2]) * step;
+      for (; k <= last; k += 1.0, u += h, x += dx, y += dy, z += dz) {
+        const MarchSample sample{std::clamp(x, 0.0f, ex), std::clamp(y, 0.0f, ey), std::clamp(z, 0.0f, ez),
+                                 leg.t0 + u * dt_ds, dt_ds, &leg};
+        if (!visit(sample)) return;
+      }
+    }
+  }
+}
+
+}  // namespace deflect

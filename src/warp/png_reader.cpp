@@ -1,0 +1,117 @@
+#include "warp/png_reader.h"
+
+#include <png.h>
+
+#include <csetjmp>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+namespace deflect::warp {
+namespace {
+
+// libpng reports errors by longjmp. Everything the jump may cross lives in
+// this plain struct, and the functions that call setjmp create no C++
+// objects, so nothing is skipped or clobbered.
+struct Decode {
+  png_structp png = nullptr;
+  png_infop info = nullptr;
+  char message[256] = "";
+};
+
+void on_error(png_structp png, png_const_charp msg) {
+  auto* d = static_cast<Decode*>(png_get_error_ptr(png));
+  std::snprintf(d->message, sizeof d->message, "%s", msg);
+  png_longjmp(png, 1);
+}
+void on_warning(png_structp, png_const_charp) {}  // e.g. unknown chunks: not our concern
+
+// Reads the header; false when this path does not handle the file.
+bool read_header(Decode& d, int file_channels, const PixelLayout& layout, bool& failed) {
+  if (setjmp(png_jmpbuf(d.png))) {
+    failed = true;
+    return false;
+  }
+  png_read_info(d.png, d.info);
+  const int depth = png_get_bit_depth(d.png, d.info);
+  const int type = png_get_color_type(d.png, d.info);
+  const int channels = png_get_channels(d.png, d.info);
+  const bool plain = (type == PNG_COLOR_TYPE_GRAY || type == PNG_COLOR_TYPE_GRAY_ALPHA ||
+                      type == PNG_COLOR_TYPE_RGB || type == PNG_COLOR_TYPE_RGB_ALPHA) &&
+                     !png_get_valid(d.png, d.info, PNG_INFO_tRNS) &&
+                     png_get_interlace_type(d.png, d.info) == PNG_INTERLACE_NONE;
+  const bool fits = (depth == 8 && layout.type == SampleType::U8) || (depth == 16 && layout.type == SampleType::U16);
+  if (!plain || !fits || channels != file_channels ||
+      png_get_image_width(d.png, d.info) != static_cast<png_uint_32>(layout.width) ||
+      png_get_image_height(d.png, d.info) != static_cast<png_uint_32>(layout.height))
+    return false;
+  if (depth == 16) png_set_swap(d.png);  // PNG stores big-endian
+  png_read_update_info(d.png, d.info);
+  return true;
+}
+
+// Decodes every row; false on a libpng error.
+struct Rows {
+  PixelBuffer* out;
+  RowProgress* progress;
+  int file_channels;
+  png_bytep scratch;  // one file row, when the buffer has an extra channel
+};
+
+bool read_body(Decode& d, const Rows& r) {
+  if (setjmp(png_jmpbuf(d.png))) return false;
+  const int h = r.out->height(), w = r.out->width();
+  const std::size_t sb = sample_bytes(r.out->layout().type);
+  const std::size_t in_px = sb * static_cast<std::size_t>(r.file_channels);
+  const std::size_t out_px = r.out->layout().pixel_bytes();
+  for (int y = 0; y < h; ++y) {
+    if (r.scratch) {
+      png_read_row(d.png, r.scratch, nullptr);
+      auto* dst = reinterpret_cast<png_bytep>(r.out->row(y));
+      for (int x = 0; x < w; ++x)
+        std::memcpy(dst + static_cast<std::size_t>(x) * out_px, r.scratch + static_cast<std::size_t>(x) * in_px,
+                    in_px);
+    } else {
+      png_read_row(d.png, reinterpret_cast<png_bytep>(r.out->row(y)), nullptr);
+    }
+    // Publish in small steps so the warp can follow closely.
+    if (r.progress && ((y + 1) % 32 == 0 || y + 1 == h)) {
+      if (r.progress->failed()) return true;  // the warp gave up: stop quietly
+      r.progress->publish(y + 1);
+    }
+  }
+  png_read_end(d.png, nullptr);
+  return true;
+}
+
+}  // namespace
+
+PngReadResult read_png_rows(const std::filesystem::path& path, int file_channels, PixelBuffer& out,
+                            RowProgress* progress, std::string& error) {
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (!file) return PngReadResult::NotApplicable;  // let OpenImageIO find the words for it
+  Decode d;
+  d.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &d, on_error, on_warning);
+  d.info = d.png ? png_create_info_struct(d.png) : nullptr;
+  PngReadResult result = PngReadResult::NotApplicable;
+  if (d.png && d.info) {
+    png_init_io(d.png, file);
+    bool failed = false;
+    if (read_header(d, file_channels, out.layout(), failed)) {
+      std::vector<png_byte> scratch;
+      if (out.channels() != file_channels)
+        scratch.resize(sample_bytes(out.layout().type) * static_cast<std::size_t>(file_channels) *
+                       static_cast<std::size_t>(out.width()));
+      const Rows rows{&out, progress, file_channels, scratch.empty() ? nullptr : scratch.data()};
+      result = read_body(d, rows) ? PngReadResult::Done : PngReadResult::Failed;
+    } else if (failed) {
+      result = PngReadResult::Failed;
+    }
+  }
+  if (result == PngReadResult::Failed) error = d.message;
+  png_destroy_read_struct(d.png ? &d.png : nullptr, d.info ? &d.info : nullptr, nullptr);
+  std::fclose(file);
+  return result;
+}
+
+}  // namespace deflect::warp

@@ -1,0 +1,170 @@
+// Baking: the baked mesh rendered with straight rays matches the deflected
+// mesh (coverage IoU >= 0.99 at 256x256, close shading); it is crack-free
+// (every edge shared by exactly two triangles, across creases too); it stays
+// within the tolerance of the true deformed surface; and the budget holds.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+
+#include "mesh/bake.h"
+#include "mesh/bake_scene.h"
+#include "mesh/mesh_primitives.h"
+#include "mesh/mesh_shape.h"
+#include "mesh/position_key.h"
+#include "render/renderer.h"
+
+namespace deflect {
+namespace {
+
+Scene sphere_scene(TriangleMesh mesh, std::vector<Deflector> deflectors, int size) {
+  Scene s;
+  s.camera.position = {{0.3, 0.4, 4}};
+  s.camera.look_at = {{0, 0, 0}};
+  s.camera.fov = 45;
+  s.film = {size, size, 1};
+  s.lights.push_back({Light::Type::Directional, {}, {{-0.4, -0.6, -1}}, {{1, 1, 1}}});
+  SceneObject o{std::make_unique<MeshShape>(std::move(mesh)), {}, {}};
+  o.bounds = o.shape->bounds();
+  s.objects.push_back(std::move(o));
+  s.field = DeflectorField(std::move(deflectors));
+  return s;
+}
+
+// Bumps out of the silhouette and the front, and a dent.
+std::vector<Deflector> bumps() {
+  return {Deflector{{{1.15, 0.1, 0}}, {{-0.42, 0, 0}}, 0.7}, Deflector{{{0, 0.3, 1.1}}, {{0, 0, -0.3}}, 0.6},
+          Deflector{{{-0.4, -0.5, 0.55}}, {{-0.15, -0.2, -0.2}}, 0.5}};
+}
+
+// Edges by position: how many triangles use each. 2 everywhere = closed, no T-junctions.
+std::map<std::pair<std::size_t, std::size_t>, int> edge_uses(const TriangleMesh& m) {
+  std::unordered_map<PositionKey, std::size_t, PositionHash> ids;
+  std::vector<std::size_t> id(m.positions.size());
+  for (std::size_t i = 0; i < m.positions.size(); ++i)
+    id[i] = ids.try_emplace(PositionKey::of(m.positions[i]), ids.size()).first->second;
+  std::map<std::pair<std::size_t, std::size_t>, int> uses;
+  for (const auto& t : m.triangles)
+    for (int e = 0; e < 3; ++e) {
+      const std::size_t a = id[t[e]], b = id[t[(e + 1) % 3]];
+      ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  return uses;
+}
+
+void expect_closed(const TriangleMesh& m) {
+  int open = 0;
+  for (const auto& [edge, n] : edge_uses(m)) open += n != 2;
+  EXPECT_EQ(open, 0) << "edges not shared by exactly two triangles";
+}
+
+TEST(MeshBake, BakedMeshRendersLikeTheDeflectedOne) {
+  const Scene deflected = sphere_scene(icosphere({}, 1.0, 4), bumps(), 256);
+  SceneBakeStats stats;
+  std::vector<NamedMesh> baked = bake_scene(deflected, 2'000'000, &stats);
+  ASSERT_EQ(baked.size(), 1u);
+  EXPECT_GT(stats.output_triangles, stats.input_triangles);
+  EXPECT_FALSE(stats.budget_reached);
+  const Scene straight = sphere_scene(std::move(baked[0].mesh), {}, 256);
+
+  const Image a = render(deflected, {}), b = render(straight, {});
+  int both = 0, either = 0;
+  double shading = 0;
+  for (std::size_t p = 0; p < a.pixel_count(); ++p) {
+    const bool ca = a.rgba[4 * p + 3] > 0.5f, cb = b.rgba[4 * p + 3] > 0.5f;
+    both += ca && cb;
+    either += ca || cb;
+    if (ca && cb)
+      for (int c = 0; c < 3; ++c) shading += std::abs(a.rgba[4 * p + c] - b.rgba[4 * p + c]);
+  }
+  const double iou = static_cast<double>(both) / either;
+  EXPECT_GE(iou, 0.99);
+  EXPECT_GT(both, 15000);  // the sphere fills a good part of the frame
+  EXPECT_LT(shading / (3.0 * both), 0.01) << "mean absolute difference per channel";
+}
+
+TEST(MeshBake, NoCracksAcrossSharedEdgesOrCreases) {
+  // A closed sphere (shared vertices) and a box whose faces keep their own
+  // vertices along the crease edges, a field sitting on one of those edges.
+  const TriangleMesh sphere = icosphere({}, 1.0, 2);
+  BakeSettings settings{{1e-3, 0}, {}, 1'000'000};
+  const DeflectorField field(bumps());
+  BakeStats s;
+  const TriangleMesh a = bake_mesh(sphere, field, settings, &s);
+  EXPECT_GT(s.output_triangles, 4 * s.input_triangles);
+  expect_closed(a);
+
+  const TriangleMesh box = box_mesh({{-1, -1, -1}}, {{1, 1, 1}}, 2);
+  const DeflectorField edge({Deflector{{{1.1, 1.1, 0}}, {{-0.3, -0.3, 0.1}}, 0.8}});
+  const TriangleMesh b = bake_mesh(box, edge, settings, &s);
+  EXPECT_GT(s.output_triangles, 4 * s.input_triangles);
+  expect_closed(b);
+}
+
+TEST(MeshBake, StaysWithinTheToleranceOfTheTrueDeformedSurface) {
+  const TriangleMesh sphere = icosphere({}, 1.0, 2);
+  const DeflectorField field(bumps());
+  for (const double tol : {1e-2, 1e-3}) {
+    SCOPED_TRACE(tol);
+    const TriangleMesh baked = bake_mesh(sphere, field, {{tol, 0}, {}, 4'000'000});
+    const MeshShape shape(baked);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(0, 1);
+    double worst = 0;
+    for (int k = 0; k < 3000; ++k) {
+      const auto& t = sphere.triangles[rng() % sphere.triangles.size()];
+      double w1 = u(rng), w2 = u(rng);
+      if (w1 + w2 > 1) w1 = 1 - w1, w2 = 1 - w2;
+      const Vec3 p = sphere.positions[t[0]] * (1 - w1 - w2) + sphere.positions[t[1]] * w1 + sphere.positions[t[2]] * w2;
+      worst = std::max(worst, std::abs(shape.signed_distance(field.inverse(p))));
+    }
+    EXPECT_LE(worst, tol);
+  }
+}
+
+TEST(MeshBake, NoDeflectorsLeavesTheMeshAsItIs) {
+  const TriangleMesh sphere = icosphere({{1, 2, 3}}, 0.5, 2);
+  const TriangleMesh baked = bake_mesh(sphere, DeflectorField{}, {{1e-6, 0}, {}, 1000});
+  EXPECT_EQ(baked.positions, sphere.positions);
+  EXPECT_EQ(baked.triangles, sphere.triangles);
+  EXPECT_EQ(baked.normals, sphere.normals);
+}
+
+TEST(MeshBake, SmallFieldInsideOneBigTriangleIsFound) {
+  // Two triangles 20 units wide; a field of radius 0.3 touches neither corner nor edge.
+  TriangleMesh quad;
+  quad.positions = {{{-10, -10, 0}}, {{10, -10, 0}}, {{10, 10, 0}}, {{-10, 10, 0}}};
+  quad.normals.assign(4, Vec3{{0, 0, 1}});
+  quad.triangles = {{0, 1, 2}, {0, 2, 3}};
+  const DeflectorField field({Deflector{{{2, 3, 0.15}}, {{0, 0, -0.15}}, 0.3}});
+  BakeStats s;
+  const TriangleMesh baked = bake_mesh(quad, field, {{1e-3, 0}, {}, 100'000}, &s);
+  double top = 0;
+  for (const Vec3& p : baked.positions) top = std::max(top, p[2]);
+  EXPECT_GT(top, 0.1);  // the bump is there: T^-1 lifts the plane towards C
+  // Open, but without T-junctions: edges used once lie on the quad's border.
+  std::vector<Vec3> points;
+  std::unordered_map<PositionKey, std::size_t, PositionHash> ids;
+  for (const Vec3& p : baked.positions)
+    if (ids.try_emplace(PositionKey::of(p), points.size()).second) points.push_back(p);
+  for (const auto& [edge, n] : edge_uses(baked)) {
+    const Vec3 &a = points[edge.first], &b = points[edge.second];
+    const bool border = (std::abs(a[0]) == 10 && a[0] == b[0]) || (std::abs(a[1]) == 10 && a[1] == b[1]);
+    EXPECT_EQ(n, border ? 1 : 2);
+  }
+  EXPECT_LT(s.output_triangles, 20'000);  // refined near the field only
+}
+
+TEST(MeshBake, BudgetIsHonouredAndTheResultStaysCrackFree) {
+  const TriangleMesh sphere = icosphere({}, 1.0, 2);
+  const DeflectorField field(bumps());
+  BakeStats s;
+  const TriangleMesh baked = bake_mesh(sphere, field, {{1e-5, 0}, {}, 3000}, &s);
+  EXPECT_TRUE(s.budget_reached);
+  EXPECT_LE(baked.triangle_count(), 3000u);
+  EXPECT_GT(baked.triangle_count(), sphere.triangle_count());
+  expect_closed(baked);
+}
+
+}  // namespace
+}  // namespace deflect

@@ -1,0 +1,259 @@
+// MeshShape against answers computed here: brute-force ray-triangle tests over
+// every triangle, hand-interpolated normals, occlusion with a sphere both ways
+// (straight and through deflectors), and concurrent queries.
+#include <gtest/gtest.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <random>
+
+#include "geometry/box.h"
+#include "geometry/sphere.h"
+#include "mesh/mesh_primitives.h"
+#include "mesh/mesh_shape.h"
+#include "render/renderer.h"
+#include "render/tracer.h"
+
+namespace deflect {
+namespace {
+
+// Moller-Trumbore in double, written out here: t of the hit or nothing.
+std::optional<double> ray_triangle(const Ray& ray, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 e1 = b - a, e2 = c - a, p = cross(ray.direction, e2);
+  const double det = dot(e1, p);
+  if (std::abs(det) < 1e-14) return std::nullopt;
+  const Vec3 s = ray.origin - a;
+  const double u = dot(s, p) / det;
+  if (u < 0 || u > 1) return std::nullopt;
+  const Vec3 q = cross(s, e1);
+  const double v = dot(ray.direction, q) / det;
+  if (v < 0 || u + v > 1) return std::nullopt;
+  return dot(e2, q) / det;
+}
+
+// The brute-force first hit on [lo, hi], and how close the ray passes to any
+// triangle's edge near that hit (float BVH vertices may decide those either way).
+struct Reference {
+  std::optional<double> t;
+  bool ambiguous = false;
+};
+Reference brute_force(const TriangleMesh& m, const Ray& ray, double lo, double hi) {
+  Reference r;
+  for (const auto& tri : m.triangles) {
+    const Vec3 &a = m.positions[tri[0]], &b = m.positions[tri[1]], &c = m.positions[tri[2]];
+    const auto t = ray_triangle(ray, a, b, c);
+    if (t && *t >= lo && *t <= hi && (!r.t || *t < *r.t)) r.t = t;
+  }
+  // Ambiguous: a hit within float rounding of an edge, or of the range's ends.
+  for (const auto& tri : m.triangles) {
+    const Vec3 &a = m.positions[tri[0]], &b = m.positions[tri[1]], &c = m.positions[tri[2]];
+    const Vec3 n = normalize(cross(b - a, c - a));
+    const double dn = dot(ray.direction, n);
+    if (std::abs(dn) < 1e-3) continue;
+    const double t = dot(a - ray.origin, n) / dn;
+    const Vec3 p = ray.at(t);
+    const Vec3 e[3][2] = {{a, b}, {b, c}, {c, a}};
+    for (const auto& [x, y] : e) {
+      const Vec3 d = y - x;
+      const double s = std::clamp(dot(p - x, d) / length_squared(d), 0.0, 1.0);
+      if (length(x + d * s - p) < 1e-5) r.ambiguous = true;
+    }
+    if (std::abs(t - lo) < 1e-5 || std::abs(t - hi) < 1e-5) r.ambiguous = true;
+  }
+  return r;
+}
+
+// A closed sphere and a few loose triangles at odd angles.
+TriangleMesh test_mesh() {
+  TriangleMesh m = icosphere({{0.2, -0.1, 0.3}}, 0.8, 2);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (int k = 0; k < 12; ++k) {
+    const auto base = static_cast<std::uint32_t>(m.positions.size());
+    for (int c = 0; c < 3; ++c) {
+      m.positions.push_back({{u(rng), u(rng), u(rng)}});
+      m.normals.push_back({{0, 0, 1}});
+    }
+    m.triangles.push_back({base, base + 1, base + 2});
+  }
+  return m;
+}
+
+TEST(MeshIntersect, MatchesBruteForceRayTriangleTests) {
+  const TriangleMesh reference = test_mesh();
+  const MeshShape shape(reference);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1), len(0.05, 4);
+  int hits = 0, compared = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Vec3 origin{{3 * u(rng), 3 * u(rng), 3 * u(rng)}};
+    const Vec3 target{{u(rng), u(rng), u(rng)}};
+    const Ray ray{origin, normalize(target - origin)};
+    // Whole rays and short pieces, as the tracer asks for both.
+    const double lo = k % 2 ? 0.0 : len(rng), hi = k % 2 ? 1e30 : lo + len(rng);
+    const Reference ref = brute_force(reference, ray, lo, hi);
+    if (ref.ambiguous) continue;
+    ++compared;
+    const auto got = shape.intersect(ray, {lo, hi});
+    ASSERT_EQ(got.has_value(), ref.t.has_value()) << "ray " << k;
+    if (!got) continue;
+    ++hits;
+    EXPECT_NEAR(*got, *ref.t, 2e-6 * (1 + *ref.t)) << "ray " << k;
+    EXPECT_GE(*got, lo);
+    EXPECT_LE(*got, hi);
+  }
+  EXPECT_GT(compared, 3500);
+  EXPECT_GT(hits, 1000);
+}
+
+TEST(MeshIntersect, NormalIsInterpolatedWithTheHitsBarycentrics) {
+  TriangleMesh m;
+  m.positions = {{{0, 0, 0}}, {{1, 0, 0}}, {{0, 1, 0}}};
+  m.normals = {normalize(Vec3{{-1, 0, 1}}), normalize(Vec3{{1, 0, 1}}), normalize(Vec3{{0, 1, 1}})};
+  m.triangles = {{0, 1, 2}};
+  const MeshShape shape(m);
+  const Ray ray{{{0.2, 0.5, 2}}, {{0, 0, -1}}};
+  const auto t = shape.intersect(ray, {});
+  ASSERT_TRUE(t);
+  EXPECT_NEAR(*t, 2.0, 1e-6);
+  // Barycentrics of (0.2, 0.5): u = 0.2 towards corner 1, v = 0.5 towards corner 2.
+  const Vec3 expected = normalize(m.normals[0] * 0.3 + m.normals[1] * 0.2 + m.normals[2] * 0.5);
+  const Vec3 n = shape.normal_at(ray, *t);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(n[i], expected[i], 1e-6);
+  // normal(p), by the closest triangle, agrees on the surface.
+  const Vec3 np = shape.normal(ray.at(*t));
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(np[i], expected[i], 1e-6);
+}
+
+TEST(MeshIntersect, InsideAndSignedDistanceOfAClosedMesh) {
+  const MeshShape sphere(icosphere({{0, 0, 0}}, 1.0, 3));
+  EXPECT_TRUE(sphere.inside({{0.1, 0.2, -0.3}}));
+  EXPECT_FALSE(sphere.inside({{1.1, 0.2, -0.3}}));
+  EXPECT_NEAR(sphere.signed_distance({{0, 0, 0.5}}), -0.5, 0.01);
+  EXPECT_NEAR(sphere.signed_distance({{0, 2, 0}}), 1.0, 0.01);
+  EXPECT_FALSE(sphere.has_signed_distance());
+}
+
+TEST(MeshIntersect, ConcurrentQueriesAgreeWithSerialOnes) {
+  const MeshShape shape(test_mesh());
+  std::vector<Ray> rays;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int k = 0; k < 20000; ++k) {
+    const Vec3 o{{3 * u(rng), 3 * u(rng), 3}};
+    rays.push_back({o, normalize(Vec3{{u(rng), u(rng), 0}} - o)});
+  }
+  std::vector<double> serial(rays.size()), parallel(rays.size());
+  for (std::size_t k = 0; k < rays.size(); ++k) serial[k] = shape.intersect(rays[k], {}).value_or(-1);
+  tbb::parallel_for(std::size_t{0}, rays.size(),
+                    [&](std::size_t k) { parallel[k] = shape.intersect(rays[k], {}).value_or(-1); });
+  EXPECT_EQ(serial, parallel);
+}
+
+// A mesh wall (x in [-2, 0.2], z = 0) and an analytic sphere at (0.5, 0, z) in
+// one scene: whichever is nearer along the ray wins.
+Scene wall_and_sphere(double sphere_z) {
+  Scene s;
+  TriangleMesh wall;
+  wall.positions = {{{-2, -2, 0}}, {{0.2, -2, 0}}, {{0.2, 2, 0}}, {{-2, 2, 0}}};
+  wall.normals.assign(4, Vec3{{0, 0, 1}});
+  wall.triangles = {{0, 1, 2}, {0, 2, 3}};
+  SceneObject mesh{std::make_unique<MeshShape>(wall), {}, {}};
+  SceneObject ball{std::make_unique<Sphere>(Vec3{{0.5, 0, sphere_z}}, 0.5), {}, {}};
+  s.objects.push_back(std::move(mesh));
+  s.objects.push_back(std::move(ball));
+  for (auto& o : s.objects) o.bounds = o.shape->bounds();
+  return s;
+}
+
+TEST(MeshIntersect, MeshAndSphereOccludeEachOtherStraight) {
+  const Ray ray{{{0.1, 0, 5}}, {{0, 0, -1}}};
+  TraceScratch scratch;
+  const Tolerance tol{1e-4, 0};
+  {
+    const Scene s = wall_and_sphere(1.0);  // sphere in front of the wall
+    const auto hit = Tracer(s).first_hit(ray, {}, tol, scratch);
+    ASSERT_TRUE(hit);
+    EXPECT_EQ(hit->object, 1u);
+    EXPECT_NEAR(hit->t, 5 - 1 - std::sqrt(0.25 - 0.16), 1e-9);  // 0.4 off the centre: half-chord 0.3
+  }
+  {
+    const Scene s = wall_and_sphere(-1.0);  // sphere behind it
+    const auto hit = Tracer(s).first_hit(ray, {}, tol, scratch);
+    ASSERT_TRUE(hit);
+    EXPECT_EQ(hit->object, 0u);
+    EXPECT_NEAR(hit->t, 5.0, 1e-6);
+  }
+}
+
+TEST(MeshIntersect, MeshAndSphereOccludeEachOtherThroughDeflectors) {
+  // One large field holds the sphere and the wall's edge, so the curved part
+  // of each ray meets both; an independent march along T(L(t)) says which one
+  // the ray should see first.
+  for (const double z : {0.8, -0.8}) {
+    SCOPED_TRACE(z);
+    Scene s = wall_and_sphere(z);
+    s.field = DeflectorField({Deflector{{{0.3, 0, 0}}, {{-0.5, 0, 0.2}}, 1.6}});
+    TraceScratch scratch;
+    const Tracer tracer(s);
+    int seen[2] = {0, 0}, mismatches = 0;
+    for (int k = 0; k < 80; ++k) {
+      const Ray ray{{{-1.0 + 0.03 * k, 0.1, 5}}, {{0, 0, -1}}};
+      const auto hit = tracer.first_hit(ray, {}, {1e-6, 0}, scratch);
+      int expected = -1;  // none
+      Vec3 previous = s.field.transform(ray.at(0));
+      for (double t = 1e-4; t < 12 && expected < 0; t += 1e-4) {
+        const Vec3 q = s.field.transform(ray.at(t));
+        if (length(q - Vec3{{0.5, 0, z}}) <= 0.5) expected = 1;
+        if (expected < 0 && previous[2] > 0 && q[2] <= 0) {
+          const double f = previous[2] / (previous[2] - q[2]);
+          const Vec3 c = previous + (q - previous) * f;
+          if (c[0] >= -2 && c[0] <= 0.2 && std::abs(c[1]) <= 2) expected = 0;
+        }
+        previous = q;
+      }
+      const int got = hit ? static_cast<int>(hit->object) : -1;
+      mismatches += got != expected;
+      if (got >= 0) ++seen[got];
+    }
+    EXPECT_LE(mismatches, 2);  // a grazing ray may fall either way of an edge at the march's step
+    EXPECT_GT(seen[0], 5);
+    EXPECT_GT(seen[1], 5);
+  }
+}
+
+// A mesh box and the analytic box it tessellates, rendered through the same
+// deflector, cover the same pixels: curved hits on meshes land where they should.
+TEST(MeshIntersect, DeflectedMeshBoxCoversWhatTheAnalyticBoxCovers) {
+  const auto scene_with = [](ShapePtr shape) {
+    Scene s;
+    s.camera.position = {{1.2, 0.6, 6}};
+    s.camera.look_at = {{1.0, 0, 0}};
+    s.camera.fov = 30;
+    s.film = {96, 72, 1};
+    SceneObject o{std::move(shape), {}, {}};
+    o.bounds = o.shape->bounds();
+    s.objects.push_back(std::move(o));
+    s.field = DeflectorField({Deflector{{{1.3, 0.1, 0.1}}, {{-0.5, 0, 0}}, 0.8}});
+    return s;
+  };
+  const Scene mesh = scene_with(std::make_unique<MeshShape>(box_mesh({{-1, -1, -1}}, {{1, 1, 1}}, 3)));
+  const Scene box = scene_with(std::make_unique<Box>(Vec3{{-1, -1, -1}}, Vec3{{1, 1, 1}}));
+  const Image a = render(mesh, {}), b = render(box, {});
+  int differ = 0, covered = 0;
+  double shading = 0;
+  for (std::size_t p = 0; p < a.pixel_count(); ++p) {
+    const bool ca = a.rgba[4 * p + 3] > 0.5f, cb = b.rgba[4 * p + 3] > 0.5f;
+    differ += ca != cb;
+    if (ca && cb) {
+      ++covered;
+      for (int c = 0; c < 3; ++c) shading += std::abs(a.rgba[4 * p + c] - b.rgba[4 * p + c]);
+    }
+  }
+  EXPECT_LE(differ, 3);
+  EXPECT_GT(covered, 1000);
+  EXPECT_LT(shading / (3 * covered), 0.01);  // flat normals through the same J^T
+}
+
+}  // namespace
+}  // namespace deflect

@@ -1,0 +1,277 @@
+// Loading meshes from scene files: known triangles from an OBJ written here,
+// every supported format, the transform against hand-computed vertices, file
+// colours, relative paths, and refusal of broken and empty files by name.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "mesh/mesh_shape.h"
+#include "scene/json/input_error.h"
+#include "scene/scene_loader.h"
+
+namespace deflect {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kModels = "/usr/share/assimp/models";  // the assimp-testmodels package
+
+class MeshLoader : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("deflect_mesh_loader_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    fs::create_directories((dir_ / name).parent_path());
+    std::ofstream(dir_ / name, std::ios::binary) << text;
+    return dir_ / name;
+  }
+  // A scene holding one object, the JSON given, loaded from dir_.
+  LoadedScene load(const std::string& object) {
+    return load_scene_text(R"({"objects": [)" + object + "]}", "scene.json", dir_);
+  }
+  static const MeshShape& mesh_of(const LoadedScene& s, std::size_t k = 0) {
+    return dynamic_cast<const MeshShape&>(*s.scene.objects.at(k).shape);
+  }
+  // The error message of loading `object`, or "" when it loads.
+  std::string error_of(const std::string& object) {
+    try {
+      load(object);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  fs::path dir_;
+};
+
+// Two triangles making the unit square in z = 0, and one more above it.
+const char* kSquareObj =
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 2\nv 1 0 2\nv 0 1 2\n"
+    "f 1 2 3\nf 1 3 4\nf 5 6 7\n";
+
+TEST_F(MeshLoader, ObjTrianglesArriveAsWritten) {
+  write("square.obj", kSquareObj);
+  const LoadedScene s = load(R"({"type": "mesh", "file": "square.obj"})");
+  const TriangleMesh& m = mesh_of(s).mesh();
+  ASSERT_EQ(m.triangle_count(), 3u);
+  // Every written triangle is there, corners in order up to rotation.
+  const std::vector<std::array<Vec3, 3>> expected = {
+      {{{{0, 0, 0}}, {{1, 0, 0}}, {{1, 1, 0}}}}, {{{{0, 0, 0}}, {{1, 1, 0}}, {{0, 1, 0}}}},
+      {{{{0, 0, 2}}, {{1, 0, 2}}, {{0, 1, 2}}}}};
+  for (const auto& e : expected) {
+    bool found = false;
+    for (const auto& t : m.triangles)
+      for (int r = 0; r < 3 && !found; ++r)
+        found = m.positions[t[r]] == e[0] && m.positions[t[(r + 1) % 3]] == e[1] && m.positions[t[(r + 2) % 3]] == e[2];
+    EXPECT_TRUE(found) << "triangle starting at " << e[0][0] << "," << e[0][1] << "," << e[0][2];
+  }
+  const Bounds b = mesh_of(s).bounds();
+  EXPECT_NEAR(b.lo[2], 0, 1e-5);
+  EXPECT_NEAR(b.hi[2], 2, 1e-5);
+  // No normals in the file: generated. The flat square is lit as flat.
+  EXPECT_NEAR(std::abs(mesh_of(s).normal_at({{{0.3, 0.6, 1}}, {{0, 0, -1}}}, 1.0)[2]), 1.0, 1e-9);
+}
+
+// A tetrahedron written in each plain format by hand: 4 triangles each.
+TEST_F(MeshLoader, ReadsObjPlyStlOffWrittenHere) {
+  const std::string v[4] = {"0 0 0", "1 0 0", "0 1 0", "0 0 1"};
+  write("t.obj", "v " + v[0] + "\nv " + v[1] + "\nv " + v[2] + "\nv " + v[3] + "\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n");
+  write("t.off", "OFF\n4 4 0\n" + v[0] + "\n" + v[1] + "\n" + v[2] + "\n" + v[3] +
+                     "\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
+  write("t.ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                 "element face 4\nproperty list uchar int vertex_indices\nend_header\n" +
+                     v[0] + "\n" + v[1] + "\n" + v[2] + "\n" + v[3] + "\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
+  std::string stl = "solid t\n";
+  const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+  for (const auto& f : faces) {
+    stl += "facet normal 0 0 0\nouter loop\n";
+    for (int k : f) stl += "vertex " + v[k] + "\n";
+    stl += "endloop\nendfacet\n";
+  }
+  write("t.stl", stl + "endsolid t\n");
+  for (const char* name : {"t.obj", "t.off", "t.ply", "t.stl"}) {
+    SCOPED_TRACE(name);
+    const LoadedScene s = load(std::string(R"({"type": "mesh", "file": ")") + name + "\"}");
+    EXPECT_EQ(mesh_of(s).mesh().triangle_count(), 4u);
+    EXPECT_TRUE(mesh_of(s).inside({{0.1, 0.1, 0.1}}));
+    EXPECT_FALSE(mesh_of(s).inside({{0.6, 0.6, 0.6}}));
+  }
+}
+
+TEST_F(MeshLoader, ReadsShippedGltfGlbColladaModels) {
+  const std::pair<const char*, std::size_t> models[] = {
+      {"glTF2/BoxTextured-glTF-Binary/BoxTextured.glb", 12},
+      {"glTF2/BoxTextured-glTF/BoxTextured.gltf", 12},
+      {"Collada/teapots.DAE", 2976},
+      {"PLY/cube_binary.ply", 12},
+      {"OFF/Cube.off", 12},
+      {"STL/sphereWithHole.stl", 285},
+  };
+  for (const auto& [file, triangles] : models) {
+    SCOPED_TRACE(file);
+    if (!fs::exists(kModels / file)) GTEST_SKIP() << "assimp-testmodels is not installed";
+    const LoadedScene s = load(R"({"type": "mesh", "file": ")" + (kModels / file).string() + "\"}");
+    EXPECT_EQ(mesh_of(s).mesh().triangle_count(), triangles);
+  }
+}
+
+TEST_F(MeshLoader, TransformScalesThenRotatesXYZThenTranslates) {
+  write("tri.obj", "v 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\n");
+  // scale (2, 1, 1); Rx(90) sends y to z and z to -y; then + (1, 2, 3).
+  const LoadedScene s = load(R"({"type": "mesh", "file": "tri.obj",
+      "transform": {"scale": [2, 1, 1], "rotate": [90, 0, 0], "translate": [1, 2, 3]}})");
+  const TriangleMesh& m = mesh_of(s).mesh();
+  ASSERT_EQ(m.triangle_count(), 1u);
+  const Vec3 expected[3] = {{{3, 2, 3}}, {{1, 2, 4}}, {{1, 1, 3}}};
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(m.positions[m.triangles[0][k]][i], expected[k][i], 1e-12);
+
+  // Order of the rotations: x first, then y. (0, 1, 0) -Rx(90)-> (0, 0, 1) -Ry(90)-> (1, 0, 0).
+  // The other order would give (0, 0, 1). A uniform number scale doubles it.
+  const LoadedScene t = load(R"({"type": "mesh", "file": "tri.obj", "transform": {"scale": 2, "rotate": [90, 90, 0]}})");
+  const TriangleMesh& n = mesh_of(t).mesh();
+  const Vec3 second = n.positions[n.triangles[0][1]];
+  EXPECT_NEAR(second[0], 2, 1e-12);
+  EXPECT_NEAR(second[1], 0, 1e-12);
+  EXPECT_NEAR(second[2], 0, 1e-12);
+  // Rz last: (1, 0, 0) -Rz(90)-> (0, 1, 0).
+  const LoadedScene u = load(R"({"type": "mesh", "file": "tri.obj", "transform": {"rotate": [0, 0, 90]}})");
+  const Vec3 first = mesh_of(u).mesh().positions[mesh_of(u).mesh().triangles[0][0]];
+  EXPECT_NEAR(first[0], 0, 1e-12);
+  EXPECT_NEAR(first[1], 1, 1e-12);
+}
+
+TEST_F(MeshLoader, NormalsFollowUnevenScaleByTheInverseTranspose) {
+  // A slanted triangle: the plane x + y = 1. Scaling x by 3 gives the plane x/3 + y = 1,
+  // whose normal is (1/3, 1, 0), not the scaled (3, 1, 0).
+  write("slant.obj", "v 1 0 0\nv 0 1 0\nv 0 1 1\nvn 1 1 0\nvn 1 1 0\nvn 1 1 0\nf 1//1 2//2 3//3\n");
+  const LoadedScene s = load(R"({"type": "mesh", "file": "slant.obj", "transform": {"scale": [3, 1, 1]}})");
+  const Vec3 n = mesh_of(s).mesh().normals[0];
+  const Vec3 e = normalize(Vec3{{1.0 / 3, 1, 0}});
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(n[i], e[i], 1e-9);
+}
+
+TEST_F(MeshLoader, FileColourUnlessTheSceneGivesOne) {
+  write("c.mtl", "newmtl paint\nKd 0.2 0.4 0.6\n");
+  write("c.obj", std::string("mtllib c.mtl\nusemtl paint\n") + kSquareObj);
+  const LoadedScene a = load(R"({"type": "mesh", "file": "c.obj"})");
+  EXPECT_EQ(a.scene.objects[0].material.color, (Vec3{{0.2f, 0.4f, 0.6f}}));
+  const LoadedScene b = load(R"({"type": "mesh", "file": "c.obj", "material": {"specular": 0.5}})");
+  EXPECT_EQ(b.scene.objects[0].material.color, (Vec3{{0.2f, 0.4f, 0.6f}}));
+  const LoadedScene c = load(R"({"type": "mesh", "file": "c.obj", "material": {"color": [1, 0, 0]}})");
+  EXPECT_EQ(c.scene.objects[0].material.color, (Vec3{{1, 0, 0}}));
+  // No material in the file: the scene's default colour, not assimp's made-up grey.
+  write("plain.obj", kSquareObj);
+  EXPECT_EQ(load(R"({"type": "mesh", "file": "plain.obj"})").scene.objects[0].material.color, Material{}.color);
+}
+
+TEST_F(MeshLoader, RelativeFilesResolveAgainstTheSceneFolder) {
+  write("models/sq.obj", kSquareObj);
+  write("scenes/scene.json", R"({"objects": [{"type": "mesh", "file": "../models/sq.obj"}]})");
+  // From another working directory, by the scene file's path.
+  const fs::path old = fs::current_path();
+  fs::current_path(fs::temp_directory_path());
+  LoadedScene s;
+  EXPECT_NO_THROW(s = load_scene(dir_ / "scenes/scene.json"));
+  fs::current_path(old);
+  ASSERT_EQ(s.scene.objects.size(), 1u);
+  // An absolute path works from anywhere.
+  EXPECT_NO_THROW(load(R"({"type": "mesh", "file": ")" + (dir_ / "models/sq.obj").string() + "\"}"));
+  // A missing file is named as resolved, with the JSON path.
+  const std::string e = error_of(R"({"type": "mesh", "file": "nope/missing.obj"})");
+  EXPECT_NE(e.find("/objects/0/file"), std::string::npos) << e;
+  EXPECT_NE(e.find((dir_ / "nope/missing.obj").string()), std::string::npos) << e;
+  EXPECT_NE(e.find("does not exist"), std::string::npos) << e;
+}
+
+TEST_F(MeshLoader, BrokenAndEmptyFilesAreRefusedByName) {
+  std::vector<fs::path> bad = {
+      write("empty.obj", ""),
+      write("points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"),               // no faces: an empty mesh
+      write("lines.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\nl 2 3\n"),  // lines only: no surface
+      write("index.obj", "v 0 0 0\nv 1 0 0\nf 1 2 9\n"),                // face index out of range
+      write("garbage.ply", "ply\nformat ascii 1.0\nelement vertex 3\nend_header\nxyz\n"),
+      write("zero.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n"),
+      // Headers promising far more than the file holds are refused before assimp reserves memory.
+      write("huge.ply", "ply\nformat ascii 1.0\nelement vertex 353535235358\nproperty float x\nproperty float y\n"
+                        "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                        "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+      write("huge.off", "OFF\n4000000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+      write("notamesh.txt", "hello\n"),
+  };
+  // assimp-testmodels' invalid files (malformed2.obj is not among them: it only names a
+  // missing material, and loads) and a glTF with infinite coordinates.
+  for (const char* f : {"invalid/empty.obj", "invalid/malformed.obj", "invalid/empty.off", "invalid/OutOfMemory.off",
+                        "invalid/empty.ply", "invalid/empty.3ds", "invalid/empty.x", "invalid/empty.smd",
+                        "invalid/empty.ase", "invalid/empty.lwo", "invalid/empty.md5mesh", "invalid/empty.raw",
+                        "invalid/emptyIrrMesh.xml", "invalid/readme.txt", "OFF/invalid.off",
+                        "glTF2/BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb", "PLY/points.ply"})
+    if (fs::exists(kModels / f)) bad.push_back(kModels / f);
+  for (const fs::path& file : bad) {
+    SCOPED_TRACE(file.string());
+    const std::string e = error_of(R"({"type": "mesh", "file": ")" + file.string() + "\"}");
+    ASSERT_FALSE(e.empty()) << "loaded";
+    EXPECT_NE(e.find(file.string()), std::string::npos) << e;
+    EXPECT_EQ(e.rfind("scene.json:1:", 0), 0u) << e;  // file:line:col of the "file" value
+    EXPECT_NE(e.find("/objects/0/file:"), std::string::npos) << e;
+  }
+  EXPECT_NE(error_of(R"({"type": "mesh", "file": "zero.off"})").find("no"), std::string::npos);
+  EXPECT_NE(error_of(R"({"type": "mesh", "file": "huge.ply"})").find("353535235358 vertex elements"), std::string::npos);
+}
+
+TEST_F(MeshLoader, SchemaErrorsAreNamed) {
+  write("sq.obj", kSquareObj);
+  EXPECT_NE(error_of(R"({"type": "mesh", "file": "sq.obj", "tranform": {}})").find("did you mean \"transform\""),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"type": "mesh", "file": "sq.obj", "transform": {"scael": 2}})").find("did you mean \"scale\""),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"type": "mesh", "file": "sq.obj", "transform": {"scale": [1, 0, 1]}})").find("zero"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"type": "mesh"})").find("missing required key \"file\""), std::string::npos);
+  EXPECT_NE(error_of(R"({"type": "mesh", "file": "sq.obj", "subdivide": -1})").find("/objects/0/subdivide"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"type": "msh", "file": "sq.obj"})").find("did you mean \"mesh\""), std::string::npos);
+  EXPECT_NE(error_of(R"({"type": "csg", "operation": "union", "children": [
+      {"type": "sphere", "center": [0, 0, 0], "radius": 1}, {"type": "mesh", "file": "sq.obj"}]})")
+                .find("cannot be a CSG child"),
+            std::string::npos);
+}
+
+TEST_F(MeshLoader, SubdivideMultipliesTrianglesByFourPerLevel) {
+  write("sq.obj", kSquareObj);
+  const LoadedScene s = load(R"({"type": "mesh", "file": "sq.obj", "subdivide": 2})");
+  const TriangleMesh& m = mesh_of(s).mesh();
+  EXPECT_EQ(m.triangle_count(), 3u * 16u);
+  // The shape is unchanged: every vertex still lies in one of the two planes.
+  for (const Vec3& p : m.positions) EXPECT_TRUE(p[2] == 0.0 || p[2] == 2.0);
+}
+
+TEST_F(MeshLoader, GeneratedNormalsAreSmoothBelowTheCreaseAngleOnly) {
+  // A cube (OFF, shared corners, no normals): 90-degree edges stay sharp.
+  write("cube.off", "OFF\n8 12 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
+                    "3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n3 2 3 7\n3 2 7 6\n"
+                    "3 1 2 6\n3 1 6 5\n3 0 4 7\n3 0 7 3\n");
+  const LoadedScene s = load(R"({"type": "mesh", "file": "cube.off"})");
+  // Near a corner of the top face the normal is still straight up.
+  const Vec3 n = mesh_of(s).normal_at({{{0.99, 0.98, 2}}, {{0, 0, -1}}}, 1.0);
+  EXPECT_NEAR(std::abs(n[2]), 1.0, 1e-9);
+  EXPECT_EQ(mesh_of(s).mesh().positions.size(), 24u);  // each corner split three ways
+
+  // A fan of faces 30 degrees apart (a shallow roof) is smoothed across its ridge.
+  write("roof.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0.2679\nv 1 1 0.2679\nv 0 2 0\nv 1 2 0\n"
+                    "f 1 2 4\nf 1 4 3\nf 3 4 6\nf 3 6 5\n");
+  const LoadedScene r = load(R"({"type": "mesh", "file": "roof.obj"})");
+  const Vec3 ridge = mesh_of(r).normal_at({{{0.5, 1, 5}}, {{0, 0, -1}}}, 5 - 0.2679);
+  EXPECT_NEAR(std::abs(ridge[2]), 1.0, 1e-3);  // the average of the two slopes: straight up
+}
+
+}  // namespace
+}  // namespace deflect

@@ -1,0 +1,71 @@
+// Volumes and surfaces in one frame: a surface hit ends the volume integration
+// at its depth, alpha is the accumulated opacity, colours are composited over
+// the background.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "geometry/box.h"
+#include "render/renderer.h"
+
+namespace deflect {
+namespace {
+
+constexpr double kAlpha = 0.1;  // per voxel-length
+constexpr double kVoxel = 0.1;
+
+// Constant material over x, y in [-1, 1] and z in [z0, 1], voxels of kVoxel.
+SceneVolume slab(double z0) {
+  const int n = 21, nz = static_cast<int>(std::lround((1 - z0) / kVoxel)) + 1;
+  Affine3 a;
+  for (int k = 0; k < 3; ++k) a.linear(k, k) = kVoxel;
+  a.offset = {{-1, -1, z0}};
+  auto grid = std::make_shared<const VolumeGrid>(GridSize{n, n, nz}, std::vector<float>(static_cast<std::size_t>(n * n * nz), 1.0f), a);
+  VolumeSettings s;
+  s.transfer = TransferFunction({{1.0, {{0.2, 0.6, 1.0}}}}, {{1.0, kAlpha}});
+  s.shading.enabled = false;
+  return SceneVolume(grid, s);
+}
+
+Scene scene_with(double z0, bool box) {
+  Scene scene;
+  scene.camera.type = Camera::Type::Orthographic;
+  scene.camera.position = {{0, 0, 5}};
+  scene.camera.height = 3;
+  scene.film = {30, 30, 1};
+  scene.background = {{0.5, 0.25, 0.0}};
+  scene.lights.push_back({Light::Type::Directional, {}, {{0, 0, -1}}, {{1, 1, 1}}});
+  if (box) {
+    SceneObject o;
+    o.shape = std::make_unique<Box>(Vec3{{-0.5, -0.5, -1.5}}, Vec3{{0.5, 0.5, 0.0}});
+    o.bounds = o.shape->bounds();
+    scene.objects.push_back(std::move(o));
+  }
+  scene.volumes.push_back(slab(z0));
+  return scene;
+}
+
+TEST(VolumeComposite, SurfaceEndsTheIntegrationAndAlphaIsTheOpacity) {
+  const Image full = render(scene_with(-1.0, true), {});
+  const Image front = render(scene_with(0.0, true), {});  // only the material in front of the box
+  const Image bare = render(scene_with(-1.0, false), {});
+  const auto px = [](const Image& im, int i, int j) { return im.pixel(i, j); };
+  // Centre pixels see the box: what lies behind its face must not matter.
+  for (int c = 0; c < 4; ++c) EXPECT_FLOAT_EQ(px(full, 15, 15)[c], px(front, 15, 15)[c]) << c;
+  EXPECT_FLOAT_EQ(px(full, 15, 15)[3], 1.0f);
+  // Two units of material in front of the background: alpha = 1 - (1 - a)^(2 / voxel).
+  const double a = 1 - std::pow(1 - kAlpha, 2.0 / kVoxel);
+  EXPECT_NEAR(px(full, 6, 15)[3], a, 1e-4);
+  EXPECT_NEAR(px(front, 6, 15)[3], 1 - std::pow(1 - kAlpha, 1.0 / kVoxel), 1e-4);
+  // Colour: the premultiplied material over the background.
+  const double expected[3] = {0.2 * a + 0.5 * (1 - a), 0.6 * a + 0.25 * (1 - a), 1.0 * a};
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(px(full, 6, 15)[c], expected[c], 1e-4) << c;
+  // Without the box the centre shows the whole slab, like the sides.
+  EXPECT_NEAR(px(bare, 15, 15)[3], a, 1e-4);
+  // Outside the volume: the background, transparent.
+  EXPECT_FLOAT_EQ(px(full, 0, 0)[3], 0.0f);
+  EXPECT_FLOAT_EQ(px(full, 0, 0)[0], 0.5f);
+}
+
+}  // namespace
+}  // namespace deflect

@@ -1,0 +1,138 @@
+// The "volume" scene object: files, transfer functions (points, presets,
+// ParaView colour maps), voxelize sources, and the errors a scene author sees.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "scene/json/input_error.h"
+#include "scene/scene_loader.h"
+#include "volume_test_files.h"
+
+namespace deflect {
+namespace {
+
+using namespace deflect::test;
+
+// A small int16 NIfTI file with values 0..100 along i.
+std::string small_nifti() {
+  static const std::string path = [] {
+    NiftiFields f;
+    f.dim[1] = f.dim[2] = f.dim[3] = 6;
+    std::vector<std::int16_t> v;
+    for (int k = 0; k < 216; ++k) v.push_back(static_cast<std::int16_t>(20 * (k % 6)));
+    return write_file("loader.nii", concat(nifti1_header(f), pack(v))).string();
+  }();
+  return path;
+}
+
+LoadedScene load(const std::string& volume_json) {
+  const std::string text = R"({"objects": [)" + volume_json + "]}";
+  return load_scene_text(text, "test.json", scratch_dir(), {});
+}
+
+std::string volume(const std::string& extra) {
+  return R"({"type": "volume", "file": ")" + small_nifti() + "\"" + (extra.empty() ? "" : ", " + extra) + "}";
+}
+
+// Expects an InputError located in the scene whose message contains `what`.
+void expect_error(const std::string& volume_json, const std::string& what) {
+  try {
+    (void)load(volume_json);
+    ADD_FAILURE() << "loaded without error, expected: " << what;
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind("test.json:", 0), 0u) << message;
+    EXPECT_NE(message.find(what), std::string::npos) << message;
+  }
+}
+
+TEST(VolumeLoader, ReadsAFileWithPointsModeAndStep) {
+  const LoadedScene s = load(volume(R"("mode": "mip", "step": 0.25,
+      "transfer_function": {"color": [[0, 0, 0, 0], [100, 1, 0.5, 0.25]], "opacity": [[0, 0], [100, 0.8]]})"));
+  ASSERT_EQ(s.scene.volumes.size(), 1u);
+  EXPECT_TRUE(s.scene.objects.empty());
+  const SceneVolume& v = s.scene.volumes[0];
+  EXPECT_EQ(v.settings().mode, VolumeMode::Mip);
+  EXPECT_DOUBLE_EQ(v.settings().step, 0.25);
+  EXPECT_FALSE(v.settings().shading.enabled);
+  EXPECT_NEAR(v.settings().transfer.opacity(50), 0.4, 1e-12);
+  EXPECT_NEAR(v.settings().transfer.color(50)[1], 0.25, 1e-12);
+  EXPECT_FLOAT_EQ(v.grid().max_value(), 100.0f);
+}
+
+TEST(VolumeLoader, PresetsOverTheDataRangeOrAGivenRange) {
+  const LoadedScene grey = load(volume(""));
+  EXPECT_NEAR(grey.scene.volumes[0].settings().transfer.opacity(50), 0.5, 1e-12);  // grey over 0..100
+  const LoadedScene bone = load(volume(R"("transfer_function": {"preset": "bone", "range": [40, 60]})"));
+  EXPECT_NEAR(bone.scene.volumes[0].settings().transfer.opacity(30), 0.0, 1e-12);
+  EXPECT_NEAR(bone.scene.volumes[0].settings().transfer.opacity(70), 0.95, 1e-12);
+  const LoadedScene skin = load(volume(R"("transfer_function": "skin", "mode": "iso", "iso_value": 30)"));
+  EXPECT_NEAR(skin.scene.volumes[0].settings().transfer.opacity(100), 0.3, 1e-12);
+  EXPECT_DOUBLE_EQ(skin.scene.volumes[0].settings().iso_value, 30);
+}
+
+TEST(VolumeLoader, ImportsParaViewColourMaps) {
+  write_file("maps.json", text(R"([
+    {"Name": "Other", "RGBPoints": [0, 1, 1, 1, 1, 1, 1, 1]},
+    {"Name": "Test", "ColorSpace": "RGB", "RGBPoints": [-1, 0, 0, 0, 1, 1, 0.5, 0.04045],
+     "Points": [-1, 0, 0.5, 0, 1, 0.6, 0.5, 0]}])"));
+  const LoadedScene s = load(volume(R"("transfer_function": {"paraview": "maps.json", "name": "Test", "range": [0, 100]})"));
+  const TransferFunction& tf = s.scene.volumes[0].settings().transfer;
+  // sRGB 0.5 is linear 0.2140; 0.04045 is the segment joint, linear 0.04045 / 12.92.
+  EXPECT_NEAR(tf.color(100)[1], 0.21404114, 1e-6);
+  EXPECT_NEAR(tf.color(100)[2], 0.04045 / 12.92, 1e-9);
+  EXPECT_NEAR(tf.color(50)[0], 0.5, 1e-9);        // -1..1 rescaled onto 0..100
+  EXPECT_NEAR(tf.opacity(100), 0.6, 1e-12);
+  const LoadedScene first = load(volume(R"("transfer_function": {"paraview": "maps.json", "opacity": [[0, 0.1]]})"));
+  EXPECT_NEAR(first.scene.volumes[0].settings().transfer.color(0.5)[0], 1.0, 1e-12);
+  expect_error(volume(R"("transfer_function": {"paraview": "maps.json", "name": "Nope"})"),
+               "no colour map named \"Nope\" (the file has \"Other\", \"Test\")");
+  expect_error(volume(R"("transfer_function": {"paraview": "maps.json", "name": "Other"})"), "has no opacities");
+}
+
+TEST(VolumeLoader, VoxelizesShapes) {
+  const LoadedScene s = load(R"({"type": "volume", "mode": "iso", "iso_value": 0.5,
+      "source": {"voxelize": {"shape": {"type": "sphere", "center": [1, 0, 0], "radius": 0.5}, "resolution": 33}}})");
+  const VolumeGrid& g = s.scene.volumes[0].grid();
+  EXPECT_EQ(g.size()[0], 33);
+  const Vec3 centre = g.world_to_index().apply({{1, 0, 0}});
+  EXPECT_FLOAT_EQ(g.sample(centre), 1.0f);
+  // The iso-value 0.5 lies on the sphere.
+  EXPECT_NEAR(g.sample(g.world_to_index().apply({{1.5, 0, 0}})), 0.5, 0.02);
+  EXPECT_FLOAT_EQ(g.sample(Vec3{}), 0.0f);
+  expect_error(R"({"type": "volume", "source": {"voxelize": {"shape": {"type": "plane"}}}})", "unbounded");
+  expect_error(R"({"type": "volume", "source": {"voxelize": {"shape": {"type": "sphere", "center": [0, 0, 0], "radius": 1},
+      "resolution": 1}}})", "resolution: must lie in 2..2048");
+}
+
+TEST(VolumeLoader, ErrorsNameTheSceneKeyAndTheFile) {
+  expect_error(volume(R"("mode": "volumetric")"), "/objects/0/mode: unknown mode \"volumetric\"");
+  expect_error(volume(R"("stpe": 1)"), "unknown key \"stpe\"; did you mean \"step\"?");
+  expect_error(volume(R"("step": 0)"), "/objects/0/step: the sample spacing");
+  expect_error(volume(R"("iso_value": 3)"), "only iso volumes take an iso_value");
+  expect_error(volume(R"("transfer_function": "skni")"), "unknown preset \"skni\" (use \"grey\", \"skin\", \"bone\")");
+  expect_error(volume(R"("transfer_function": {"color": [[0, 1, 1, 1]], "opacity": [[0, 1.5]]})"),
+               "opacity 1.5 lies outside [0, 1]");
+  expect_error(volume(R"("transfer_function": {"color": [[0, 1, 1]], "opacity": [[0, 1]]})"),
+               "expected [value, r, g, b]");
+  expect_error(volume(R"("transfer_function": {"preset": "bone", "color": [[0, 1, 1, 1]]})"), "exactly one of");
+  expect_error(volume(R"("mode": "mip", "shading": true)"), "mip volumes are not shaded");
+  expect_error(R"({"type": "volume"})", "exactly one of \"file\" and \"source\"");
+  expect_error(R"({"type": "volume", "file": "absent.nii.gz"})", "/objects/0/file: ");
+  expect_error(R"({"type": "volume", "file": "absent.nii.gz"})", "absent.nii.gz: no such file");
+  const Bytes good = read_file(small_nifti());
+  write_file("cut_loader.nii", Bytes(good.begin(), good.end() - 10));
+  expect_error(R"({"type": "volume", "file": "cut_loader.nii"})", "cut_loader.nii: truncated");
+  write_file("v.raw", Bytes(27, 1));
+  expect_error(R"({"type": "volume", "file": "v.raw", "raw": {"dimensions": [3, 3, 3], "type": "uint12"}})",
+               "unknown voxel type \"uint12\" (use uint8, int8, uint16, int16, uint32, int32, uint64, int64, float32");
+  const LoadedScene raw = load(R"({"type": "volume", "file": "v.raw", "raw": {"dimensions": [3, 3, 3], "type": "uint8"}})");
+  EXPECT_FLOAT_EQ(raw.scene.volumes[0].grid().at(2, 2, 2), 1.0f);
+  expect_error(R"({"type": "volume", "file": "v.raw", "max_memory_mb": 0.00001,
+                  "raw": {"dimensions": [3, 3, 3], "type": "uint8"}})", "max_memory_mb");
+  expect_error(R"({"type": "csg", "operation": "union", "children": [{"type": "volume"}, {"type": "sphere",
+                  "center": [0, 0, 0], "radius": 1}]})", "a volume is not a surface");
+}
+
+}  // namespace
+}  // namespace deflect

@@ -1,0 +1,277 @@
+// The volume readers against files written independently (volume_test_files.h):
+// known headers, orientations and scalings, and every kind of bad file.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "volume/volume_readers.h"
+#include "volume_test_files.h"
+
+namespace deflect {
+namespace {
+
+using namespace deflect::test;
+
+// A 3x4x5 int16 ramp: the value tells where a voxel sits, i fastest.
+std::vector<std::int16_t> ramp() {
+  std::vector<std::int16_t> v;
+  for (int k = 0; k < 5; ++k)
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 3; ++i) v.push_back(static_cast<std::int16_t>(i + 10 * j + 100 * k));
+  return v;
+}
+
+void expect_affine(const VolumeGrid& g, const double (&m)[3][4]) {
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(g.index_to_world().linear(r, c), m[r][c], 1e-6) << r << "," << c;
+    EXPECT_NEAR(g.index_to_world().offset[r], m[r][3], 1e-6) << r;
+  }
+}
+
+// Expects a VolumeFileError whose message names the file and contains `what`.
+template <typename Read>
+void expect_refusal(const std::filesystem::path& file, const std::string& what, Read&& read) {
+  try {
+    read();
+    ADD_FAILURE() << "read " << file << " without error, expected: " << what;
+  } catch (const VolumeFileError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+    EXPECT_NE(message.find(what), std::string::npos) << message;
+  }
+}
+void expect_nifti_refusal(const std::filesystem::path& file, const std::string& what) {
+  expect_refusal(file, what, [&] { (void)read_volume_file(file, {}); });
+}
+
+TEST(NiftiReader, SformWinsOverQformAndSlopeInterceptApply) {
+  NiftiFields f;
+  f.slope = 2, f.intercept = -3;
+  f.qform_code = 1, f.quatern[2] = 0.5;  // some other orientation, to be ignored
+  f.sform_code = 2;
+  const double srow[3][4] = {{0, -2, 0, 10}, {1.5, 0, 0, -20}, {0, 0.5, 3, 5}};
+  std::memcpy(f.srow, srow, sizeof srow);
+  const auto file = write_file("sform.nii", concat(nifti1_header(f), pack(ramp())));
+  const VolumeGrid g = read_volume_file(file, {});
+  EXPECT_EQ(g.size(), (GridSize{3, 4, 5}));
+  expect_affine(g, srow);
+  EXPECT_FLOAT_EQ(g.at(2, 3, 4), 2.0f * 432 - 3);
+  EXPECT_FLOAT_EQ(g.at(1, 0, 2), 2.0f * 201 - 3);
+  EXPECT_FLOAT_EQ(g.min_value(), -3.0f);
+}
+
+TEST(NiftiReader, QformQuaternionWithLeftHandedQfac) {
+  NiftiFields f;
+  f.qform_code = 1;
+  // 90 degrees about z: (b, c, d) = (0, 0, sin 45), a = cos 45.
+  f.quatern[2] = std::sin(std::numbers::pi / 4);
+  f.qoffset[0] = 7, f.qoffset[1] = -8, f.qoffset[2] = 9;
+  const double pix[8] = {-1, 2, 3, 4, 0, 0, 0, 0};  // qfac = -1 flips k
+  std::memcpy(f.pixdim, pix, sizeof pix);
+  const auto file = write_file("qform.nii", concat(nifti1_header(f), pack(ramp())));
+  const VolumeGrid g = read_volume_file(file, {});
+  // R = [[0,-1,0],[1,0,0],[0,0,1]], columns scaled by (2, 3, -4).
+  const double expected[3][4] = {{0, -3, 0, 7}, {2, 0, 0, -8}, {0, 0, -4, 9}};
+  expect_affine(g, expected);
+}
+
+TEST(NiftiReader, PixdimOnlyAndUnitsInMetres) {
+  NiftiFields f;
+  const double pix[8] = {1, 0.002, 0.003, 0.001, 0, 0, 0, 0};
+  std::memcpy(f.pixdim, pix, sizeof pix);
+  f.units = 1;  // metres: read as millimetres
+  const auto file = write_file("pixdim.nii", concat(nifti1_header(f), pack(ramp())));
+  const VolumeGrid g = read_volume_file(file, {});
+  const double expected[3][4] = {{2, 0, 0, 0}, {0, 3, 0, 0}, {0, 0, 1, 0}};
+  expect_affine(g, expected);
+  EXPECT_NEAR(g.voxel_length(), std::cbrt(6.0), 1e-6);  // pixdim is a float
+}
+
+TEST(NiftiReader, BigEndianUint16AndGzip) {
+  NiftiFields f;
+  f.big_endian = true;
+  f.datatype = 512, f.bitpix = 16;
+  std::vector<std::uint16_t> data;
+  for (std::int16_t v : ramp()) data.push_back(static_cast<std::uint16_t>(60000 - v));
+  const Bytes bytes = concat(nifti1_header(f), pack(data, true));
+  const auto gz = write_gzip("be.nii.gz", bytes);
+  const VolumeGrid g = read_volume_file(gz, {});
+  EXPECT_FLOAT_EQ(g.at(2, 1, 3), 60000.0f - 312);
+  EXPECT_FLOAT_EQ(g.max_value(), 60000.0f);
+}
+
+TEST(NiftiReader, Nifti2Float32AndUint8) {
+  NiftiFields f;
+  f.datatype = 16, f.bitpix = 32;
+  f.vox_offset = 544;
+  f.sform_code = 1;
+  const double srow[3][4] = {{0.5, 0, 0, -1}, {0, 0.5, 0, -2}, {0, 0, 0.5, -3}};
+  std::memcpy(f.srow, srow, sizeof srow);
+  std::vector<float> data;
+  for (std::int16_t v : ramp()) data.push_back(0.25f * v);
+  const VolumeGrid g = read_volume_file(write_file("two.nii", concat(nifti2_header(f), pack(data))), {});
+  expect_affine(g, srow);
+  EXPECT_FLOAT_EQ(g.at(1, 2, 3), 0.25f * 321);
+
+  f.datatype = 2, f.bitpix = 8;
+  std::vector<std::uint8_t> bytes;
+  for (std::int16_t v : ramp()) bytes.push_back(static_cast<std::uint8_t>(v % 251));
+  const VolumeGrid u = read_volume_file(write_gzip("two8.nii.gz", concat(nifti2_header(f), pack(bytes))), {});
+  EXPECT_FLOAT_EQ(u.at(2, 3, 4), 432 % 251);
+}
+
+TEST(NiftiReader, RefusesBadFiles) {
+  const Bytes good = concat(nifti1_header({}), pack(ramp()));
+  Bytes cut(good.begin(), good.end() - 7);
+  expect_nifti_refusal(write_file("cut.nii", cut), "truncated");
+  expect_nifti_refusal(write_file("short.nii", Bytes(good.begin(), good.begin() + 200)), "truncated");
+  const Bytes gz = read_file(write_gzip("whole.nii.gz", good));
+  expect_nifti_refusal(write_file("cut.nii.gz", Bytes(gz.begin(), gz.begin() + static_cast<long>(gz.size() / 2))),
+                       "truncated");
+  Bytes corrupt = gz;
+  for (std::size_t k = 20; k < 40 && k < corrupt.size(); ++k) corrupt[k] ^= 0x5a;
+  expect_nifti_refusal(write_file("corrupt.nii.gz", corrupt), "corrupt gzip data");
+  expect_nifti_refusal(write_file("junk.nii", text(std::string(400, 'x'))), "not a NIfTI file");
+
+  const auto with = [&](auto change, const char* name) {
+    NiftiFields f;
+    change(f);
+    return write_file(name, concat(nifti1_header(f), pack(ramp())));
+  };
+  expect_nifti_refusal(with([](NiftiFields& f) { f.bitpix = 8; }, "bitpix.nii"), "bitpix is 8");
+  expect_nifti_refusal(with([](NiftiFields& f) { f.datatype = 32, f.bitpix = 64; }, "complex.nii"),
+                       "unsupported: datatype 32 (complex64)");
+  expect_nifti_refusal(with([](NiftiFields& f) { f.datatype = 128, f.bitpix = 24; }, "rgb.nii"), "rgb24");
+  expect_nifti_refusal(with([](NiftiFields& f) { f.datatype = 77; }, "unknown.nii"), "unknown NIfTI datatype 77");
+  expect_nifti_refusal(with([](NiftiFields& f) { f.dim[0] = 4, f.dim[4] = 3; }, "frames.nii"), "3 volumes");
+  expect_nifti_refusal(with([](NiftiFields& f) { f.dim[0] = 2; }, "flat.nii"), "not a volume");
+  expect_nifti_refusal(with([](NiftiFields& f) { f.dim[2] = 0; }, "zero.nii"), "dim[2] = 0");
+  expect_nifti_refusal(with([](NiftiFields& f) { f.pixdim[3] = 0; }, "pix0.nii"), "pixdim[3] = 0");
+  expect_nifti_refusal(with([](NiftiFields& f) { f.sform_code = 1, f.srow[2][2] = 0; }, "singular.nii"),
+                       "singular");
+  NiftiFields low;
+  low.vox_offset = 352;
+  Bytes lowh = nifti1_header(low);
+  put<float>(lowh, 108, 100.0f);
+  expect_nifti_refusal(write_file("offset.nii", concat(lowh, pack(ramp()))), "vox_offset 100");
+  Bytes pair = good;
+  std::memcpy(pair.data() + 344, "ni1\0", 4);
+  expect_nifti_refusal(write_file("pair.nii", pair), "separate .img file");
+}
+
+TEST(NiftiReader, RefusesTooLargeBeforeAllocating) {
+  NiftiFields f;
+  f.dim[1] = 30000, f.dim[2] = 30000, f.dim[3] = 30000;
+  // Only a header: were the reader to allocate first, this would fail differently.
+  const auto file = write_file("huge.nii", nifti1_header(f));
+  expect_nifti_refusal(file, "max_memory_mb");
+  NiftiFields g;
+  g.vox_offset = 544;
+  g.dim[1] = g.dim[2] = g.dim[3] = std::int64_t{1} << 40;  // NIfTI-2: products overflow 64 bits
+  expect_nifti_refusal(write_file("huge2.nii", nifti2_header(g)), "more than the limit");
+  VolumeReadOptions small;
+  small.max_bytes = 100;  // 3x4x5 float32 voxels need 240 bytes
+  const auto ok = write_file("small.nii", concat(nifti1_header({}), pack(ramp())));
+  expect_refusal(ok, "limit of", [&] { (void)read_volume_file(ok, small); });
+}
+
+std::string nrrd_header(const std::string& type, const std::string& encoding, const std::string& extra) {
+  return "NRRD0004\n# written by the test\ntype: " + type + "\ndimension: 3\nsizes: 3 4 5\nencoding: " + encoding +
+         "\n" + extra;
+}
+
+TEST(NrrdReader, AttachedRawInLpsSpaceBecomesRas) {
+  const std::string h = nrrd_header("short", "raw",
+                                    "endian: big\nspace: left-posterior-superior\n"
+                                    "space directions: (0.5,0,0) (0,2,0) (0,0.25,1)\nspace origin: (10,20,30)\n"
+                                    "kinds: domain domain domain\n\n");
+  const VolumeGrid g = read_volume_file(write_file("lps.nrrd", concat(text(h), pack(ramp(), true))), {});
+  const double expected[3][4] = {{-0.5, 0, 0, -10}, {0, -2, -0.25, -20}, {0, 0, 1, 30}};
+  expect_affine(g, expected);
+  EXPECT_FLOAT_EQ(g.at(2, 3, 4), 432);
+}
+
+TEST(NrrdReader, AttachedGzipAndDetachedHeaders) {
+  std::vector<float> data;
+  for (std::int16_t v : ramp()) data.push_back(v * 0.5f);
+  const Bytes raw = pack(data);
+  const std::string h = nrrd_header("float", "gzip", "endian: little\nspacings: 1 2 3\n\n");
+  const Bytes gz = read_file(write_gzip("payload.gz", raw));
+  const VolumeGrid a = read_volume_file(write_file("attached.nrrd", concat(text(h), gz)), {});
+  const double spaced[3][4] = {{1, 0, 0, 0}, {0, 2, 0, 0}, {0, 0, 3, 0}};
+  expect_affine(a, spaced);
+  EXPECT_FLOAT_EQ(a.at(1, 1, 1), 55.5f);
+
+  // Detached: raw data after a 16-byte preamble, and gzip data; no blank line needed.
+  write_file("detached.raw", concat(Bytes(16, 7), raw));
+  const VolumeGrid b = read_volume_file(
+      write_file("raw.nhdr", text(nrrd_header("float", "raw", "endian: little\nbyte skip: 16\ndata file: detached.raw\n"))),
+      {});
+  EXPECT_FLOAT_EQ(b.at(2, 3, 4), 216.0f);
+  write_gzip("detached.raw.gz", raw);
+  const VolumeGrid c = read_volume_file(
+      write_file("gz.nhdr", text(nrrd_header("float", "gzip", "endian: little\ndatafile: detached.raw.gz\n"))), {});
+  EXPECT_FLOAT_EQ(c.at(2, 3, 4), 216.0f);
+  // byte skip -1: the data are the file's last bytes.
+  const VolumeGrid d = read_volume_file(
+      write_file("tail.nhdr", text(nrrd_header("float", "raw", "endian: little\nbyte skip: -1\ndata file: detached.raw\n"))),
+      {});
+  EXPECT_FLOAT_EQ(d.at(0, 0, 1), 50.0f);
+}
+
+TEST(NrrdReader, RefusesBadHeadersAndData) {
+  const auto bad = [&](const std::string& name, const std::string& header, const Bytes& data, const std::string& what) {
+    const auto file = write_file(name, concat(text(header), data));
+    expect_nifti_refusal(file, what);
+  };
+  const Bytes data = pack(ramp());
+  bad("bz.nrrd", nrrd_header("short", "bzip2", "endian: little\n\n"), data, "unsupported encoding \"bzip2\"");
+  bad("block.nrrd", nrrd_header("block", "raw", "\n"), data, "unsupported type \"block\"");
+  bad("noend.nrrd", nrrd_header("short", "raw", "\n"), data, "\"endian\"");
+  bad("cut.nrrd", nrrd_header("short", "raw", "endian: little\n\n"), Bytes(data.begin(), data.end() - 2), "truncated");
+  bad("sizes.nrrd", "NRRD0004\ntype: short\ndimension: 3\nsizes: 3 4\nencoding: raw\nendian: little\n\n", data,
+      "sizes: expected 3 values, got 2");
+  bad("dim4.nrrd", "NRRD0004\ntype: short\ndimension: 4\nsizes: 1 3 4 5\nencoding: raw\nendian: little\n\n", data,
+      "dimension 4");
+  bad("nosize.nrrd", "NRRD0004\ntype: short\ndimension: 3\nencoding: raw\nendian: little\n\n", data,
+      "lacks the required field \"sizes\"");
+  bad("dirs.nrrd", nrrd_header("short", "raw", "endian: little\nspace directions: (1,0,0) (0,1,0)\n\n"), data,
+      "expected 3 vectors");
+  bad("magic.nrrd", "NRRD9\n\n", data, "not a NRRD file");
+  bad("space.nrrd", nrrd_header("short", "raw", "endian: little\nspace: right-anterior-superior-time\n\n"), data,
+      "unsupported space");
+  bad("list.nhdr", nrrd_header("short", "raw", "endian: little\ndata file: LIST\n"), {}, "several files");
+  const auto missing = write_file("missing.nhdr", text(nrrd_header("short", "raw", "endian: little\ndata file: nowhere.raw\n")));
+  expect_nifti_refusal(missing, "nowhere.raw");
+}
+
+TEST(RawReader, DimensionsTypeSpacingOriginAndGzip) {
+  RawVolumeSpec spec;
+  spec.size = {3, 4, 5};
+  spec.type = ScalarType::Int16;
+  spec.spacing = {{0.5, 1, 2}};
+  spec.origin = {{-1, -2, -3}};
+  spec.header_bytes = 4;
+  const Bytes bytes = concat(Bytes(4, 0), pack(ramp()));
+  const VolumeGrid g = read_raw(write_file("v.raw", bytes), spec, {});
+  const double expected[3][4] = {{0.5, 0, 0, -1}, {0, 1, 0, -2}, {0, 0, 2, -3}};
+  expect_affine(g, expected);
+  EXPECT_FLOAT_EQ(g.at(2, 3, 4), 432);
+  EXPECT_FLOAT_EQ(read_raw(write_gzip("v.raw.gz", bytes), spec, {}).at(1, 2, 3), 321);
+
+  const auto refuse = [&](const std::string& name, const Bytes& b, const std::string& what, bool gzip = false) {
+    const auto file = gzip ? write_gzip(name, b) : write_file(name, b);
+    expect_refusal(file, what, [&] { (void)read_raw(file, spec, {}); });
+  };
+  refuse("long.raw", concat(bytes, Bytes(10, 0)), "inconsistent");
+  refuse("long.raw.gz", concat(bytes, Bytes(10, 0)), "inconsistent", true);
+  refuse("short.raw", Bytes(bytes.begin(), bytes.end() - 1), "truncated");
+  refuse("short.raw.gz", Bytes(bytes.begin(), bytes.end() - 1), "truncated", true);
+  const auto none = scratch_dir() / "absent.raw";
+  expect_refusal(none, "cannot read", [&] { (void)read_raw(none, spec, {}); });
+  expect_nifti_refusal(write_file("what.vol", bytes), "unsupported file type");
+}
+
+}  // namespace
+}  // namespace deflect

@@ -1,0 +1,212 @@
+// Rendering a volume V through deflectors must match rendering the pulled-back
+// volume V o T with straight rays (docs/deflectors.md, "Volumes"). The pulled-
+// back volume is resampled here on a finer grid with T and trilinear
+// interpolation written out in the test, then rendered without deflectors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "image/image_writer.h"
+#include "render/renderer.h"
+#include "volume/scene_volume.h"
+
+namespace deflect {
+namespace {
+
+constexpr int kCoarse = 48;  // the volume V
+constexpr int kFine = 112;   // the pulled-back volume V o T: finer, since T compresses it locally
+constexpr double kLo = -1.0, kHi = 1.0;
+
+// Two smooth blobs, inside the box with room to spare.
+double blobs(double x, double y, double z) {
+  const auto g = [](double dx, double dy, double dz, double s) { return std::exp(-(dx * dx + dy * dy + dz * dz) / (s * s)); };
+  return g(x - 0.15, y + 0.1, z, 0.45) + 0.8 * g(x + 0.35, y - 0.3, z + 0.2, 0.3);
+}
+
+std::vector<float> coarse_values() {
+  std::vector<float> v(kCoarse * kCoarse * kCoarse);
+  const double h = (kHi - kLo) / (kCoarse - 1);
+  for (int k = 0; k < kCoarse; ++k)
+    for (int j = 0; j < kCoarse; ++j)
+      for (int i = 0; i < kCoarse; ++i) v[i + kCoarse * (j + kCoarse * k)] = static_cast<float>(blobs(kLo + i * h, kLo + j * h, kLo + k * h));
+  return v;
+}
+
+// Independent trilinear interpolation of the coarse grid at a world point (0 outside).
+double coarse_at(const std::vector<float>& v, double x, double y, double z) {
+  const double h = (kHi - kLo) / (kCoarse - 1);
+  const double p[3] = {(x - kLo) / h, (y - kLo) / h, (z - kLo) / h};
+  int c[3];
+  double f[3];
+  for (int a = 0; a < 3; ++a) {
+    if (p[a] < 0 || p[a] > kCoarse - 1) return 0.0;
+    c[a] = std::min(static_cast<int>(p[a]), kCoarse - 2);
+    f[a] = p[a] - c[a];
+  }
+  double sum = 0;
+  for (int corner = 0; corner < 8; ++corner) {
+    double w = 1;
+    int idx[3];
+    for (int a = 0; a < 3; ++a) {
+      const int bit = (corner >> a) & 1;
+      w *= bit ? f[a] : 1 - f[a];
+      idx[a] = c[a] + bit;
+    }
+    sum += w * v[idx[0] + kCoarse * (idx[1] + kCoarse * idx[2])];
+  }
+  return sum;
+}
+
+struct TestDeflector {
+  Vec3 c, g;
+  double r;
+};
+const TestDeflector kDeflectors[] = {{{{0.25, 0.0, 0.1}}, {{-0.3, 0.15, 0.05}}, 0.6},
+                                     {{{-0.3, -0.2, 0.0}}, {{0.0, 0.2, 0.1}}, 0.45}};
+
+// T_all = T_1 o T_0, the formula of docs/deflectors.md written out again.
+Vec3 pull(Vec3 p) {
+  for (const TestDeflector& d : kDeflectors) {
+    const double w = 1.0 - length_squared(p - d.c) / (d.r * d.r);
+    if (w > 0) p = p + d.g * (w * w);
+  }
+  return p;
+}
+
+Affine3 box_affine(int n) {
+  Affine3 a;
+  for (int k = 0; k < 3; ++k) a.linear(k, k) = (kHi - kLo) / (n - 1);
+  a.offset = splat<3>(kLo);
+  return a;
+}
+
+std::shared_ptr<const VolumeGrid> pulled_back_grid(const std::vector<float>& coarse) {
+  std::vector<float> v(static_cast<std::size_t>(kFine) * kFine * kFine);
+  const double h = (kHi - kLo) / (kFine - 1);
+  for (int k = 0; k < kFine; ++k)
+    for (int j = 0; j < kFine; ++j)
+      for (int i = 0; i < kFine; ++i) {
+        const Vec3 q = pull({{kLo + i * h, kLo + j * h, kLo + k * h}});
+        v[i + static_cast<std::size_t>(kFine) * (j + kFine * k)] = static_cast<float>(coarse_at(coarse, q[0], q[1], q[2]));
+      }
+  return std::make_shared<const VolumeGrid>(GridSize{kFine, kFine, kFine}, std::move(v), box_affine(kFine));
+}
+
+// Opacity per voxel-length of `from_length` re-expressed per `to_length`: the
+// same material. The power is not piecewise linear, hence many points.
+std::vector<OpacityPoint> opacities(double from_length, double to_length) {
+  std::vector<OpacityPoint> out;
+  for (int k = 0; k <= 128; ++k) {
+    const double v = 1.2 * k / 128.0;
+    const double alpha = 0.15 * std::clamp((v - 0.15) / 0.6, 0.0, 1.0);
+    out.push_back({v, 1.0 - std::pow(1.0 - alpha, to_length / from_length)});
+  }
+  return out;
+}
+
+VolumeSettings settings(VolumeMode mode, double voxel_length) {
+  VolumeSettings s;
+  s.mode = mode;
+  const std::vector<ColorPoint> colors = {{0.1, {{0.2, 0.4, 0.9}}}, {0.6, {{0.9, 0.7, 0.3}}}, {1.0, {{1.0, 0.95, 0.9}}}};
+  const double coarse_length = (kHi - kLo) / (kCoarse - 1);
+  if (mode == VolumeMode::Mip) s.transfer = TransferFunction(colors, {{0.0, 0.0}, {1.0, 1.0}});
+  else s.transfer = TransferFunction(colors, opacities(coarse_length, voxel_length));
+  s.iso_value = 0.5;
+  s.shading.enabled = mode != VolumeMode::Mip;
+  return s;
+}
+
+Scene base_scene() {
+  Scene scene;
+  scene.camera.position = {{0.6, 0.9, 4.2}};
+  scene.camera.look_at = {};
+  scene.camera.fov = 34;
+  scene.film = {128, 128, 1};
+  scene.background = {};
+  scene.lights.push_back({Light::Type::Directional, {}, {{-0.3, -0.5, -1.0}}, {{1, 1, 1}}});
+  return scene;
+}
+
+Image render_deflected(VolumeMode mode, bool deflect) {
+  Scene scene = base_scene();
+  std::vector<Deflector> field;
+  for (const TestDeflector& d : kDeflectors) field.push_back({d.c, d.g, d.r});
+  if (deflect) scene.field = DeflectorField(field);
+  auto grid = std::make_shared<const VolumeGrid>(GridSize{kCoarse, kCoarse, kCoarse}, coarse_values(), box_affine(kCoarse));
+  scene.volumes.emplace_back(grid, settings(mode, grid->voxel_length()));
+  return render(scene, {});
+}
+
+Image render_pulled_back(VolumeMode mode) {
+  Scene scene = base_scene();
+  auto grid = pulled_back_grid(coarse_values());
+  scene.volumes.emplace_back(grid, settings(mode, grid->voxel_length()));
+  return render(scene, {});
+}
+
+double psnr(const Image& a, const Image& b) {
+  double se = 0;
+  for (std::size_t k = 0; k < a.rgba.size(); ++k) {
+    if (k % 4 == 3) continue;
+    const double d = std::clamp(a.rgba[k], 0.0f, 1.0f) - std::clamp(b.rgba[k], 0.0f, 1.0f);
+    se += d * d;
+  }
+  const double mse = se / (a.rgba.size() * 3 / 4);
+  return 10.0 * std::log10(1.0 / std::max(mse, 1e-12));
+}
+
+double coverage(const Image& image) {
+  double sum = 0;
+  for (std::size_t k = 3; k < image.rgba.size(); k += 4) sum += image.rgba[k];
+  return sum / image.pixel_count();
+}
+
+class DeflectedVolume : public ::testing::TestWithParam<VolumeMode> {};
+
+TEST_P(DeflectedVolume, MatchesStraightRenderingOfPulledBackVolume) {
+  const Image deflected = render_deflected(GetParam(), true);
+  const Image reference = render_pulled_back(GetParam());
+  const Image straight = render_deflected(GetParam(), false);
+  EXPECT_GT(coverage(reference), 0.1) << "the test volume barely shows";
+  // The deflectors must change the picture a lot, or the comparison proves nothing.
+  EXPECT_LT(psnr(straight, reference), 33.0);
+  EXPECT_GE(psnr(deflected, reference), 35.0);
+  EXPECT_GT(psnr(deflected, reference), psnr(straight, reference) + 15.0);
+  if (std::getenv("VOLUME_TEST_DUMP")) {
+    std::printf("straight %.2f deflected %.2f\n", psnr(straight, reference), psnr(deflected, reference));
+    const std::string m = std::to_string(static_cast<int>(GetParam()));
+    write_image_atomically(deflected, "/tmp/vol/t_deflected" + m + ".png");
+    write_image_atomically(reference, "/tmp/vol/t_reference" + m + ".png");
+    write_image_atomically(straight, "/tmp/vol/t_straight" + m + ".png");
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, DeflectedVolume, ::testing::Values(VolumeMode::Dvr, VolumeMode::Mip, VolumeMode::Iso),
+                         [](const ::testing::TestParamInfo<VolumeMode>& mode) {
+                           return mode.param == VolumeMode::Dvr ? "Dvr" : mode.param == VolumeMode::Mip ? "Mip" : "Iso";
+                         });
+
+// A constant volume is its own pull-back (V o T = V when the field lies inside
+// the box), so deflecting it must change nothing. A curved ray is longer in
+// volume space than the straight one it stands for: without the opacity
+// correction alpha' = 1 - (1 - alpha)^(dt/dt_ref) the deflected field would
+// show up darker.
+TEST(VolumeDeflection, ConstantVolumeIsInvariantUnderDeflection) {
+  Scene scene = base_scene();
+  scene.camera.position = {{0.0, 0.0, 4.0}};
+  auto grid = std::make_shared<const VolumeGrid>(GridSize{kCoarse, kCoarse, kCoarse},
+                                                 std::vector<float>(kCoarse * kCoarse * kCoarse, 1.0f), box_affine(kCoarse));
+  VolumeSettings s;
+  s.transfer = TransferFunction({{1.0, {{1.0, 0.8, 0.6}}}}, {{1.0, 0.04}});
+  s.shading.enabled = false;
+  scene.volumes.emplace_back(grid, s);
+  const Image straight = render(scene, {});
+  scene.field = DeflectorField({{{{0.0, 0.0, 0.0}}, {{0.33, 0.0, 0.0}}, 0.6}, {{{0.1, 0.3, 0.2}}, {{0.0, -0.2, 0.1}}, 0.4}});
+  const Image deflected = render(scene, {});
+  EXPECT_GT(coverage(straight), 0.2);
+  EXPECT_GE(psnr(deflected, straight), 55.0);  // about 48 dB without the correction
+  if (std::getenv("VOLUME_TEST_DUMP")) std::printf("constant %.2f\n", psnr(deflected, straight));
+}
+
+}  // namespace
+}  // namespace deflect

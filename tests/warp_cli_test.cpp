@@ -1,0 +1,156 @@
+// `deflect warp` on the command line: --deflector texts and scene files are
+// checked with clear messages, exit codes are 2 for usage and 1 for bad input,
+// and a failing run leaves no file behind. The parsing rules are tested in
+// process; the binary is run only for what needs it (each start costs ~0.5 s).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "scene/json/input_error.h"
+#include "warp/warp_deflectors.h"
+
+namespace deflect::warp {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string error_of(const std::string& text) {
+  try {
+    (void)parse_deflector_arg(text, 3);
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(WarpDeflectorArg, ParsesFiveNumbers) {
+  const WarpDeflector d = parse_deflector_arg("10.5, -20,3e1,-4,7", 1);
+  EXPECT_EQ(d.deflector.center, (Vec2{{10.5, -20}}));
+  EXPECT_EQ(d.deflector.gravity, (Vec2{{30, -4}}));
+  EXPECT_EQ(d.deflector.radius, 7);
+  EXPECT_EQ(d.name, "--deflector #1 '10.5, -20,3e1,-4,7'");
+}
+
+TEST(WarpDeflectorArg, RefusesMalformedTextWithAClearMessage) {
+  EXPECT_EQ(error_of("1,2,3"), "--deflector #3 '1,2,3': expected 5 numbers CX,CY,GX,GY,R (pixels), got 3 fields");
+  EXPECT_NE(error_of("1,2,3,4,5,6").find("got 6 fields"), std::string::npos);
+  EXPECT_NE(error_of("").find("got 1 field"), std::string::npos);
+  EXPECT_EQ(error_of("1,2,x,4,5"), "--deflector #3 '1,2,x,4,5': GX 'x' is not a number");
+  EXPECT_EQ(error_of("1,,3,4,5"), "--deflector #3 '1,,3,4,5': CY '' is not a number");
+  EXPECT_EQ(error_of("1,2,3,4,5px"), "--deflector #3 '1,2,3,4,5px': R '5px' is not a number");
+  EXPECT_EQ(error_of("nan,2,3,4,5"), "--deflector #3 'nan,2,3,4,5': CX must be finite, got nan");
+  EXPECT_EQ(error_of("1,2,inf,4,5"), "--deflector #3 '1,2,inf,4,5': GX must be finite, got inf");
+  EXPECT_EQ(error_of("1,2,3,4,1e999"), "--deflector #3 '1,2,3,4,1e999': R '1e999' is not a number");
+  EXPECT_EQ(error_of("1,2,3,4,0"), "--deflector #3 '1,2,3,4,0': the radius R must be positive, got 0");
+  EXPECT_EQ(error_of("1,2,3,4,-2"), "--deflector #3 '1,2,3,4,-2': the radius R must be positive, got -2");
+}
+
+TEST(WarpDeflectorArg, FoldoverIsRefusedUnlessAllowed) {
+  const std::vector<WarpDeflector> ds = {parse_deflector_arg("0,0,1,0,10", 1), parse_deflector_arg("5,5,0,7,10", 2)};
+  try {
+    (void)check_foldover(ds, false);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "deflect: error: --deflector #2 '5,5,0,7,10': |G|/R = 0.7000 breaks the bound |G| < (3 sqrt 3 / 8) "
+                 "R = 0.6495 R, so space folds over itself; lower the gravity, enlarge the radius, or pass "
+                 "--allow-foldover");
+  }
+  const auto warnings = check_foldover(ds, true);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("warning: --deflector #2"), std::string::npos);
+}
+
+class WarpCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string name = "deflect_warp_cli_";
+    name += std::to_string(::getpid());
+    name += '_';
+    name += ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = fs::temp_directory_path() / name;
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    // A 24x16 RGB picture as binary PPM, which OpenImageIO reads.
+    std::ofstream ppm(dir_ / "in.ppm", std::ios::binary);
+    ppm << "P6\n24 16\n255\n";
+    for (int i = 0; i < 24 * 16 * 3; ++i) ppm.put(static_cast<char>((i * 37) & 0xff));
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  struct Result {
+    int code;
+    std::string err;
+  };
+  Result run(const std::string& args) {
+    const std::string cmd = "cd " + dir_.string() + " && " + DEFLECT_BINARY + " warp " + args + " 2>stderr.txt";
+    const int status = std::system(cmd.c_str());
+    std::ifstream in(dir_ / "stderr.txt");
+    std::stringstream s;
+    s << in.rdbuf();
+    fs::remove(dir_ / "stderr.txt");
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
+  }
+  std::vector<std::string> files() const {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+  fs::path dir_;
+};
+
+TEST_F(WarpCli, UsageErrorsExitTwoAndWriteNothing) {
+  const auto before = files();
+  Result r = run("in.ppm -o out.png --deflector 1,2,x,4,5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("deflect: error: --deflector #1 '1,2,x,4,5': GX 'x' is not a number"), std::string::npos)
+      << r.err;
+  r = run("in.ppm -o out.bmp --deflector 12,8,2,0,6");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unsupported output format '.bmp'"), std::string::npos) << r.err;
+  EXPECT_EQ(files(), before);
+}
+
+TEST_F(WarpCli, BadInputExitsOneWithItsLocation) {
+  write("scene.json", "{\n  \"deflectors\": [\n    {\"center\": [12, 8], \"gravity\": [2, 0], \"radus\": 6}\n  ]\n}\n");
+  write("fold.json", "{\"deflectors\": [{\"center\": [12, 8], \"gravity\": [5, 0], \"radius\": 6}]}");
+  write("bad.ppm", "P6\n24 16\n255\n short");
+  const auto before = files();
+  Result r = run("in.ppm -o out.png --scene scene.json");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("scene.json:3:44: error: /deflectors/0/radus: unknown key \"radus\"; did you mean \"radius\"?"),
+            std::string::npos)
+      << r.err;
+  r = run("in.ppm -o out.png --scene fold.json");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("fold.json:1:37: error: /deflectors/0: |G|/R = 0.8333 breaks the bound"), std::string::npos)
+      << r.err;
+  r = run("bad.ppm -o out.png --deflector 12,8,2,0,6");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("bad.ppm: error:"), std::string::npos) << r.err;
+  EXPECT_EQ(files(), before) << "no output, no temporary file";
+}
+
+TEST_F(WarpCli, WritesAnAnimation) {
+  const Result r = run("in.ppm -o anim.png --frames 3 --deflector 12,8,2,0,6 --filter aa -q");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(files(), (std::vector<std::string>{"anim_0000.png", "anim_0001.png", "anim_0002.png", "in.ppm"}));
+}
+
+}  // namespace
+}  // namespace deflect::warp
