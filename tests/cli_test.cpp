@@ -206,6 +206,27 @@ TEST_F(Cli, TransformPrintsTheCompositeAndItsInverse) {
   EXPECT_NE(bad.err.find("<stdin>:2:1: error"), std::string::npos) << bad.err;
 }
 
+TEST_F(Cli, InterruptStopsQuicklyAndWritesNothing) {
+  // A render far too large to finish in the test's time.
+  const auto scene = write("big.json", R"({"film": {"width": 4000, "height": 4000, "spp": 64},
+    "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}],
+    "deflectors": [{"center": [1, 0, 0], "gravity": [-0.5, 0, 0], "radius": 0.8}]})");
+  const fs::path out = write("keep.png", "previous image");
+  for (const auto& [signal, code] : {std::pair{"INT", 130}, std::pair{"TERM", 143}}) {
+    const std::string script = std::string(DEFLECT_BINARY) + " render " + scene.string() + " -o " + out.string() +
+                               " -q & pid=$!; sleep 1; start=$(date +%s%N); kill -" + signal +
+                               " $pid; wait $pid; echo $? $(( ($(date +%s%N) - start) / 1000000 ))";
+    const Result r = run("--version >/dev/null; sh -c '" + script + "'");
+    std::istringstream words(r.out.substr(r.out.find_last_of('\n', r.out.size() - 2) + 1));
+    int exit_code = 0, millis = 0;
+    words >> exit_code >> millis;
+    EXPECT_EQ(exit_code, code) << r.out << r.err;
+    EXPECT_LT(millis, 1500) << "stopping took too long";
+    EXPECT_EQ(slurp(out), "previous image");
+  }
+  EXPECT_EQ(files(), (std::vector<std::string>{"big.json", "keep.png", "stderr.txt", "stdin.txt", "stdout.txt"}));
+}
+
 TEST_F(Cli, ValidatePrintsASummary) {
   const auto scene = write("s.json", kGood);
   const Result r = run("validate " + scene.string());

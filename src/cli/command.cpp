@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "render/interrupt.h"
 #include "scene/json/input_error.h"
 
 namespace deflect::cli {
@@ -28,6 +29,9 @@ void add_scene_options(CLI::App& app, SceneArgs& args) {
 int report_errors(const std::function<int()>& body) {
   try {
     return body();
+  } catch (const Interrupted& e) {
+    std::cerr << "deflect: interrupted; no output written\n";
+    return 128 + e.signal();
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
   } catch (const std::exception& e) {

@@ -8,6 +8,7 @@
 
 #include "cli/command.h"
 #include "image/image_writer.h"
+#include "render/interrupt.h"
 #include "render/progress.h"
 #include "render/renderer.h"
 #include "scene/json/input_error.h"
@@ -36,6 +37,7 @@ int run_render(const RenderArgs& args, const std::string& command_line) {
     std::cerr << fmt::format("{}: error: the output folder '{}' does not exist\n", args.output, folder.string());
     return kExitBadInput;
   }
+  install_interrupt_handlers();
   return report_errors([&] {
     LoadOptions options(args.scene.allow_foldover, args.scene.overrides);
     options.film_width = args.width;

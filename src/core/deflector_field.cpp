@@ -12,6 +12,10 @@ DeflectorFieldN<N>::DeflectorFieldN(std::vector<DeflectorN<N>> deflectors)
   std::vector<typename BallBVH<N>::Ball> balls;
   balls.reserve(deflectors_.size());
   for (const auto& d : deflectors_) balls.push_back({d.center, d.radius});
+  std::vector<typename BallGrid<N>::Ball> grid_balls;
+  grid_balls.reserve(deflectors_.size());
+  for (const auto& d : deflectors_) grid_balls.push_back({d.center, d.radius});
+  grid_ = BallGrid<N>(grid_balls);
   bvh_ = BallBVH<N>(std::move(balls));
 
   // Overlap lists through the BVH: each field's box finds its candidates.
@@ -35,6 +39,12 @@ DeflectorFieldN<N>::DeflectorFieldN(std::vector<DeflectorN<N>> deflectors)
 template <std::size_t N>
 std::uint32_t DeflectorFieldN<N>::primary(const Vec<N>& p) const {
   std::uint32_t best = kNone;
+  if (grid_.usable()) {
+    grid_.for_each_candidate(p, [&](std::uint32_t i) {
+      if (i < best && deflectors_[i].contains(p)) best = i;
+    });
+    return best;
+  }
   bvh_.for_each_containing(p, [&](std::uint32_t i) { best = std::min(best, i); });
   return best;
 }
@@ -42,9 +52,14 @@ std::uint32_t DeflectorFieldN<N>::primary(const Vec<N>& p) const {
 template <std::size_t N>
 std::uint32_t DeflectorFieldN<N>::last_containing(const Vec<N>& p) const {
   std::uint32_t best = kNone;
-  bvh_.for_each_containing(p, [&](std::uint32_t i) {
-    if (best == kNone || i > best) best = i;
-  });
+  const auto keep_largest = [&](std::uint32_t i) {
+    if ((best == kNone || i > best) && deflectors_[i].contains(p)) best = i;
+  };
+  if (grid_.usable()) {
+    grid_.for_each_candidate(p, keep_largest);
+    return best;
+  }
+  bvh_.for_each_containing(p, keep_largest);
   return best;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/ball_bvh.h"
+#include "core/ball_grid.h"
 #include "core/deflector.h"
 
 namespace deflect {
@@ -63,7 +64,8 @@ class DeflectorFieldN {
  private:
   std::vector<DeflectorN<N>> deflectors_;
   std::vector<std::vector<std::uint32_t>> later_, earlier_;
-  BallBVH<N> bvh_;
+  BallBVH<N> bvh_;    // ray queries and overlap lists
+  BallGrid<N> grid_;  // point queries, when the balls fit a grid
 };
 
 using DeflectorField = DeflectorFieldN<3>;

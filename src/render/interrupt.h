@@ -2,7 +2,19 @@
 // Ctrl-C and SIGTERM during long work: the handler only records the signal;
 // the render loop polls it between tiles and stops within a fraction of a second,
 // so the command can remove its temporary file and exit 128 + signal.
+#include <stdexcept>
+
 namespace deflect {
+
+// Thrown by long operations that stopped because a signal arrived.
+class Interrupted : public std::runtime_error {
+ public:
+  explicit Interrupted(int signal) : std::runtime_error("interrupted"), signal_(signal) {}
+  int signal() const { return signal_; }
+
+ private:
+  int signal_;
+};
 
 // Installs handlers for SIGINT and SIGTERM (idempotent).
 void install_interrupt_handlers();

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 
+#include "render/interrupt.h"
 #include "render/progress.h"
 #include "render/shading.h"
 #include "volume/volume_integrator.h"
@@ -55,6 +56,7 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
 
   ProgressBar progress(static_cast<std::size_t>(tiles_x) * tiles_y, options.progress);
   const auto render_tile = [&](int tile) {
+    if (interrupted()) return;  // Ctrl-C: finish quickly; the caller discards the image
     thread_local TraceScratch scratch;
     thread_local VolumeScratch volume_scratch;
     const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
@@ -94,6 +96,7 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
       for (int t = r.begin(); t != r.end(); ++t) render_tile(t);
     });
   });
+  if (interrupted()) throw Interrupted(interrupt_signal());
   if (stats) stats->truncated_rays = tracer.truncated_rays();
   return image;
 }
