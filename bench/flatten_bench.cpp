@@ -8,6 +8,7 @@
 // The tolerance and piece budget are the scene's, as in the renderer.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <limits>
 #include <map>
 #include <memory>

@@ -61,7 +61,7 @@ const StraightCase& straight_case() {
 
 const MeshShape& large_mesh_shape() { return dynamic_cast<const MeshShape&>(*straight_case().scene->objects[0].shape); }
 
-void BM_StraightTracerFirstHit(benchmark::State& state) {
+void BM_MeshStraightTracerFirstHit(benchmark::State& state) {
   const StraightCase& c = straight_case();
   const Tracer tracer(*c.scene);
   const Tolerance tol = c.scene->flattening_tolerance();
@@ -74,7 +74,7 @@ void BM_StraightTracerFirstHit(benchmark::State& state) {
   state.counters["triangles"] = static_cast<double>(large_mesh_shape().mesh().triangle_count());
 }
 
-void BM_StraightShapeIntersect(benchmark::State& state) {
+void BM_MeshStraightShapeIntersect(benchmark::State& state) {
   const StraightCase& c = straight_case();
   const Shape& shape = large_mesh_shape();
   std::size_t hits = 0;
@@ -85,7 +85,7 @@ void BM_StraightShapeIntersect(benchmark::State& state) {
 }
 
 // What a user of Embree alone would write: float ray, fresh context, rtcIntersect1.
-void BM_StraightRawEmbree(benchmark::State& state) {
+void BM_MeshStraightRawEmbree(benchmark::State& state) {
   const StraightCase& c = straight_case();
   const RTCScene scene = large_mesh_shape().embree_scene();
   std::size_t hits = 0;
@@ -152,8 +152,8 @@ void run_frame(benchmark::State& state, bool deflected) {
   }
   state.counters["covered"] = covered_fraction(scene);
 }
-void BM_LargeMeshFrameStraight(benchmark::State& state) { run_frame(state, false); }
-void BM_LargeMeshFrameDeflected(benchmark::State& state) { run_frame(state, true); }
+void BM_MeshFrameStraight(benchmark::State& state) { run_frame(state, false); }
+void BM_MeshFrameDeflected(benchmark::State& state) { run_frame(state, true); }
 
 // --- (c) time to a first image ---------------------------------------------------
 
@@ -200,42 +200,42 @@ void run_first_image(benchmark::State& state, const char* example, Route route) 
   if (route != Route::Deflect) state.counters["baked_triangles"] = static_cast<double>(triangles);
 }
 
-void BM_FirstImageTeapotDeflect(benchmark::State& s) { run_first_image(s, "teapot.json", Route::Deflect); }
-void BM_FirstImageTeapotBake(benchmark::State& s) { run_first_image(s, "teapot.json", Route::Bake); }
-void BM_FirstImageTeapotBakeViaFile(benchmark::State& s) { run_first_image(s, "teapot.json", Route::BakeViaFile); }
-void BM_FirstImageLargeDeflect(benchmark::State& s) { run_first_image(s, "large_mesh.json", Route::Deflect); }
-void BM_FirstImageLargeBake(benchmark::State& s) { run_first_image(s, "large_mesh.json", Route::Bake); }
-void BM_FirstImageLargeBakeViaFile(benchmark::State& s) { run_first_image(s, "large_mesh.json", Route::BakeViaFile); }
+void BM_MeshFirstImageTeapotDeflect(benchmark::State& s) { run_first_image(s, "teapot.json", Route::Deflect); }
+void BM_MeshFirstImageTeapotBake(benchmark::State& s) { run_first_image(s, "teapot.json", Route::Bake); }
+void BM_MeshFirstImageTeapotBakeViaFile(benchmark::State& s) { run_first_image(s, "teapot.json", Route::BakeViaFile); }
+void BM_MeshFirstImageLargeDeflect(benchmark::State& s) { run_first_image(s, "large_mesh.json", Route::Deflect); }
+void BM_MeshFirstImageLargeBake(benchmark::State& s) { run_first_image(s, "large_mesh.json", Route::Bake); }
+void BM_MeshFirstImageLargeBakeViaFile(benchmark::State& s) { run_first_image(s, "large_mesh.json", Route::BakeViaFile); }
 
 // The parts of (c), apart: loading alone and baking alone.
-void BM_LoadLarge(benchmark::State& state) {
+void BM_MeshLoadLarge(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(load_example("large_mesh.json", {}).scene.objects.size());
 }
-void BM_BakeOnly(benchmark::State& state, const char* example) {
+void BM_MeshBakeOnly(benchmark::State& state, const char* example) {
   const LoadedScene loaded = load_example(example, {});
   for (auto _ : state) benchmark::DoNotOptimize(bake_scene(loaded.scene, 4'000'000).size());
 }
-void BM_BakeOnlyTeapot(benchmark::State& s) { BM_BakeOnly(s, "teapot.json"); }
-void BM_BakeOnlyLarge(benchmark::State& s) { BM_BakeOnly(s, "large_mesh.json"); }
+void BM_MeshBakeOnlyTeapot(benchmark::State& s) { BM_MeshBakeOnly(s, "teapot.json"); }
+void BM_MeshBakeOnlyLarge(benchmark::State& s) { BM_MeshBakeOnly(s, "large_mesh.json"); }
 
-BENCHMARK(BM_StraightRawEmbree)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_StraightShapeIntersect)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_StraightTracerFirstHit)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MeshStraightRawEmbree)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MeshStraightShapeIntersect)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MeshStraightTracerFirstHit)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // threads:1 is one worker; threads:0 is every core the machine offers.
 #define DEFLECT_MESH_BENCH(fn) \
   BENCHMARK(fn)->ArgName("threads")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()
-DEFLECT_MESH_BENCH(BM_LargeMeshFrameStraight);
-DEFLECT_MESH_BENCH(BM_LargeMeshFrameDeflected);
-DEFLECT_MESH_BENCH(BM_FirstImageTeapotDeflect);
-DEFLECT_MESH_BENCH(BM_FirstImageTeapotBake);
-DEFLECT_MESH_BENCH(BM_FirstImageTeapotBakeViaFile);
-DEFLECT_MESH_BENCH(BM_FirstImageLargeDeflect);
-DEFLECT_MESH_BENCH(BM_FirstImageLargeBake);
-DEFLECT_MESH_BENCH(BM_FirstImageLargeBakeViaFile);
-BENCHMARK(BM_LoadLarge)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_BakeOnlyTeapot)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_BakeOnlyLarge)->Unit(benchmark::kMillisecond)->UseRealTime();
+DEFLECT_MESH_BENCH(BM_MeshFrameStraight);
+DEFLECT_MESH_BENCH(BM_MeshFrameDeflected);
+DEFLECT_MESH_BENCH(BM_MeshFirstImageTeapotDeflect);
+DEFLECT_MESH_BENCH(BM_MeshFirstImageTeapotBake);
+DEFLECT_MESH_BENCH(BM_MeshFirstImageTeapotBakeViaFile);
+DEFLECT_MESH_BENCH(BM_MeshFirstImageLargeDeflect);
+DEFLECT_MESH_BENCH(BM_MeshFirstImageLargeBake);
+DEFLECT_MESH_BENCH(BM_MeshFirstImageLargeBakeViaFile);
+BENCHMARK(BM_MeshLoadLarge)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MeshBakeOnlyTeapot)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MeshBakeOnlyLarge)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace deflect::bench

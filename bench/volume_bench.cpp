@@ -6,6 +6,7 @@
 // Loading the NIfTI file is not timed. Without mricron-data the benchmarks skip.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 
@@ -39,7 +40,6 @@ void frame(benchmark::State& state, bool deflected) {
     Image image = render(*scene, options);
     benchmark::DoNotOptimize(image.rgba.data());
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["deflectors"] = static_cast<double>(scene->field.size());
 }
 
@@ -65,12 +65,17 @@ void BM_VolumeHeadResampleThenRender(benchmark::State& state) {
     Image image = render(straight, options);
     benchmark::DoNotOptimize(image.rgba.data());
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+double fastest(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+
 // threads:0 is every core the machine offers (two on the reference machine).
-#define DEFLECT_VOLUME_BENCH(fn) \
-  BENCHMARK(fn)->ArgName("threads")->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0)
+// Three repetitions, reported with their minimum: on a shared machine the
+// fastest run is the one least disturbed by other work. CPU time is the
+// process's, all threads: the figure to compare when other jobs hold cores.
+#define DEFLECT_VOLUME_BENCH(fn)                                                                       \
+  BENCHMARK(fn)->ArgName("threads")->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5) \
+      ->MeasureProcessCPUTime()->Repetitions(3)->ComputeStatistics("min", fastest)
 
 DEFLECT_VOLUME_BENCH(BM_VolumeHeadUndeflected);
 DEFLECT_VOLUME_BENCH(BM_VolumeHeadDeflected);

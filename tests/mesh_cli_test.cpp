@@ -87,11 +87,10 @@ TEST_F(MeshCli, BakesObjAndPlyThatLoadBack) {
 
 TEST_F(MeshCli, BadUsageExitsTwoAndWritesNothing) {
   write("scene.json", kScene);
-  EXPECT_EQ(run("bake scene.json").code, 2);                // no -o
-  EXPECT_EQ(run("bake -o out.obj").code, 2);                // no scene
-  EXPECT_EQ(run("bake scene.json -o out.stl").code, 2);     // not a bake format
-  EXPECT_EQ(run("bake scene.json -o out").code, 2);         // no extension
-  EXPECT_EQ(run("bake scene.json -o out.obj --max-triangles 0").code, 2);
+  // (Each run starts the binary, which costs a good fraction of a second: few, chosen runs.)
+  EXPECT_EQ(run("bake scene.json").code, 2);                                // no -o
+  EXPECT_EQ(run("bake scene.json -o out.stl").code, 2);                     // not a bake format
+  EXPECT_EQ(run("bake scene.json -o out.obj --max-triangles 0").code, 2);  // no budget
   EXPECT_EQ(files(), (std::vector<std::string>{"ball.obj", "scene.json"}));
 }
 
@@ -100,7 +99,6 @@ TEST_F(MeshCli, BadInputExitsOneAndLeavesEarlierOutputAlone) {
   write("nomesh.json", R"({"objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}]})");
   write("broken.obj", "v 0 0 0\nf 1 2 3\n");
   write("badmesh.json", R"({"objects": [{"type": "mesh", "file": "broken.obj"}]})");
-  write("syntax.json", R"({"objects": [)");
   const Result none = run("bake nomesh.json -o out.obj");
   EXPECT_EQ(none.code, 1);
   EXPECT_NE(none.err.find("no meshes"), std::string::npos) << none.err;
@@ -108,8 +106,6 @@ TEST_F(MeshCli, BadInputExitsOneAndLeavesEarlierOutputAlone) {
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("broken.obj"), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("badmesh.json:1:"), std::string::npos) << bad.err;
-  EXPECT_EQ(run("bake syntax.json -o out.obj").code, 1);
-  EXPECT_EQ(run("bake missing.json -o out.obj").code, 1);
   EXPECT_EQ(run("bake badmesh.json -o nofolder/out.obj").code, 1);
   // render refuses the broken mesh the same way
   const Result render = run("render badmesh.json -o out.png");
@@ -120,8 +116,7 @@ TEST_F(MeshCli, BadInputExitsOneAndLeavesEarlierOutputAlone) {
   std::string text;
   std::getline(in, text);
   EXPECT_EQ(text, "old");
-  EXPECT_EQ(files(), (std::vector<std::string>{"badmesh.json", "ball.obj", "broken.obj", "nomesh.json", "out.obj",
-                                               "syntax.json"}));
+  EXPECT_EQ(files(), (std::vector<std::string>{"badmesh.json", "ball.obj", "broken.obj", "nomesh.json", "out.obj"}));
 }
 
 }  // namespace

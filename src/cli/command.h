@@ -27,6 +27,7 @@ Subcommand add_transform_command(CLI::App& parent);
 Subcommand add_validate_command(CLI::App& parent);
 Subcommand add_bake_command(CLI::App& parent, int argc, char** argv);  // bake_command.cpp (meshes)
 Subcommand add_warp_command(CLI::App& parent, int argc, char** argv);  // warp_command.cpp (2-D images)
+Subcommand add_voxelize_command(CLI::App& parent);                     // voxelize_command.cpp (volumes)
 
 // Options every scene-reading command shares.
 struct SceneArgs {

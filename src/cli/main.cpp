@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
       add_validate_command(app),
       add_bake_command(app, argc, argv),
       add_warp_command(app, argc, argv),
+      add_voxelize_command(app),
   };
 
   try {

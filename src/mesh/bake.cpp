@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
-#include <unordered_set>
 
 #include "mesh/bake_error.h"
+#include "mesh/parked_triangles.h"
 #include "mesh/position_key.h"
 
 namespace deflect {
@@ -41,13 +41,14 @@ class Baker {
     for (int pass = 0; pass < kMaxPasses; ++pass) {
       if (!mark()) break;
       close_marks();
-      std::size_t next = frozen_count_;
+      std::size_t next = parked_.size();
       for (const Tri& t : tris_) next += 1 + static_cast<std::size_t>(marked_edges(t));
       if (next > max_triangles) {
         stats.budget_reached = true;  // this pass is not applied: the mesh stays crack-free
         break;
       }
       split();
+      park_settled();
       ++stats.passes;
     }
   }
@@ -67,9 +68,8 @@ class Baker {
       const Vec3 n = field_.jacobian(baked_[i]).transposed() * normals_[i];
       out.normals[i] = length(n) > 0 ? normalize(n) : normals_[i];
     }
-    out.triangles.reserve(frozen_count_ + tris_.size());
-    for (std::size_t k = 0; k < frozen_.size(); ++k)
-      if (!thawed_[k]) out.triangles.push_back(frozen_[k]);
+    out.triangles.reserve(parked_.size() + tris_.size());
+    parked_.for_each([&](const auto& v) { out.triangles.push_back(v); });
     for (const Tri& t : tris_) out.triangles.push_back(t.v);
     return out;
   }
@@ -83,22 +83,32 @@ class Baker {
   std::uint64_t point_edge(std::uint32_t a, std::uint32_t b) const { return edge_key(point_[a], point_[b]); }
   std::uint64_t edge_of(const Tri& t, int e) const { return point_edge(t.v[e], t.v[(e + 1) % 3]); }
 
+  ParkedTriangles::Edges edges_of(const std::array<std::uint32_t, 3>& v) const {
+    return {point_edge(v[0], v[1]), point_edge(v[1], v[2]), point_edge(v[2], v[0])};
+  }
+
   // Only triangles a field reaches can need splitting for their own sake; the
-  // rest are frozen and never looked at, unless a neighbour's mark reaches one
-  // of their edges (then they thaw). A big mesh with a few small fields so
+  // rest are parked from the start and never looked at, unless a neighbour's
+  // mark reaches one of their edges. A big mesh with a few small fields so
   // costs little more than the fields' neighbourhoods.
   void partition(const TriangleMesh& mesh) {
     for (const auto& v : mesh.triangles) {
       const Vec3 &a = original_[v[0]], &b = original_[v[1]], &c = original_[v[2]];
-      if (error_.reaches(min(a, min(b, c)), max(a, max(b, c)))) {
-        tris_.push_back({v, false});
-        continue;
-      }
-      for (int e = 0; e < 3; ++e) frozen_by_edge_.emplace(point_edge(v[e], v[(e + 1) % 3]), frozen_.size());
-      frozen_.push_back(v);
+      if (error_.reaches(min(a, min(b, c)), max(a, max(b, c)))) tris_.push_back({v, false});
+      else parked_.park(v, edges_of(v));
     }
-    thawed_.assign(frozen_.size(), false);
-    frozen_count_ = frozen_.size();
+    parked_.seal();
+    edges_.reserve(4 * tris_.size());
+  }
+
+  // After a pass, triangles that were checked and not cut are parked too.
+  void park_settled() {
+    std::vector<Tri> active;
+    for (const Tri& t : tris_) {
+      if (t.settled) parked_.park(t.v, edges_of(t.v));
+      else active.push_back(t);
+    }
+    tris_ = std::move(active);
   }
 
   std::int32_t state(std::uint64_t edge) const {
@@ -114,17 +124,12 @@ class Baker {
   }
 
   void mark_edge(std::uint64_t edge) {
-    std::int32_t& s = edges_[edge];
+    std::int32_t& s = edges_.try_emplace(edge, kKeep).first->second;
     if (s != kKeep) return;
     s = kSplit;
-    // A frozen triangle on this edge must be cut too: it joins the active ones.
-    const auto [first, last] = frozen_by_edge_.equal_range(edge);
-    for (auto it = first; it != last; ++it)
-      if (!thawed_[it->second]) {
-        thawed_[it->second] = true;
-        --frozen_count_;
-        tris_.push_back({frozen_[it->second], true});  // far from every field: nothing of its own to split
-      }
+    // A parked triangle on this edge must be cut too: it comes back, already
+    // checked (nothing of its own to split).
+    parked_.unpark_on(edge, [&](const auto& v) { tris_.push_back({v, true}); });
   }
 
   // Decides every undecided edge, marks all edges of triangles that need
@@ -138,11 +143,8 @@ class Baker {
       for (int e = 0; e < 3; ++e) {
         const std::uint32_t a = t.v[e], b = t.v[(e + 1) % 3];
         const std::uint64_t edge = point_edge(a, b);
-        const auto [it, inserted] = edges_.try_emplace(edge, kKeep);
-        if (inserted && error_.edge_needs_split(original_[a], original_[b], baked_[a], baked_[b])) {
-          it->second = kKeep;
-          mark_edge(edge);
-        }
+        const bool undecided = edges_.try_emplace(edge, kKeep).second;
+        if (undecided && error_.edge_needs_split(original_[a], original_[b], baked_[a], baked_[b])) mark_edge(edge);
         n += marked(edge);
       }
       if (n == 0 && error_.triangle_needs_split(original_[t.v[0]], original_[t.v[1]], original_[t.v[2]],
@@ -168,18 +170,32 @@ class Baker {
     return best;
   }
 
+  bool needs_longest(const Tri& t) const { return !marked(edge_of(t, longest_edge(t))) && marked_edges(t) > 0; }
+
   // Rivara's closure: every triangle with a marked edge has its longest edge
-  // marked too. Marking an edge can oblige the neighbour across it, so repeat
-  // until nothing changes (each round moves to longer edges, so it ends).
+  // marked too. Marking an edge obliges the triangles across it, which are
+  // looked at next (a worklist over an edge -> triangles index); each step
+  // moves to a longer edge, so it ends. A final sweep catches triangles the
+  // index does not hold (unparked during the closure) and restarts if needed.
   void close_marks() {
-    for (bool changed = true; changed;) {
-      changed = false;
-      for (std::size_t k = 0; k < tris_.size(); ++k) {
-        const Tri t = tris_[k];
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> by_edge;
+    by_edge.reserve(tris_.size() * 3);
+    for (std::size_t k = 0; k < tris_.size(); ++k)
+      for (int e = 0; e < 3; ++e) by_edge.push_back({edge_of(tris_[k], e), static_cast<std::uint32_t>(k)});
+    std::sort(by_edge.begin(), by_edge.end());
+    std::vector<std::uint32_t> work;
+    for (bool sweep = true; sweep;) {
+      for (std::size_t k = 0; k < tris_.size(); ++k)
+        if (needs_longest(tris_[k])) work.push_back(static_cast<std::uint32_t>(k));
+      sweep = !work.empty();
+      while (!work.empty()) {
+        const Tri t = tris_[work.back()];
+        work.pop_back();
+        if (!needs_longest(t)) continue;
         const std::uint64_t longest = edge_of(t, longest_edge(t));
-        if (marked(longest) || marked_edges(t) == 0) continue;
         mark_edge(longest);
-        changed = true;
+        auto it = std::lower_bound(by_edge.begin(), by_edge.end(), std::pair<std::uint64_t, std::uint32_t>{longest, 0});
+        for (; it != by_edge.end() && it->first == longest; ++it) work.push_back(it->second);
       }
     }
   }
@@ -189,7 +205,7 @@ class Baker {
   std::uint32_t midpoint(std::uint32_t a, std::uint32_t b) {
     const auto [it, inserted] = midpoints_.try_emplace(edge_key(a, b), static_cast<std::uint32_t>(original_.size()));
     if (!inserted) return it->second;
-    std::int32_t& point = edges_[point_edge(a, b)];
+    std::int32_t& point = edges_.at(point_edge(a, b));  // marked, so present
     if (point < 0) point = static_cast<std::int32_t>(points_++);
     const Vec3 p = (original_[a] + original_[b]) * 0.5;
     const Vec3 n = normalize(normals_[a] + normals_[b]);
@@ -238,10 +254,7 @@ class Baker {
   std::vector<std::uint32_t> point_;              // per vertex: its position's id
   std::uint32_t points_ = 0;
   std::vector<Tri> tris_;                             // the triangles refinement works on
-  std::vector<std::array<std::uint32_t, 3>> frozen_;  // those it has not needed yet
-  std::vector<bool> thawed_;                          // per frozen triangle: moved to tris_
-  std::size_t frozen_count_ = 0;                      // frozen and not thawed
-  std::unordered_multimap<std::uint64_t, std::size_t> frozen_by_edge_;
+  ParkedTriangles parked_;                            // the triangles set aside
   // Per edge between point ids: kKeep, kSplit, or (once split) the midpoint's point id.
   std::unordered_map<std::uint64_t, std::int32_t> edges_;
   std::unordered_map<std::uint64_t, std::uint32_t> midpoints_;  // per edge between vertices

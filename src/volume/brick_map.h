@@ -32,6 +32,12 @@ class BrickMap {
            static_cast<std::size_t>(bricks_[0]) * (static_cast<std::size_t>(c[1]) + static_cast<std::size_t>(bricks_[1]) * c[2]);
   }
   std::size_t brick_of(float x, float y, float z) const { return brick_index(brick_coords(x, y, z)); }
+  // The index-space corner of brick b (its cells span kBrick voxels from there).
+  std::array<int, 3> brick_origin(std::size_t b) const {
+    const auto nx = static_cast<std::size_t>(bricks_[0]), ny = static_cast<std::size_t>(bricks_[1]);
+    return {static_cast<int>(b % nx) << kShift, static_cast<int>((b / nx) % ny) << kShift,
+            static_cast<int>(b / (nx * ny)) << kShift};
+  }
   float min(std::size_t b) const { return min_[b]; }
   float max(std::size_t b) const { return max_[b]; }
 

@@ -13,9 +13,21 @@ SceneVolume::SceneVolume(std::shared_ptr<const VolumeGrid> grid, VolumeSettings 
   visible_.resize(bricks_->count());
   for (std::size_t b = 0; b < visible_.size(); ++b)
     visible_[b] = table_.any_opacity(bricks_->min(b), bricks_->max(b)) ? 1 : 0;
+  const Vec3 extent = grid_->index_extent();
+  if (settings_.mode != VolumeMode::Dvr) {
+    region_ = {{}, extent};
+  } else {
+    for (std::size_t b = 0; b < visible_.size(); ++b) {
+      if (!visible_[b]) continue;
+      const auto o = bricks_->brick_origin(b);
+      const Vec3 lo{{static_cast<double>(o[0]), static_cast<double>(o[1]), static_cast<double>(o[2])}};
+      region_.extend(lo);
+      region_.extend(min(lo + splat<3>(BrickMap::kBrick), extent));
+    }
+  }
   // Iso-surfaces shade one point per ray: finite differences suffice there.
   if (settings_.mode == VolumeMode::Dvr && settings_.shading.enabled)
-    gradients_ = std::make_shared<const GradientField>(*grid_);
+    shading_volume_ = std::make_shared<const ShadingVolume>(*grid_);
   specular_ = SpecularTable(settings_.shading.shininess);
 }
 

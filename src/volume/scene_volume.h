@@ -6,8 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "geometry/bounds.h"
 #include "volume/brick_map.h"
-#include "volume/gradient_field.h"
+#include "volume/shading_volume.h"
 #include "volume/transfer_function.h"
 #include "volume/transfer_table.h"
 #include "volume/volume_grid.h"
@@ -48,10 +49,13 @@ class SceneVolume {
   const BrickMap& bricks() const { return *bricks_; }
   const VolumeSettings& settings() const { return settings_; }
   const TransferTable& table() const { return table_; }
+  // Index space the rays must visit: for dvr the bricks of non-zero opacity
+  // (rays that miss them do no work at all), else the whole extent.
+  const Bounds& region() const { return region_; }
   // dvr: whether brick b holds any value of non-zero opacity.
   bool brick_visible(std::size_t b) const { return visible_[b] != 0; }
-  // Shaded dvr: the gradients at the voxels (null otherwise).
-  const GradientField* gradients() const { return gradients_.get(); }
+  // Shaded dvr: values and gradients packed for shading (null otherwise).
+  const ShadingVolume* shading_volume() const { return shading_volume_.get(); }
   const SpecularTable& specular() const { return specular_; }
   // The sample spacing in world units.
   double world_step() const { return settings_.step * grid_->voxel_length(); }
@@ -62,7 +66,8 @@ class SceneVolume {
   VolumeSettings settings_;
   TransferTable table_;
   std::vector<std::uint8_t> visible_;
-  std::shared_ptr<const GradientField> gradients_;
+  Bounds region_;
+  std::shared_ptr<const ShadingVolume> shading_volume_;
   SpecularTable specular_;
 };
 

@@ -11,17 +11,20 @@ namespace deflect {
 class SpecularTable {
  public:
   explicit SpecularTable(double shininess = 24.0) {
-    for (int i = 0; i <= kSize; ++i) table_[static_cast<std::size_t>(i)] = std::pow(static_cast<double>(i) / kSize, shininess);
+    for (int i = 0; i <= kSize; ++i)
+      table_[static_cast<std::size_t>(i)] = static_cast<float>(std::pow(static_cast<double>(i) / kSize, shininess));
+    table_[kSize + 1] = table_[kSize];  // so c = 1 needs no special case
   }
-  double operator()(double c) const {
-    const double x = std::min(1.0, std::max(0.0, c)) * kSize;
-    const int i = std::min(static_cast<int>(x), kSize - 1);
-    return table_[i] + (x - i) * (table_[i + 1] - table_[i]);
+  float operator()(float c) const {
+    const float x = std::min(1.0f, std::max(0.0f, c)) * kSize;
+    const int i = static_cast<int>(x);
+    const float* t = table_.data() + i;
+    return t[0] + (x - static_cast<float>(i)) * (t[1] - t[0]);
   }
 
  private:
   static constexpr int kSize = 1024;
-  std::array<double, kSize + 1> table_{};
+  std::array<float, kSize + 2> table_{};
 };
 
 }  // namespace deflect

@@ -2,8 +2,9 @@
 // A scalar volume on a regular grid: voxel centres at integer indices (i, j, k),
 // an affine map from index space to world space (millimetres for medical data),
 // trilinear reconstruction between the centres. Values are kept as float
-// whatever the file stored, with any scaling (NIfTI scl_slope/scl_inter) applied,
-// so the renderer has a single fast sampling path.
+// whatever the file stored, with any scaling (NIfTI scl_slope/scl_inter)
+// applied, so the renderer has a single sampling path. (16-bit storage was
+// tried: it halves memory but gained no speed, and float data lost exactness.)
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -36,7 +37,7 @@ class VolumeGrid {
 
   const GridSize& size() const { return size_; }
   std::size_t voxel_count() const { return values_.size(); }
-  const std::vector<float>& values() const { return values_; }
+  const std::vector<float>& values() const { return values_; }  // i fastest
   const Affine3& index_to_world() const { return index_to_world_; }
   const Affine3& world_to_index() const { return world_to_index_; }
   float min_value() const { return min_; }
@@ -62,10 +63,12 @@ class VolumeGrid {
     const int k = std::min(static_cast<int>(z), last_cell_[2]);
     const float fx = x - static_cast<float>(i), fy = y - static_cast<float>(j), fz = z - static_cast<float>(k);
     const float* p = values_.data() + (static_cast<std::ptrdiff_t>(i) + stride_y_ * j + stride_z_ * k);
-    const float c00 = p[0] + fx * (p[1] - p[0]);
-    const float c10 = p[stride_y_] + fx * (p[stride_y_ + 1] - p[stride_y_]);
-    const float c01 = p[stride_z_] + fx * (p[stride_z_ + 1] - p[stride_z_]);
-    const float c11 = p[stride_y_ + stride_z_] + fx * (p[stride_y_ + stride_z_ + 1] - p[stride_y_ + stride_z_]);
+    const auto v = [&](std::ptrdiff_t o) { return p[o]; };
+    const std::ptrdiff_t sy = stride_y_, sz = stride_z_;
+    const float c00 = v(0) + fx * (v(1) - v(0));
+    const float c10 = v(sy) + fx * (v(sy + 1) - v(sy));
+    const float c01 = v(sz) + fx * (v(sz + 1) - v(sz));
+    const float c11 = v(sy + sz) + fx * (v(sy + sz + 1) - v(sy + sz));
     const float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
     return c0 + fz * (c1 - c0);
   }

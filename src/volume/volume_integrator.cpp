@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "volume/volume_lighting.h"
 #include "volume/volume_march.h"
@@ -9,8 +10,9 @@
 namespace deflect {
 namespace {
 
-// Past this accumulated opacity what lies behind changes no 8-bit pixel.
-constexpr double kOpaque = 1.0 - 1.0 / 512.0;
+// Past this accumulated opacity, what lies behind could change a pixel by at
+// most 1/256 of its light, about one 8-bit step (VTK's ray casters stop at 1/64).
+constexpr float kOpaque = 1.0f - 1.0f / 256.0f;
 
 // The apparent normal at sight-ray parameter t: J^T grad V (paper 4.4, exactly).
 Vec3 apparent_gradient(const Scene& scene, const VolumeGrid& grid, const Vec3& index_point, const Ray& ray, double t,
@@ -50,28 +52,36 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
                           const Ray& ray) {
   const VolumeGrid& grid = volume.grid();
   const TransferTable& table = volume.table();
-  const GradientField* gradients = volume.gradients();  // null: unshaded
-  const VolumeLighting lighting(scene.lights, volume.settings().shading, volume.specular(), ray.direction);
+  const ShadingVolume* shaded = volume.shading_volume();  // null: unshaded
+  // Made at the first shaded sample: most rays never reach one.
+  std::optional<VolumeLighting> lighting;
   LegJacobian jacobian(scene.field, ray);
   VolumeLayer out;
-  double r = 0, g = 0, b = 0, a = 0;
+  float r = 0, g = 0, b = 0, a = 0;
   march_volume(
-      volume, legs, ray, [&](std::size_t brick) { return !volume.brick_visible(brick); },
-      [&](const MarchSample& s) {
-        const int i = table.index(grid.sample(s.x, s.y, s.z));
+      volume, volume.region(), legs, ray, [&](std::size_t brick) { return !volume.brick_visible(brick); },
+      [&](const MarchSample& s) __attribute__((always_inline)) {
+        ShadingVolume::Float4 voxel{};
+        if (shaded) {
+          constexpr float kAhead = 4;  // samples: enough to hide a miss, near enough to stay on course
+          shaded->prefetch(s.x + kAhead * s.dx, s.y + kAhead * s.dy, s.z + kAhead * s.dz);
+          voxel = shaded->sample(s.x, s.y, s.z);
+        }
+        const int i = table.index(shaded ? voxel[0] : grid.sample(s.x, s.y, s.z));
         const TransferTable::Entry& e = table.entry(i);
         if (!(e.alpha > 0)) return true;
         // A sample standing for a ray-space length other than one step.
-        const double alpha = s.leg->curved ? -std::expm1(-table.optical_depth(i) * s.dt_ds) : e.alpha;
-        Vec3 c{{e.r, e.g, e.b}};
-        if (gradients) {
-          Vec3 normal = gradients->sample(s.x, s.y, s.z);
+        const float alpha = s.leg->curved ? -std::expm1(-table.optical_depth(i) * static_cast<float>(s.dt_ds)) : e.alpha;
+        float cr = e.r, cg = e.g, cb = e.b;
+        if (shaded) {
+          Vec3 normal{{voxel[1], voxel[2], voxel[3]}};
           if (s.leg->curved) normal = jacobian.at(*s.leg, s.t).transposed() * normal;  // J^T grad V
-          c = lighting.shade(c, normal, ray.at(s.t), true);
+          if (!lighting) lighting.emplace(scene.lights, volume.settings().shading, volume.specular(), ray.direction);
+          lighting->shade(cr, cg, cb, normal, ray, s.t, true);
         }
         if (a == 0) out.t_first = s.t;
-        const double w = (1.0 - a) * alpha;
-        r += w * c[0], g += w * c[1], b += w * c[2];
+        const float w = (1.0f - a) * alpha;
+        r += w * cr, g += w * cg, b += w * cb;
         a += w;
         return a < kOpaque;
       });
@@ -86,8 +96,8 @@ VolumeLayer integrate_mip(const SceneVolume& volume, const std::vector<RayLeg>& 
   float best = -std::numeric_limits<float>::infinity();
   double t_best = 0;
   march_volume(
-      volume, legs, ray, [&](std::size_t brick) { return bricks.max(brick) <= best; },
-      [&](const MarchSample& s) {
+      volume, volume.region(), legs, ray, [&](std::size_t brick) { return bricks.max(brick) <= best; },
+      [&](const MarchSample& s) __attribute__((always_inline)) {
         const float v = grid.sample(s.x, s.y, s.z);
         if (v > best) best = v, t_best = s.t;
         return true;
@@ -117,9 +127,9 @@ VolumeLayer integrate_iso(const Scene& scene, const SceneVolume& volume, const s
   double t_prev = 0, t_hit = 0;
   bool found = false, curved = false;  // curved: whether to carry the gradient through J^T
   march_volume(
-      volume, legs, ray,
+      volume, volume.region(), legs, ray,
       [&](std::size_t brick) { return side == 0 ? bricks.max(brick) < iso : side == 1 && bricks.min(brick) >= iso; },
-      [&](const MarchSample& s) {
+      [&](const MarchSample& s) __attribute__((always_inline)) {
         const int now = grid.sample(s.x, s.y, s.z) >= iso ? 1 : 0;
         if (side >= 0 && now != side) {
           // Illinois regula falsi on f(t) = V(q(t)) - iso between the samples.
@@ -154,7 +164,9 @@ VolumeLayer integrate_iso(const Scene& scene, const SceneVolume& volume, const s
   const Vec3 albedo = volume.settings().transfer.color(iso);
   const Vec3 normal = apparent_gradient(scene, grid, index_point(t_hit), ray, t_hit, curved);
   const VolumeLighting lighting(scene.lights, volume.settings().shading, volume.specular(), ray.direction);
-  out.color = lighting.shade(albedo, normal, ray.at(t_hit), false);
+  float r = static_cast<float>(albedo[0]), g = static_cast<float>(albedo[1]), b = static_cast<float>(albedo[2]);
+  lighting.shade(r, g, b, normal, ray, t_hit, false);
+  out.color = {{r, g, b}};
   out.alpha = 1.0;
   out.t_first = t_hit;
   return out;

@@ -30,12 +30,12 @@ void check_volume_memory(const std::filesystem::path& file, const GridSize& size
       fail_volume(file, fmt::format("a {} grid is not a volume: every side needs 2 or more voxels", size_text(size)));
   // In floating point first: three 64-bit sides can overflow any integer product.
   const double bytes = static_cast<double>(size[0]) * static_cast<double>(size[1]) * static_cast<double>(size[2]) *
-                       static_cast<double>(sizeof(float));
+                       static_cast<double>(options.bytes_per_voxel);
   if (bytes > static_cast<double>(options.max_bytes) ||
       bytes > static_cast<double>(std::numeric_limits<std::size_t>::max() / 2))
-    fail_volume(file, fmt::format("a {} volume needs {:.1f} GiB as float32 voxels, more than the limit of {:.1f} GiB; "
+    fail_volume(file, fmt::format("a {} volume needs {:.1f} GiB ({} bytes a voxel), more than the limit of {:.1f} GiB; "
                                   "if the machine has the memory, raise the volume's \"max_memory_mb\" to at least {}",
-                                  size_text(size), bytes / (1 << 30),
+                                  size_text(size), bytes / (1 << 30), options.bytes_per_voxel,
                                   static_cast<double>(options.max_bytes) / (1 << 30),
                                   static_cast<std::uint64_t>(std::ceil(bytes / (1 << 20)))));
 }

@@ -25,9 +25,12 @@ class VolumeFileError : public std::runtime_error {
 [[noreturn]] void fail_volume(const std::filesystem::path& file, std::string_view what);
 
 struct VolumeReadOptions {
-  // Largest voxel array a reader may allocate (float32 values). Scenes set it
-  // with the volume's "max_memory_mb"; the default suits a desktop machine.
+  // Most memory a volume may take. Scenes set it with the volume's
+  // "max_memory_mb"; the default suits a desktop machine.
   std::uint64_t max_bytes = 4ull << 30;
+  // What the volume will hold per voxel: 4 for the float values, 20 when
+  // shaded dvr adds values with gradients (ShadingVolume).
+  std::uint64_t bytes_per_voxel = 4;
 };
 
 // Refuses, before allocation, a grid too large for the limit or for size_t.

@@ -1,36 +1,32 @@
 #include "volume/volume_lighting.h"
 
-#include <cmath>
-
 namespace deflect {
 
 VolumeLighting::VolumeLighting(const std::vector<Light>& lights, const VolumeShading& shading,
                                const SpecularTable& specular, const Vec3& view_direction)
     : lights_(lights), shading_(shading), specular_(specular), view_(view_direction) {
-  for (const Light& light : lights_)
-    if (light.type == Light::Type::Directional && directional_count_ < kInline) {
-      const Vec3 l = normalize(-light.direction);
-      directional_[directional_count_++] = {l, normalize(l - view_), light.intensity};
+  const auto f = [](double x) { return static_cast<float>(x); };
+  ambient_ = f(shading.ambient);
+  diffuse_ = f(shading.diffuse);
+  specular_weight_ = f(shading.specular);
+  vx_ = f(view_[0]), vy_ = f(view_[1]), vz_ = f(view_[2]);
+  for (const Light& light : lights_) {
+    if (light.type != Light::Type::Directional || directional_count_ == kInline) {
+      has_other_lights_ = true;
+      continue;
     }
+    const Vec3 l = normalize(-light.direction), h = normalize(l - view_), e = light.intensity;
+    directional_[directional_count_++] = {f(l[0]), f(l[1]), f(l[2]), f(h[0]), f(h[1]),
+                                          f(h[2]), f(e[0]), f(e[1]), f(e[2])};
+  }
 }
 
-Vec3 VolumeLighting::shade(const Vec3& albedo, Vec3 normal, const Vec3& x, bool two_sided) const {
-  const double len2 = length_squared(normal);
-  if (!(len2 > 0)) return albedo * (shading_.ambient + shading_.diffuse);
-  normal = normal / std::sqrt(len2);
-  if (!two_sided && dot(normal, view_) > 0) normal = -normal;
-  Vec3 diffuse{}, highlight{};
-  for (std::size_t k = 0; k < directional_count_; ++k) {
-    const Directional& d = directional_[k];
-    double cosine = dot(normal, d.to_light);
-    if (two_sided) cosine = std::abs(cosine);
-    if (cosine <= 0) continue;
-    diffuse += d.intensity * cosine;
-    if (shading_.specular > 0) highlight += d.intensity * (shading_.specular * specular_(std::abs(dot(normal, d.half))));
-  }
+void VolumeLighting::light_others(const Vec3& normal, const Vec3& x, bool two_sided, Vec3& diffuse,
+                                  Vec3& highlight) const {
+  const Vec3 n = normalize(normal);
   std::size_t directional_seen = 0;
   for (const Light& light : lights_) {
-    if (light.type == Light::Type::Directional && directional_seen++ < kInline) continue;  // done above
+    if (light.type == Light::Type::Directional && directional_seen++ < kInline) continue;  // the inline ones
     Vec3 l = -light.direction, e = light.intensity;
     if (light.type == Light::Type::Point) {
       l = light.position - x;
@@ -39,13 +35,12 @@ Vec3 VolumeLighting::shade(const Vec3& albedo, Vec3 normal, const Vec3& x, bool 
       e = e / d2;
     }
     l = normalize(l);
-    double cosine = dot(normal, l);
-    if (two_sided) cosine = std::abs(cosine);
-    if (cosine <= 0) continue;
+    const double cosine = two_sided ? std::abs(dot(n, l)) : dot(n, l);
+    if (!(cosine > 0)) continue;
     diffuse += e * cosine;
-    if (shading_.specular > 0) highlight += e * (shading_.specular * specular_(std::abs(dot(normal, normalize(l - view_)))));
+    if (shading_.specular > 0)
+      highlight += e * (shading_.specular * specular_(static_cast<float>(std::abs(dot(n, normalize(l - view_))))));
   }
-  return hadamard(albedo, splat<3>(shading_.ambient) + diffuse * shading_.diffuse) + highlight;
 }
 
 }  // namespace deflect

@@ -1,10 +1,13 @@
 #pragma once
 // Blinn-Phong for volume samples. Lights live in the viewed (deformed) world,
 // like the apparent normals J^T grad V they meet; the highlight's power comes
-// from a table. Holds references only: cheap to make for every sight ray.
+// from a table. Up to kInline directional lights are set up once per sight ray
+// (their half vectors), kept inline so making one allocates nothing.
 #include <array>
+#include <cmath>
 #include <vector>
 
+#include "core/ray.h"
 #include "render/light.h"
 #include "volume/scene_volume.h"
 
@@ -15,25 +18,64 @@ class VolumeLighting {
   VolumeLighting(const std::vector<Light>& lights, const VolumeShading& shading, const SpecularTable& specular,
                  const Vec3& view_direction);
 
-  // The lit colour of `albedo` at view point x with a (not normalised) normal:
-  // two-sided for dvr, where a gradient has no outside; facing the viewer for
-  // iso-surfaces. Without a gradient: lit head-on.
-  Vec3 shade(const Vec3& albedo, Vec3 normal, const Vec3& x, bool two_sided) const;
+  // Lights the colour (r, g, b) in place at sight-ray parameter t, for a
+  // normal that need not be normalised: two-sided for dvr, where a gradient
+  // has no outside; turned to face the viewer for iso-surfaces. Without a
+  // gradient the colour is lit head-on. Float arithmetic: in a shaded dvr
+  // frame this runs for most samples.
+  void shade(float& r, float& g, float& b, const Vec3& normal, const Ray& ray, double t, bool two_sided) const {
+    float nx = static_cast<float>(normal[0]), ny = static_cast<float>(normal[1]), nz = static_cast<float>(normal[2]);
+    const float len2 = nx * nx + ny * ny + nz * nz;
+    if (!(len2 > 0)) {
+      const float k = ambient_ + diffuse_;
+      r *= k, g *= k, b *= k;
+      return;
+    }
+    const float inv = 1.0f / std::sqrt(len2);
+    if (!two_sided && nx * vx_ + ny * vy_ + nz * vz_ > 0) nx = -nx, ny = -ny, nz = -nz;
+    float dr = 0, dg = 0, db = 0, sr = 0, sg = 0, sb = 0;
+    for (std::size_t k = 0; k < directional_count_; ++k) {
+      const Directional& d = directional_[k];
+      const float dot_l = (nx * d.lx + ny * d.ly + nz * d.lz) * inv;
+      const float cosine = two_sided ? std::abs(dot_l) : dot_l;
+      if (!(cosine > 0)) continue;
+      dr += d.er * cosine, dg += d.eg * cosine, db += d.eb * cosine;
+      if (specular_weight_ > 0) {
+        const float spec = specular_weight_ * specular_(std::abs(nx * d.hx + ny * d.hy + nz * d.hz) * inv);
+        sr += d.er * spec, sg += d.eg * spec, sb += d.eb * spec;
+      }
+    }
+    if (has_other_lights_) {
+      Vec3 diffuse{}, highlight{};
+      light_others({{nx, ny, nz}}, ray.at(t), two_sided, diffuse, highlight);
+      dr += static_cast<float>(diffuse[0]), dg += static_cast<float>(diffuse[1]), db += static_cast<float>(diffuse[2]);
+      sr += static_cast<float>(highlight[0]), sg += static_cast<float>(highlight[1]), sb += static_cast<float>(highlight[2]);
+    }
+    r = r * (ambient_ + diffuse_ * dr) + sr;
+    g = g * (ambient_ + diffuse_ * dg) + sg;
+    b = b * (ambient_ + diffuse_ * db) + sb;
+  }
 
  private:
-  // Directional lights with their half vectors worked out once per ray; kept
-  // inline (no allocation per ray). Point lights and any beyond kInline are
-  // handled per sample.
   struct Directional {
-    Vec3 to_light, half, intensity;
+    float lx, ly, lz;  // towards the light
+    float hx, hy, hz;  // the Blinn half vector
+    float er, eg, eb;  // irradiance
   };
   static constexpr std::size_t kInline = 4;
-  std::array<Directional, kInline> directional_{};
-  std::size_t directional_count_ = 0;
+  // The lights not kept inline (point lights, extra directional ones): the
+  // diffuse irradiance and the highlight they add.
+  void light_others(const Vec3& normal, const Vec3& x, bool two_sided, Vec3& diffuse, Vec3& highlight) const;
+
   const std::vector<Light>& lights_;
   const VolumeShading& shading_;
   const SpecularTable& specular_;
   Vec3 view_;
+  std::array<Directional, kInline> directional_{};
+  std::size_t directional_count_ = 0;
+  bool has_other_lights_ = false;
+  float ambient_ = 0, diffuse_ = 0, specular_weight_ = 0;
+  float vx_ = 0, vy_ = 0, vz_ = 0;
 };
 
 }  // namespace deflect

@@ -46,7 +46,8 @@ RawVolumeSpec read_raw_spec(ObjectReader& raw) {
   return spec;
 }
 
-std::shared_ptr<const VolumeGrid> read_voxelized(ObjectReader& r, const ShapeReader& read_shape) {
+std::shared_ptr<const VolumeGrid> read_voxelized(ObjectReader& r, const ShapeReader& read_shape,
+                                                 const VolumeReadOptions& options) {
   ObjectReader source(doc_of(r), r.pointer("source"));
   ObjectReader spec_reader(doc_of(r), source.pointer("voxelize"));
   (void)source.required("voxelize");
@@ -69,6 +70,11 @@ std::shared_ptr<const VolumeGrid> read_voxelized(ObjectReader& r, const ShapeRea
       spec.region = voxelize_region(*shape, spec.resolution, 2.0 + spec.softness);
     }
     spec_reader.finish();
+    try {
+      check_volume_memory("voxelize", voxelize_size(spec), options);
+    } catch (const VolumeFileError& e) {
+      spec_reader.fail("resolution", e.what());
+    }
     return std::make_shared<const VolumeGrid>(voxelize(*shape, spec));
   } catch (const std::invalid_argument& e) {
     fail_at(r.loc("source"), r.pointer("source") + "/voxelize: " + e.what());
@@ -218,6 +224,8 @@ SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, 
   settings.step = r.number("step", settings.step);
   if (!(settings.step > 0)) r.fail("step", "the sample spacing (in voxels) must be positive");
   if (settings.step * 1e6 < 1.0) r.fail("step", "below a millionth of a voxel: too many samples to take");
+  settings.shading = read_shading(r, settings.mode);
+  if (settings.mode == VolumeMode::Dvr && settings.shading.enabled) options.bytes_per_voxel = 4 + 16;
 
   std::shared_ptr<const VolumeGrid> grid;
   if (r.has("file") == r.has("source"))
@@ -236,13 +244,12 @@ SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, 
     }
   } else {
     if (r.has("raw")) r.fail("raw", "only volumes read from a \"file\" take raw settings");
-    grid = read_voxelized(r, read_shape);
+    grid = read_voxelized(r, read_shape, options);
   }
 
   settings.iso_value = r.number("iso_value", 0.5 * (grid->min_value() + grid->max_value()));
   if (settings.mode != VolumeMode::Iso && r.has("iso_value")) r.fail("iso_value", "only iso volumes take an iso_value");
   settings.transfer = read_transfer(r, *grid, base_dir);
-  settings.shading = read_shading(r, settings.mode);
   r.finish();
   return SceneVolume(std::move(grid), std::move(settings));
 }

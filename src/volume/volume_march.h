@@ -4,9 +4,12 @@
 // are equidistant in the volume's own space along straight and curved parts
 // alike, and a ray leaving one leg continues the same lattice on the next.
 // Straight legs go brick by brick: a brick the caller calls skippable is
-// crossed without sampling, any other is sampled in one tight run. The chords
+// crossed without sampling, any other is sampled in one tight run. Each leg
+// is first clipped to `region` (index space, within the grid's extent): the
+// part of the volume that can show at all. The chords
 // of curved parts are short (a sample or two each), so there each sample just
 // checks its brick.
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -21,21 +24,22 @@ struct MarchSample {
   double t;           // sight-ray parameter
   double dt_ds;       // ray-space length per unit of arc length here (1 outside fields)
   const RayLeg* leg;  // the leg it lies on
+  float dx, dy, dz;   // the step to the next sample on the leg, in index space
 };
 
-inline bool box_holds(const Vec3& extent, const Vec3& p) {
-  return p[0] >= 0 && p[1] >= 0 && p[2] >= 0 && p[0] <= extent[0] && p[1] <= extent[1] && p[2] <= extent[2];
+inline bool box_holds(const Bounds& b, const Vec3& p) {
+  return p[0] >= b.lo[0] && p[1] >= b.lo[1] && p[2] >= b.lo[2] && p[0] <= b.hi[0] && p[1] <= b.hi[1] && p[2] <= b.hi[2];
 }
 
 // skip(brick) -> bool; visit(const MarchSample&) -> bool (false stops the march).
 template <typename Skip, typename Visit>
-void march_volume(const SceneVolume& volume, const std::vector<RayLeg>& legs, const Ray& ray, Skip&& skip,
-                  Visit&& visit) {
+void march_volume(const SceneVolume& volume, const Bounds& region, const std::vector<RayLeg>& legs, const Ray& ray,
+                  Skip&& skip, Visit&& visit) {
   const VolumeGrid& grid = volume.grid();
   const BrickMap& bricks = volume.bricks();
   const Affine3& to_index = grid.world_to_index();
   const Vec3 extent = grid.index_extent();
-  const Bounds box{{}, extent};
+  const Bounds& box = region;
   const double h = volume.world_step();
   const float ex = static_cast<float>(extent[0]), ey = static_cast<float>(extent[1]), ez = static_cast<float>(extent[2]);
   const Ray index_ray{to_index.apply(ray.origin), to_index.apply_direction(ray.direction)};
@@ -60,7 +64,7 @@ void march_volume(const SceneVolume& volume, const std::vector<RayLeg>& legs, co
     }
     // Chords wholly inside the volume need no clipping.
     Interval inside{0.0, leg.length};
-    if (!leg.curved || !box_holds(extent, p0) || !box_holds(extent, previous_end)) {
+    if (!leg.curved || !box_holds(box, p0) || !box_holds(box, previous_end)) {
       inside = box.clip({p0, dp}, inside);
       if (!(inside.lo < inside.hi)) continue;
     }
@@ -73,40 +77,51 @@ void march_volume(const SceneVolume& volume, const std::vector<RayLeg>& legs, co
         const float y = std::clamp(static_cast<float>(p0[1] + dp[1] * u), 0.0f, ey);
         const float z = std::clamp(static_cast<float>(p0[2] + dp[2] * u), 0.0f, ez);
         if (skip(bricks.brick_of(x, y, z))) continue;
-        if (!visit(MarchSample{x, y, z, leg.t0 + u * dt_ds, dt_ds, &leg})) return;
+        if (!visit(MarchSample{x, y, z, leg.t0 + u * dt_ds, dt_ds, &leg, static_cast<float>(dp[0] * h),
+                               static_cast<float>(dp[1] * h), static_cast<float>(dp[2] * h)}))
+          return;
       }
       continue;
     }
+    // Straight legs: a 3-D DDA over the bricks (Amanatides & Woo), no division per brick.
+    Vec3 p = p0 + dp * inside.lo;
+    for (int a = 0; a < 3; ++a) p[a] = std::clamp(p[a], 0.0, extent[a]);
+    std::array<int, 3> cell = bricks.brick_coords(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]));
+    double next[3], delta[3];
+    int dir[3];
+    for (int a = 0; a < 3; ++a) {
+      const double lo = cell[a] * BrickMap::kBrick;
+      dir[a] = dp[a] > 0 ? 1 : dp[a] < 0 ? -1 : 0;
+      next[a] = dir[a] > 0   ? inside.lo + (lo + BrickMap::kBrick - p[a]) / dp[a]
+                : dir[a] < 0 ? inside.lo + (lo - p[a]) / dp[a]
+                             : std::numeric_limits<double>::infinity();
+      delta[a] = dir[a] != 0 ? BrickMap::kBrick / std::abs(dp[a]) : 0.0;
+    }
+    const auto& count = bricks.bricks();
+    const float step = static_cast<float>(h);
+    const float dx = static_cast<float>(dp[0]) * step, dy = static_cast<float>(dp[1]) * step,
+                dz = static_cast<float>(dp[2]) * step;
     for (;;) {
-      double u = (k + 0.5) * h - leg.s0;
-      if (!(u < u_end)) break;
-      Vec3 p = p0 + dp * u;
-      for (int a = 0; a < 3; ++a) p[a] = std::clamp(p[a], 0.0, extent[a]);  // rounding at the faces
-      const auto cell = bricks.brick_coords(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]));
-      // Where the leg leaves this brick.
-      double exit = std::numeric_limits<double>::infinity();
-      for (int a = 0; a < 3; ++a) {
-        const double lo = cell[a] * BrickMap::kBrick;
-        if (dp[a] > 0) exit = std::min(exit, (lo + BrickMap::kBrick - p[a]) / dp[a]);
-        else if (dp[a] < 0) exit = std::min(exit, (lo - p[a]) / dp[a]);
+      const int axis = next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
+      const double u_exit = std::min(next[axis], u_end);
+      // The lattice samples before u_exit.
+      const double last = std::ceil((leg.s0 + u_exit) / h - 0.5) - 1.0;
+      if (k <= last && !skip(bricks.brick_index(cell))) {
+        // Float steps within one brick: a run is at most a few dozen samples.
+        double u = (k + 0.5) * h - leg.s0;
+        float x = static_cast<float>(p0[0] + dp[0] * u), y = static_cast<float>(p0[1] + dp[1] * u),
+              z = static_cast<float>(p0[2] + dp[2] * u);
+        for (; k <= last; k += 1.0, u += h, x += dx, y += dy, z += dz) {
+          const MarchSample sample{std::clamp(x, 0.0f, ex), std::clamp(y, 0.0f, ey), std::clamp(z, 0.0f, ez),
+                                   leg.t0 + u * dt_ds, dt_ds, &leg, dx, dy, dz};
+          if (!visit(sample)) return;
+        }
       }
-      const double u_stop = std::min(u + std::max(exit, 0.0), u_end);
-      // The lattice samples before u_stop; at least this one, so the walk advances.
-      const double last = std::max(k, std::ceil((leg.s0 + u_stop) / h - 0.5) - 1.0);
-      if (skip(bricks.brick_index(cell))) {
-        k = last + 1.0;
-        continue;
-      }
-      // Float steps within one brick: a run is at most a few dozen samples.
-      const float step = static_cast<float>(h);
-      float x = static_cast<float>(p[0]), y = static_cast<float>(p[1]), z = static_cast<float>(p[2]);
-      const float dx = static_cast<float>(dp[0]) * step, dy = static_cast<float>(dp[1]) * step,
-                  dz = static_cast<float>(dp[2]) * step;
-      for (; k <= last; k += 1.0, u += h, x += dx, y += dy, z += dz) {
-        const MarchSample sample{std::clamp(x, 0.0f, ex), std::clamp(y, 0.0f, ey), std::clamp(z, 0.0f, ez),
-                                 leg.t0 + u * dt_ds, dt_ds, &leg};
-        if (!visit(sample)) return;
-      }
+      k = std::max(k, last + 1.0);
+      if (!(u_exit < u_end)) break;
+      cell[axis] += dir[axis];
+      if (cell[axis] < 0 || cell[axis] >= count[axis]) break;
+      next[axis] += delta[axis];
     }
   }
 }

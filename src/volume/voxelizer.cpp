@@ -8,15 +8,31 @@
 
 namespace deflect {
 
-VolumeGrid voxelize(const Shape& shape, const VoxelizeSpec& spec) {
+namespace {
+
+double voxel_size(const VoxelizeSpec& spec) {
   if (spec.resolution < 2) throw std::invalid_argument("the resolution must be at least 2 voxels");
   if (spec.region.is_empty()) throw std::invalid_argument("the region is empty");
   const Vec3 extent = spec.region.hi - spec.region.lo;
   const double longest = std::max({extent[0], extent[1], extent[2]});
   if (!(longest > 0) || !std::isfinite(longest)) throw std::invalid_argument("the region must have a finite size");
-  const double voxel = longest / (spec.resolution - 1);
+  return longest / (spec.resolution - 1);
+}
+
+}  // namespace
+
+GridSize voxelize_size(const VoxelizeSpec& spec) {
+  const double voxel = voxel_size(spec);
+  const Vec3 extent = spec.region.hi - spec.region.lo;
   GridSize size;
-  for (int a = 0; a < 3; ++a) size[a] = std::max<std::int64_t>(2, static_cast<std::int64_t>(std::ceil(extent[a] / voxel)) + 1);
+  for (int a = 0; a < 3; ++a)
+    size[a] = std::max<std::int64_t>(2, static_cast<std::int64_t>(std::ceil(extent[a] / voxel - 1e-9)) + 1);
+  return size;
+}
+
+VolumeGrid voxelize(const Shape& shape, const VoxelizeSpec& spec) {
+  const double voxel = voxel_size(spec);
+  const GridSize size = voxelize_size(spec);
   std::vector<float> values(static_cast<std::size_t>(size[0] * size[1] * size[2]));
   const double width = spec.softness * voxel;
   tbb::parallel_for(std::int64_t{0}, size[2], [&](std::int64_t k) {

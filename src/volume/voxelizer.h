@@ -15,8 +15,11 @@ struct VoxelizeSpec {
   double softness = 1.5;    // edge width w, in voxels
 };
 
-// The grid over spec.region; throws std::invalid_argument for an empty
-// region or a resolution below 2.
+// The grid's size for spec (cubic voxels, the longest side at resolution);
+// throws std::invalid_argument for an empty region or a resolution below 2.
+GridSize voxelize_size(const VoxelizeSpec& spec);
+
+// The grid over spec.region; throws as voxelize_size().
 VolumeGrid voxelize(const Shape& shape, const VoxelizeSpec& spec);
 
 // The shape's bounds grown by `margin_voxels` of a `resolution` grid, so the

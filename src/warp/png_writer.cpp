@@ -1,5 +1,6 @@
 #include "warp/png_writer.h"
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <zlib.h>
@@ -58,22 +59,37 @@ class File {
   std::FILE* f_;
 };
 
+// A byte buffer that grows without zero-filling: chunk buffers are reused
+// from batch to batch, and clearing a megabyte that is about to be
+// overwritten cost as much as filtering it.
+struct Bytes {
+  std::unique_ptr<unsigned char[]> data;
+  std::size_t size = 0, capacity = 0;
+  void resize(std::size_t n) {
+    if (n > capacity) {
+      data.reset(new unsigned char[n]);
+      capacity = n;
+    }
+    size = n;
+  }
+};
+
 struct Chunk {
   int y0 = 0, y1 = 0;
   bool last = false;
-  std::vector<unsigned char> deflated;
+  Bytes deflated;
   uLong adler = 1;  // of the filtered bytes
   std::size_t raw = 0;
 };
 
 // Filter type 2 ("up") for rows [y0, y1): each byte minus the byte above it
 // (zero above the first row), 16-bit samples as PNG's big-endian bytes.
-void filter_rows(const PixelBuffer& image, int y0, int y1, std::vector<unsigned char>& out) {
+void filter_rows(const PixelBuffer& image, int y0, int y1, Bytes& out) {
   const std::size_t rb = image.row_bytes();
   out.resize((rb + 1) * static_cast<std::size_t>(y1 - y0));
   const std::vector<unsigned char> zeros(y0 == 0 ? rb : 0, 0);
   for (int y = y0; y < y1; ++y) {
-    unsigned char* o = out.data() + (rb + 1) * static_cast<std::size_t>(y - y0);
+    unsigned char* o = out.data.get() + (rb + 1) * static_cast<std::size_t>(y - y0);
     *o++ = 2;
     const auto* cur = reinterpret_cast<const unsigned char*>(image.row(y));
     const auto* up = y > 0 ? reinterpret_cast<const unsigned char*>(image.row(y - 1)) : zeros.data();
@@ -89,28 +105,41 @@ void filter_rows(const PixelBuffer& image, int y0, int y1, std::vector<unsigned 
   }
 }
 
-void deflate_chunk(const PixelBuffer& image, int level, Chunk& c) {
-  std::vector<unsigned char> raw;
-  filter_rows(image, c.y0, c.y1, raw);
-  c.raw = raw.size();
-  c.adler = adler32_z(1, raw.data(), raw.size());
-  z_stream z{};
-  // Raw deflate (no zlib header): the header and checksum are written once
-  // for the whole stream.
-  if (deflateInit2(&z, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
-    throw std::runtime_error("png: cannot start zlib");
-  c.deflated.resize(deflateBound(&z, static_cast<uLong>(raw.size())) + 64);
-  z.next_in = raw.data();
-  z.avail_in = static_cast<uInt>(raw.size());
-  z.next_out = c.deflated.data();
-  z.avail_out = static_cast<uInt>(c.deflated.size());
-  // Not the last chunk: end on a byte boundary, without the final-block bit.
-  const int rc = deflate(&z, c.last ? Z_FINISH : Z_SYNC_FLUSH);
-  const bool ok = c.last ? rc == Z_STREAM_END : (rc == Z_OK && z.avail_in == 0 && z.avail_out > 0);
-  c.deflated.resize(z.total_out);
-  deflateEnd(&z);
-  if (!ok) throw std::runtime_error("png: zlib could not compress a chunk");
-}
+// One zlib stream and filter buffer per thread, reset for each chunk rather
+// than set up anew (zlib's state is a few hundred kilobytes).
+class Deflater {
+ public:
+  explicit Deflater(int level) {
+    // Raw deflate (no zlib header): header and checksum are written once
+    // for the whole stream.
+    if (deflateInit2(&z_, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+      throw std::runtime_error("png: cannot start zlib");
+  }
+  ~Deflater() { deflateEnd(&z_); }
+  Deflater(const Deflater&) = delete;
+  Deflater& operator=(const Deflater&) = delete;
+
+  void run(const PixelBuffer& image, Chunk& c) {
+    filter_rows(image, c.y0, c.y1, raw_);
+    c.raw = raw_.size;
+    c.adler = adler32_z(1, raw_.data.get(), raw_.size);
+    deflateReset(&z_);
+    c.deflated.resize(deflateBound(&z_, static_cast<uLong>(raw_.size)) + 64);
+    z_.next_in = raw_.data.get();
+    z_.avail_in = static_cast<uInt>(raw_.size);
+    z_.next_out = c.deflated.data.get();
+    z_.avail_out = static_cast<uInt>(c.deflated.size);
+    // Not the last chunk: end on a byte boundary, without the final-block bit.
+    const int rc = deflate(&z_, c.last ? Z_FINISH : Z_SYNC_FLUSH);
+    const bool ok = c.last ? rc == Z_STREAM_END : (rc == Z_OK && z_.avail_in == 0 && z_.avail_out > 0);
+    if (!ok) throw std::runtime_error("png: zlib could not compress a chunk");
+    c.deflated.size = z_.total_out;
+  }
+
+ private:
+  z_stream z_{};
+  Bytes raw_;
+};
 
 void write_header(File& file, const PixelLayout& layout, int level, const PngMetadata& meta) {
   static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
@@ -163,30 +192,35 @@ void write_png_parallel(const PixelBuffer& image, const std::filesystem::path& p
   // check bits making the pair a multiple of 31.
   std::vector<unsigned char> pending = {0x78, 0x01};
   uLong adler = 1;
+  tbb::enumerable_thread_specific<std::unique_ptr<Deflater>> deflaters;
+  std::vector<Chunk> chunks(static_cast<std::size_t>(batch));
   for (int y = 0; y < h;) {
     // A batch of chunks: those already finished, at least one, at most `batch`.
     const int first_end = std::min(h, y + rows_per_chunk);
     if (progress && !progress->wait_for(first_end))
       throw std::runtime_error(path.string() + ": error: the warp stopped");
     const int ready = progress ? std::min(h, progress->rows()) : h;
-    std::vector<Chunk> chunks;
-    for (int y0 = y; y0 < h && static_cast<int>(chunks.size()) < batch; y0 += rows_per_chunk) {
+    std::size_t n = 0;
+    for (int y0 = y; y0 < h && n < chunks.size(); y0 += rows_per_chunk) {
       const int y1 = std::min(h, y0 + rows_per_chunk);
       if (y1 > ready) break;
-      Chunk c;
-      c.y0 = y0;
-      c.y1 = y1;
-      c.last = y1 == h;
-      chunks.push_back(std::move(c));
+      chunks[n].y0 = y0;
+      chunks[n].y1 = y1;
+      chunks[n++].last = y1 == h;
     }
     // Isolated, so this thread does not pick up the warp's tasks meanwhile
     // (which may wait for the decoder) and stall the encoding.
     tbb::this_task_arena::isolate([&] {
-      tbb::parallel_for(std::size_t{0}, chunks.size(), [&](std::size_t k) { deflate_chunk(image, level, chunks[k]); });
+      tbb::parallel_for(std::size_t{0}, n, [&](std::size_t k) {
+        auto& d = deflaters.local();
+        if (!d) d = std::make_unique<Deflater>(level);
+        d->run(image, chunks[k]);
+      });
     });
-    for (Chunk& c : chunks) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const Chunk& c = chunks[k];
       adler = adler32_combine(adler, c.adler, static_cast<z_off_t>(c.raw));
-      pending.insert(pending.end(), c.deflated.begin(), c.deflated.end());
+      pending.insert(pending.end(), c.deflated.data.get(), c.deflated.data.get() + c.deflated.size);
       if (c.last) put32(pending, static_cast<std::uint32_t>(adler));
       file.chunk("IDAT", pending.data(), pending.size());
       pending.clear();

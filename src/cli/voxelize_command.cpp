@@ -1,0 +1,81 @@
+// deflect voxelize SCENE -o OUT.nrrd: one of the scene's surface objects as a
+// volume (occupancy with a soft edge, iso-value 0.5 on the surface), written
+// as gzip NRRD for a "volume" object's "file" or for other tools.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "cli/command.h"
+#include "scene/json/input_error.h"
+#include "scene/scene_loader.h"
+#include "volume/nrrd_writer.h"
+#include "volume/voxelizer.h"
+
+namespace deflect::cli {
+namespace {
+
+struct VoxelizeArgs {
+  SceneArgs scene;
+  std::string output;
+  int object = 0;
+  int resolution = 64;
+  double softness = 1.5;
+  bool quiet = false;
+};
+
+int run_voxelize(const VoxelizeArgs& args) {
+  const std::filesystem::path output(args.output);
+  if (output.extension() != ".nrrd") {
+    std::cerr << fmt::format("{}: error: the output must be a .nrrd file\n", args.output);
+    return kExitUsage;
+  }
+  return report_errors([&] {
+    const LoadedScene loaded = load_scene(args.scene.scene, {args.scene.allow_foldover, args.scene.overrides});
+    const auto& objects = loaded.scene.objects;
+    if (args.object < 0 || static_cast<std::size_t>(args.object) >= objects.size())
+      throw InputError(fmt::format("{}: error: --object {} is out of range: the scene has {} surface objects",
+                                   args.scene.scene, args.object, objects.size()));
+    const Shape& shape = *objects[static_cast<std::size_t>(args.object)].shape;
+    if (!shape.has_signed_distance())
+      throw InputError(fmt::format("{}: error: object {} has no inside (an open mesh?): it cannot be voxelized",
+                                   args.scene.scene, args.object));
+    VoxelizeSpec spec;
+    spec.resolution = args.resolution;
+    spec.softness = args.softness;
+    try {
+      spec.region = voxelize_region(shape, spec.resolution, 2.0 + spec.softness);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(fmt::format("{}: error: object {}: {}", args.scene.scene, args.object, e.what()));
+    }
+    const GridSize size = voxelize_size(spec);
+    const double gib = 4.0 * static_cast<double>(size[0]) * static_cast<double>(size[1]) * static_cast<double>(size[2]) / (1 << 30);
+    if (gib > 4.0)
+      throw InputError(fmt::format("{}: error: a {}x{}x{} volume would need {:.1f} GiB; lower --resolution",
+                                   args.scene.scene, size[0], size[1], size[2], gib));
+    const VolumeGrid grid = voxelize(shape, spec);
+    write_nrrd(grid, output, fmt::format("object {} of {}", args.object, args.scene.scene));
+    if (!args.quiet)
+      std::cerr << fmt::format("deflect: wrote {} ({}x{}x{} voxels)\n", args.output, grid.size()[0], grid.size()[1],
+                               grid.size()[2]);
+    return kExitOk;
+  });
+}
+
+}  // namespace
+
+Subcommand add_voxelize_command(CLI::App& parent) {
+  auto args = std::make_shared<VoxelizeArgs>();
+  auto* app = parent.add_subcommand("voxelize", "Write a surface object of a scene as a volume (.nrrd, iso-value 0.5)");
+  add_scene_options(*app, args->scene);
+  app->add_option("-o,--output", args->output, "Output volume, .nrrd")->required();
+  app->add_option("--object", args->object, "Index of the object in the scene's objects (default 0)");
+  app->add_option("--resolution", args->resolution, "Voxels along the longest side (default 64)")
+      ->check(CLI::Range(2, 2048));
+  app->add_option("--softness", args->softness, "Width of the soft edge in voxels (default 1.5)")
+      ->check(CLI::NonNegativeNumber);
+  app->add_flag("-q,--quiet", args->quiet, "No summary line");
+  return {app, [args] { return run_voxelize(*args); }};
+}
+
+}  // namespace deflect::cli

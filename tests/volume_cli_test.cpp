@@ -1,0 +1,48 @@
+// deflect voxelize end to end: the written NRRD reads back as the voxelized
+// shape, and bad requests fail with a message and no file.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include "volume/volume_readers.h"
+#include "volume_test_files.h"
+
+namespace deflect {
+namespace {
+
+using namespace deflect::test;
+
+int run(const std::string& args) {
+  const std::string cmd = std::string(DEFLECT_BINARY) + " voxelize " + args + " >/dev/null 2>" + (scratch_dir() / "err.txt").string();
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string error_text() {
+  std::ifstream in(scratch_dir() / "err.txt");
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(VoxelizeCommand, WritesANrrdThatReadsBackAsTheShape) {
+  const auto scene = write_file("sphere.json", text(R"({"objects": [
+      {"type": "box", "min": [-1, -1, -1], "max": [1, 1, 1]},
+      {"type": "sphere", "center": [3, 0, 0], "radius": 0.5}]})"));
+  const auto out = scratch_dir() / "sphere.nrrd";
+  ASSERT_EQ(run(scene.string() + " --object 1 --resolution 24 -o " + out.string()), 0) << error_text();
+  const VolumeGrid g = read_volume_file(out, {});
+  EXPECT_EQ(g.size()[0], 24);
+  EXPECT_FLOAT_EQ(g.sample(g.world_to_index().apply({{3, 0, 0}})), 1.0f);
+  EXPECT_NEAR(g.sample(g.world_to_index().apply({{3.5, 0, 0}})), 0.5, 0.03);  // the surface
+  EXPECT_FLOAT_EQ(g.sample(Vec3{}), 0.0f);
+
+  EXPECT_EQ(run(scene.string() + " --object 2 -o " + (scratch_dir() / "x.nrrd").string()), 1);
+  EXPECT_NE(error_text().find("--object 2 is out of range: the scene has 2 surface objects"), std::string::npos)
+      << error_text();
+  EXPECT_EQ(run(scene.string() + " -o " + (scratch_dir() / "x.raw").string()), 2);
+  EXPECT_FALSE(std::filesystem::exists(scratch_dir() / "x.nrrd"));
+}
+
+}  // namespace
+}  // namespace deflect
