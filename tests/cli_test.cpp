@@ -208,11 +208,13 @@ TEST_F(Cli, TransformPrintsTheCompositeAndItsInverse) {
 
 TEST_F(Cli, InterruptStopsQuicklyAndWritesNothing) {
   // A render far too large to finish in the test's time.
-  const auto scene = write("big.json", R"({"film": {"width": 4000, "height": 4000, "spp": 64},
+  // SIGTERM only: a background job of a non-interactive shell starts with SIGINT
+  // ignored, so an early SIGINT could be lost before the handler is installed.
+  const auto scene = write("big.json", R"({"film": {"width": 2000, "height": 2000, "spp": 16},
     "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}],
     "deflectors": [{"center": [1, 0, 0], "gravity": [-0.5, 0, 0], "radius": 0.8}]})");
   const fs::path out = write("keep.png", "previous image");
-  for (const auto& [signal, code] : {std::pair{"INT", 130}, std::pair{"TERM", 143}}) {
+  for (const auto& [signal, code] : {std::pair{"TERM", 143}}) {
     const std::string script = std::string(DEFLECT_BINARY) + " render " + scene.string() + " -o " + out.string() +
                                " -q & pid=$!; sleep 1; start=$(date +%s%N); kill -" + signal +
                                " $pid; wait $pid; echo $? $(( ($(date +%s%N) - start) / 1000000 ))";
