@@ -25,17 +25,7 @@ struct BakeArgs {
 
 int run_bake(const BakeArgs& args, const std::string& command_line) {
   const std::filesystem::path output(args.output);
-  try {
-    (void)mesh_format_for(output);  // refuse an unknown extension before any work
-  } catch (const InputError& e) {
-    std::cerr << e.what() << "\n";
-    return kExitUsage;
-  }
-  const std::filesystem::path folder = output.has_parent_path() ? output.parent_path() : ".";
-  if (!std::filesystem::is_directory(folder)) {
-    std::cerr << fmt::format("{}: error: the output folder '{}' does not exist\n", args.output, folder.string());
-    return kExitBadInput;
-  }
+  if (const int code = check_output_path(args.output, [](const auto& p) { (void)mesh_format_for(p); })) return code;
   return report_errors([&] {
     const LoadedScene loaded = load_scene(args.scene.scene, {args.scene.allow_foldover, args.scene.overrides});
     for (const auto& w : loaded.warnings) std::cerr << w << "\n";

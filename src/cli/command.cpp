@@ -26,6 +26,23 @@ void add_scene_options(CLI::App& app, SceneArgs& args) {
       ->type_name("PATH=JSON");
 }
 
+int check_output_path(const std::string& output,
+                      const std::function<void(const std::filesystem::path&)>& check_format) {
+  const std::filesystem::path path(output);
+  try {
+    check_format(path);
+  } catch (const InputError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitUsage;
+  }
+  const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
+  if (!std::filesystem::is_directory(folder)) {
+    std::cerr << output << ": error: the output folder '" << folder.string() << "' does not exist\n";
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
 int report_errors(const std::function<int()>& body) {
   try {
     return body();

@@ -4,6 +4,7 @@
 // Exit codes: 0 success, 1 bad input (with a clear message), 2 bad usage.
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -36,6 +37,11 @@ struct SceneArgs {
   std::vector<std::string> overrides;
 };
 void add_scene_options(CLI::App& app, SceneArgs& args);
+
+// Checks an output path before any work: `check_format` throws InputError for an
+// unknown extension (exit 2); a missing folder is bad input (exit 1). Returns 0
+// when the path is usable, else the exit code, after printing the message.
+int check_output_path(const std::string& output, const std::function<void(const std::filesystem::path&)>& check_format);
 
 // Runs `body`, turning input errors into a message and exit code 1.
 int report_errors(const std::function<int()>& body);
