@@ -2,15 +2,19 @@
 // 8-bit RGBA picture through the 16 deflectors of examples/warp/bench16.json
 // (they cover 30% of it), the figure to set beside cv2.remap with its map
 // already built (bench/warp_opencv.py stages).
-//   - WarpFreshOutput: allocates the output each time, as cv2.remap does;
+//   - WarpFreshOutput/threads:{0,1}: allocates the output each time, as
+//     cv2.remap does; on all cores and on one;
 //   - Warp/<filter>: into an output buffer kept between runs;
 //   - Copy: the memcpy of the whole picture, the floor for any warp that
 //     writes a full new image.
 // Real time, all cores (TBB's default); run with --benchmark_filter=Warp.
 #include <benchmark/benchmark.h>
 
+#include <tbb/global_control.h>
+
 #include <cstdint>
 #include <cstring>
+#include <optional>
 
 #include "bench_util.h"
 #include "warp/warp_deflectors.h"
@@ -62,8 +66,13 @@ void BM_Warp(benchmark::State& state) {
   report(state);
 }
 
+// Arg: worker threads (0: TBB's default, all cores). One thread gives the
+// per-core cost, which other jobs on a shared machine disturb least.
 void BM_WarpFreshOutput(benchmark::State& state) {
   const PixelBuffer& in = picture();
+  std::optional<tbb::global_control> threads;
+  if (state.range(0) > 0)
+    threads.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(0)));
   for (auto _ : state) {
     PixelBuffer out(in.layout());
     warp_image(in, out, field(), {});
@@ -84,7 +93,7 @@ void BM_WarpCopy(benchmark::State& state) {
   report(state);
 }
 
-BENCHMARK(BM_WarpFreshOutput)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_WarpFreshOutput)->ArgName("threads")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Warp)
     ->Arg(static_cast<int>(Filter::Bilinear))
     ->Arg(static_cast<int>(Filter::Bicubic))

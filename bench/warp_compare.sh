@@ -6,9 +6,10 @@
 #   bench/warp_compare.sh BUILD_DIR [ROUNDS]
 #
 # 1. the warp in memory: deflect_bench's BM_WarpFreshOutput (T_all per pixel and
-#    bilinear resampling into a new image, all cores) against cv2.remap alone
-#    with its map already built (warp_opencv.py stages), alternating ROUNDS
-#    times so both see the same machine load; medians;
+#    bilinear resampling into a new image) against cv2.remap alone with its map
+#    already built (warp_opencv.py stages), on all cores (wall time) and on one
+#    thread (CPU time, what other jobs disturb least), alternating ROUNDS times
+#    so both see the same machine load; medians;
 # 2. whole processes, PNG in and PNG out, with hyperfine (also alternating);
 # 3. how far the two outputs differ.
 set -euo pipefail
@@ -27,22 +28,25 @@ echo "== 1. the warp in memory (ms, medians over $rounds rounds)"
 : >"$work/warp_ms.txt"
 : >"$work/remap_ms.txt"
 for _ in $(seq "$rounds"); do
+  # Lines "all-cores-wall-ms one-thread-cpu-ms" for each side.
   "$build/bench/deflect_bench" --benchmark_filter='BM_WarpFreshOutput' --benchmark_repetitions=5 \
     --benchmark_report_aggregates_only=true --benchmark_format=json 2>/dev/null |
-    "$python" -c 'import json,sys; r=[b for b in json.load(sys.stdin)["benchmarks"] if b.get("aggregate_name")=="median"]; print(r[0]["real_time"])' \
+    "$python" -c 'import json,sys; r=[b for b in json.load(sys.stdin)["benchmarks"] if b.get("aggregate_name")=="median"]; print(r[0]["real_time"], r[1]["cpu_time"])' \
       >>"$work/warp_ms.txt"
   "$python" "$here/warp_opencv.py" stages "$input" "$scene" --runs 5 --output "$work/stages.png" | tee "$work/stages.txt" |
-    awk '/cv2.remap/ {print $2}' >>"$work/remap_ms.txt"
+    awk '/cv2.remap  / {a=$2} /cv2.remap 1 thread/ {b=$5} END {print a, b}' >>"$work/remap_ms.txt"
 done
 cat "$work/stages.txt"
 "$python" - "$work/warp_ms.txt" "$work/remap_ms.txt" <<'EOF'
 import statistics, sys
-warp = [float(x) for x in open(sys.argv[1])]
-remap = [float(x) for x in open(sys.argv[2])]
-w, r = statistics.median(warp), statistics.median(remap)
-print(f"  deflect warp (T_all + bilinear, new image): {w:7.1f} ms   rounds: {', '.join(f'{x:.1f}' for x in warp)}")
-print(f"  cv2.remap alone (map prebuilt):             {r:7.1f} ms   rounds: {', '.join(f'{x:.1f}' for x in remap)}")
-print(f"  ratio deflect / cv2.remap: {w / r:.2f}")
+warp = [[float(v) for v in x.split()] for x in open(sys.argv[1])]
+remap = [[float(v) for v in x.split()] for x in open(sys.argv[2])]
+for i, what in ((0, "all cores, wall"), (1, "one thread, CPU")):
+    w = statistics.median(x[i] for x in warp)
+    r = statistics.median(x[i] for x in remap)
+    print(f"  {what}: deflect warp (T_all + bilinear, new image) {w:6.1f} ms, cv2.remap alone (map prebuilt) "
+          f"{r:6.1f} ms, ratio {w / r:.2f}   [rounds: {', '.join(f'{x[i]:.1f}' for x in warp)} | "
+          f"{', '.join(f'{x[i]:.1f}' for x in remap)}]")
 EOF
 
 echo "== 2. whole processes (PNG in, PNG out)"

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The usual alternative to `deflect warp`, for docs/performance.md: an OpenCV pipeline.
 
     read the PNG -> build the sample map with numpy (the same formula, T_all = T_n o ... o T_0,
@@ -96,26 +96,33 @@ def cmd_warp(args):
 
 
 def median_time(fn, runs):
-    times = []
+    """Median wall and CPU (this process, all threads) seconds, and the last result."""
+    walls, cpus = [], []
     for _ in range(runs):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         result = fn()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times), result
+        walls.append(time.perf_counter() - t)
+        cpus.append(time.process_time() - c)
+    return (statistics.median(walls), statistics.median(cpus)), result
 
 
 def cmd_stages(args):
     deflectors = load_deflectors(args.scene)
+    threads = cv2.getNumThreads()
     t_read, image = median_time(lambda: read(args.input), args.runs)
     h, w = image.shape[:2]
     t_map, (map_x, map_y) = median_time(lambda: build_map(deflectors, w, h), args.runs)
     t_remap, out = median_time(lambda: remap(image, map_x, map_y), args.runs)
+    cv2.setNumThreads(1)
+    t_remap1, _ = median_time(lambda: remap(image, map_x, map_y), args.runs)
+    cv2.setNumThreads(threads)
     t_write, _ = median_time(lambda: write(args.output, out), args.runs)
-    print(f"opencv {cv2.__version__}, {cv2.getNumThreads()} threads, {w}x{h}x{image.shape[2]}, "
-          f"{len(deflectors)} deflectors, median of {args.runs} runs")
+    print(f"opencv {cv2.__version__}, {threads} threads, {w}x{h}x{image.shape[2]}, "
+          f"{len(deflectors)} deflectors, median of {args.runs} runs: wall ms, cpu ms")
+    total = [sum(t[i] for t in (t_read, t_map, t_remap, t_write)) for i in (0, 1)]
     for name, t in (("read png", t_read), ("build map (numpy)", t_map), ("cv2.remap", t_remap),
-                    ("write png", t_write), ("total", t_read + t_map + t_remap + t_write)):
-        print(f"  {name:18s} {t * 1e3:8.1f} ms")
+                    ("cv2.remap 1 thread", t_remap1), ("write png", t_write), ("total", total)):
+        print(f"  {name:18s} {t[0] * 1e3:8.1f} {t[1] * 1e3:8.1f}")
 
 
 def cmd_make_input(args):

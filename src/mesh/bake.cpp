@@ -38,8 +38,12 @@ class Baker {
   }
 
   void run(BakeStats& stats, std::size_t max_triangles) {
-    for (int pass = 0; pass < kMaxPasses; ++pass) {
+    for (int pass = 0;; ++pass) {
       if (!mark()) break;
+      if (pass == kMaxPasses) {  // a safety net; the examples settle in under 10 passes
+        stats.budget_reached = true;
+        break;
+      }
       close_marks();
       std::size_t next = parked_.size();
       for (const Tri& t : tris_) next += 1 + static_cast<std::size_t>(marked_edges(t));

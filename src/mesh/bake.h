@@ -33,7 +33,7 @@ struct BakeStats {
   std::size_t input_triangles = 0;
   std::size_t output_triangles = 0;
   int passes = 0;
-  bool budget_reached = false;  // the tolerance may not hold everywhere
+  bool budget_reached = false;  // stopped early (budget, or 64 passes): the tolerance may not hold everywhere
 };
 
 // Positions: T_all^-1 of the refined mesh. Normals: the refined normal n (in

@@ -65,6 +65,9 @@ MeshShape::MeshShape(TriangleMesh mesh) : mesh_(std::move(mesh)) {
   if (mesh_.triangles.empty()) throw std::invalid_argument("a mesh needs at least one triangle");
   if (mesh_.normals.size() != mesh_.positions.size())
     throw std::invalid_argument("a mesh needs one normal per vertex");
+  for (const auto& t : mesh_.triangles)  // Embree would read out of bounds
+    if (std::max({t[0], t[1], t[2]}) >= mesh_.positions.size())
+      throw std::invalid_argument("a mesh triangle names a vertex the mesh does not have");
   const RTCDevice device = embree_device();
   bounds_ = mesh_.bounds();
   // The BVH holds float vertices, a rounding error away from the doubles.
@@ -92,7 +95,12 @@ MeshShape::MeshShape(TriangleMesh mesh) : mesh_(std::move(mesh)) {
   rtcAttachGeometry(scene_, geometry);
   rtcReleaseGeometry(geometry);  // the scene holds it now
   rtcCommitScene(scene_);        // once: the mesh never changes afterwards
-  check_embree("building the mesh BVH");
+  try {
+    check_embree("building the mesh BVH");
+  } catch (...) {
+    rtcReleaseScene(scene_);  // the destructor will not run
+    throw;
+  }
 }
 
 MeshShape::~MeshShape() {

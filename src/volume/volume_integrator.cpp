@@ -11,7 +11,7 @@ namespace deflect {
 namespace {
 
 // Past this accumulated opacity, what lies behind could change a pixel by at
-// most 1/256 of its light, about one 8-bit step (VTK's ray casters stop at 1/64).
+// most 1/256 of its light, about one 8-bit step (VTK's fixed-point caster stops at 1/128).
 constexpr float kOpaque = 1.0f - 1.0f / 256.0f;
 
 // The apparent normal at sight-ray parameter t: J^T grad V (paper 4.4, exactly).
