@@ -155,6 +155,23 @@ const char* const kDeflectors =
     "{\"deflectors\": [{\"gravity\": [0, 1, 0]}, {\"gravity\": [1, 0, 0]}],\n"
     " \"film\": {\"width\": 32, \"height\": 16}}";
 
+TEST(JsonDocument, NestingDeeperThanTheLimitIsRefusedWhereItGoesTooDeep) {
+  const std::string ok = std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']');
+  EXPECT_NO_THROW(JsonDocument::parse(ok, "x.json"));
+  // One level more (the 128th "[" inside the object, line 2 column 7 + 127);
+  // brackets inside strings and comments do not count.
+  const std::string deep = "{\"s\": \"[[[\", // [[[\n \"a\": " + std::string(kMaxJsonDepth, '[') + "]}";
+  EXPECT_EQ(error_of([&] { JsonDocument::parse(deep, "x.json"); }),
+            "x.json:2:" + std::to_string(7 + kMaxJsonDepth - 1) + ": error: nested deeper than " +
+                std::to_string(kMaxJsonDepth) + " levels (the limit on JSON nesting)");
+  // A million levels fail fast instead of overflowing the stack.
+  EXPECT_NE(error_of([] { JsonDocument::parse(std::string(1'000'000, '['), "x.json"); }).find("nested deeper"),
+            std::string::npos);
+  JsonDocument doc = JsonDocument::parse("{}", "x.json");
+  EXPECT_NE(error_of([&] { doc.apply_override("a=" + std::string(100'000, '[')); }).find("value nested deeper"),
+            std::string::npos);
+}
+
 TEST(JsonOverride, SetsNestedValueAndLocatesIt) {
   JsonDocument doc = JsonDocument::parse(kDeflectors, "d.json");
   doc.apply_override("deflectors/0/gravity=[0,0.3,0]");

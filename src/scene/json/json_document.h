@@ -13,6 +13,9 @@
 
 namespace deflect {
 
+// Arrays and objects nest at most this deep; deeper text is refused before it is parsed.
+inline constexpr int kMaxJsonDepth = 128;
+
 class JsonDocument {
  public:
   // Throws InputError "file:line:col: error: <what nlohmann said>".
