@@ -145,6 +145,26 @@ TEST_F(Cli, FailedRenderLeavesEarlierOutputUntouched) {
   EXPECT_EQ(files(), (std::vector<std::string>{"bad.json", "keep.png", "stderr.txt", "stdin.txt", "stdout.txt"}));
 }
 
+TEST_F(Cli, MaxMemoryRefusesWhatDoesNotFitAndBadSizesAreUsageErrors) {
+  const auto scene = write("s.json", kGood);
+  const fs::path out = dir_ / "o.png";
+  // 1000x1000 pixels at 20 bytes = 19.1 MiB of film against 1 MiB.
+  Result r = run("render " + scene.string() + " -o " + out.string() + " --width 1000 --height 1000 --max-memory 1M");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("a 1000x1000 film needs 19.1 MiB, more than the memory limit of 1.0 MiB; if the machine has "
+                       "the memory, raise it with --max-memory 20M"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  r = run("render " + scene.string() + " -o " + out.string() + " --width 1000 --height 1000 --max-memory 20M");
+  EXPECT_EQ(r.code, 0) << r.err;
+  r = run("render " + scene.string() + " -o " + out.string() + " --max-memory lots");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("'lots' is not a size like 512M"), std::string::npos) << r.err;
+  EXPECT_EQ(run("validate " + scene.string() + " --max-memory 0").code, 2);
+  EXPECT_EQ(run("warp in.png -o x.png --deflector 1,1,0,0,1 --max-memory -5").code, 2);
+}
+
 TEST_F(Cli, SetOverridesValues) {
   const auto scene = write("s.json", kGood);
   Result r = run("validate " + scene.string() + " --set deflectors/0/gravity=[0,0.7,0]");

@@ -130,7 +130,7 @@ TEST(VolumeLoader, ErrorsNameTheSceneKeyAndTheFile) {
   EXPECT_FLOAT_EQ(raw.scene.volumes[0].grid().at(2, 2, 2), 1.0f);
   expect_error(R"({"type": "volume", "file": "v.raw", "max_memory_mb": 0.00001,
                   "raw": {"dimensions": [3, 3, 3], "type": "uint8"}})", "max_memory_mb");
-  expect_error(volume(R"("max_memory_mb": 0.001)"), "needs 0.0 GiB (20 bytes a voxel)");  // shaded dvr: values + gradients
+  expect_error(volume(R"("max_memory_mb": 0.001)"), "(20 bytes a voxel) needs ");  // shaded dvr: values + gradients
   expect_error(R"({"type": "volume", "max_memory_mb": 100, "source": {"voxelize": {"resolution": 2048,
                   "shape": {"type": "sphere", "center": [0, 0, 0], "radius": 1}}}})", "voxelize: a 2048x2048x2048 volume");
   expect_error(R"({"type": "csg", "operation": "union", "children": [{"type": "volume"}, {"type": "sphere",

@@ -169,7 +169,7 @@ TEST(NiftiReader, RefusesTooLargeBeforeAllocating) {
   NiftiFields g;
   g.vox_offset = 544;
   g.dim[1] = g.dim[2] = g.dim[3] = std::int64_t{1} << 40;  // NIfTI-2: products overflow 64 bits
-  expect_nifti_refusal(write_file("huge2.nii", nifti2_header(g)), "more than the limit");
+  expect_nifti_refusal(write_file("huge2.nii", nifti2_header(g)), "more than any machine has");
   VolumeReadOptions small;
   small.max_bytes = 100;  // 3x4x5 float32 voxels need 240 bytes
   const auto ok = write_file("small.nii", concat(nifti1_header({}), pack(ramp())));

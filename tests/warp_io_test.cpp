@@ -248,6 +248,25 @@ TEST_F(WarpIo, OversizedHeadersAreRefusedBeforeAllocating) {
   EXPECT_FALSE(fs::exists(dir_ / "o.png"));
 }
 
+TEST_F(WarpIo, InputAndOutputMustFitTheMemoryBudget) {
+  const fs::path in = make("in.png", 40, 30, 4, TypeDesc::UINT8);
+  WarpJob j = job(in, dir_ / "o.png", {kPull});
+  j.max_memory = 2 * 40 * 30 * 4 - 1;  // one byte short of two 8-bit RGBA buffers
+  try {
+    (void)run_warp_job(j);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("warping 40x30 pixels of 4 8-bit channels (input and output) needs 9600 "
+                                         "bytes, more than the memory limit of 9599 bytes; if the machine has the memory, raise "
+                                         "it with --max-memory 1M"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "o.png"));
+  j.max_memory = 2 * 40 * 30 * 4;
+  EXPECT_NO_THROW((void)run_warp_job(j));
+}
+
 }  // namespace
 }  // namespace deflect::warp
 

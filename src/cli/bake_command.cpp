@@ -27,7 +27,7 @@ int run_bake(const BakeArgs& args, const std::string& command_line) {
   const std::filesystem::path output(args.output);
   if (const int code = check_output_path(args.output, [](const auto& p) { (void)mesh_format_for(p); })) return code;
   return report_errors([&] {
-    const LoadedScene loaded = load_scene(args.scene.scene, {args.scene.allow_foldover, args.scene.overrides});
+    const LoadedScene loaded = load_scene(args.scene.scene, args.scene.load_options());
     for (const auto& w : loaded.warnings) std::cerr << w << "\n";
     const auto start = std::chrono::steady_clock::now();
     SceneBakeStats stats;

@@ -24,6 +24,21 @@ void add_scene_options(CLI::App& app, SceneArgs& args) {
   app.add_option("--set", args.overrides,
                  "Override a scene value, e.g. --set deflectors/0/gravity=[0,0.3,0] (repeatable)")
       ->type_name("PATH=JSON");
+  add_max_memory_option(app, args.max_memory);
+}
+
+void add_max_memory_option(CLI::App& app, std::uint64_t& bytes) {
+  app.add_option_function<std::string>(
+         "--max-memory",
+         [&bytes](const std::string& text) {
+           const auto parsed = parse_memory_size(text);
+           if (!parsed) throw CLI::ValidationError("--max-memory", "'" + text + "' is not a size like 512M, 8G or 1.5T");
+           bytes = *parsed;
+         },
+         "Memory budget for the film, volumes, meshes and images; inputs that need more are refused before "
+         "loading (default: half of this machine's memory, " +
+             format_bytes(static_cast<double>(default_memory_limit())) + ")")
+      ->type_name("SIZE");
 }
 
 int check_output_path(const std::string& output,

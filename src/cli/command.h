@@ -4,10 +4,13 @@
 // Exit codes: 0 success, 1 bad input (with a clear message), 2 bad usage.
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
+
+#include "scene/scene_loader.h"
 
 namespace deflect::cli {
 
@@ -35,8 +38,17 @@ struct SceneArgs {
   std::string scene;
   bool allow_foldover = false;
   std::vector<std::string> overrides;
+  std::uint64_t max_memory = default_memory_limit();
+
+  LoadOptions load_options() const {
+    LoadOptions options(allow_foldover, overrides);
+    options.max_memory = max_memory;
+    return options;
+  }
 };
 void add_scene_options(CLI::App& app, SceneArgs& args);
+// --max-memory SIZE, parsed into `bytes` (a bad size is a usage error).
+void add_max_memory_option(CLI::App& app, std::uint64_t& bytes);
 
 // Checks an output path before any work: `check_format` throws InputError for an
 // unknown extension (exit 2); a missing folder is bad input (exit 1). Returns 0

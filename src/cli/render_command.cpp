@@ -29,7 +29,7 @@ int run_render(const RenderArgs& args, const std::string& command_line) {
   if (const int code = check_output_path(args.output, [](const auto& p) { (void)image_format_for(p); })) return code;
   install_interrupt_handlers();
   return report_errors([&] {
-    LoadOptions options(args.scene.allow_foldover, args.scene.overrides);
+    LoadOptions options = args.scene.load_options();
     options.film_width = args.width;
     options.film_height = args.height;
     options.film_spp = args.spp;

@@ -20,7 +20,7 @@ struct TransformArgs {
 
 int run_transform(const TransformArgs& args) {
   return report_errors([&] {
-    const LoadedScene loaded = load_scene(args.scene.scene, {args.scene.allow_foldover, args.scene.overrides});
+    const LoadedScene loaded = load_scene(args.scene.scene, args.scene.load_options());
     for (const auto& w : loaded.warnings) std::cerr << w << "\n";
     const DeflectorField& field = loaded.scene.field;
     std::string line, out;

@@ -13,7 +13,7 @@ namespace {
 
 int run_validate(const SceneArgs& args) {
   return report_errors([&] {
-    const LoadedScene loaded = load_scene(args.scene, {args.allow_foldover, args.overrides});
+    const LoadedScene loaded = load_scene(args.scene, args.load_options());
     for (const auto& w : loaded.warnings) std::cerr << w << "\n";
     const Scene& s = loaded.scene;
     double strongest = 0;

@@ -31,7 +31,7 @@ int run_voxelize(const VoxelizeArgs& args) {
     return kExitUsage;
   }
   return report_errors([&] {
-    const LoadedScene loaded = load_scene(args.scene.scene, {args.scene.allow_foldover, args.scene.overrides});
+    const LoadedScene loaded = load_scene(args.scene.scene, args.scene.load_options());
     const auto& objects = loaded.scene.objects;
     if (args.object < 0 || static_cast<std::size_t>(args.object) >= objects.size())
       throw InputError(fmt::format("{}: error: --object {} is out of range: the scene has {} surface objects",
@@ -49,10 +49,12 @@ int run_voxelize(const VoxelizeArgs& args) {
       throw InputError(fmt::format("{}: error: object {}: {}", args.scene.scene, args.object, e.what()));
     }
     const GridSize size = voxelize_size(spec);
-    const double gib = 4.0 * static_cast<double>(size[0]) * static_cast<double>(size[1]) * static_cast<double>(size[2]) / (1 << 30);
-    if (gib > 4.0)
-      throw InputError(fmt::format("{}: error: a {}x{}x{} volume would need {:.1f} GiB; lower --resolution",
-                                   args.scene.scene, size[0], size[1], size[2], gib));
+    const double bytes =
+        4.0 * static_cast<double>(size[0]) * static_cast<double>(size[1]) * static_cast<double>(size[2]);
+    if (const std::string excess = memory_excess(bytes, args.scene.max_memory,
+                                                 fmt::format("a {}x{}x{} volume", size[0], size[1], size[2]));
+        !excess.empty())
+      throw InputError(fmt::format("{}: error: {} (or lower --resolution)", args.scene.scene, excess));
     const VolumeGrid grid = voxelize(shape, spec);
     write_nrrd(grid, output, fmt::format("object {} of {}", args.object, args.scene.scene));
     if (!args.quiet)

@@ -30,6 +30,7 @@ struct WarpArgs {
   std::optional<int> frames, threads;
   int png_level = 1;
   bool allow_foldover = false, quiet = false;
+  std::uint64_t max_memory = default_memory_limit();
 };
 
 // Everything that can be checked without reading a file; throws UsageError.
@@ -57,6 +58,7 @@ WarpJob usage_checked_job(const WarpArgs& args) {
   int index = 1;
   for (const auto& text : args.deflectors) job.deflectors.push_back(parse_deflector_arg(text, index++));
   job.write.png_level = args.png_level;
+  job.max_memory = args.max_memory;
   job.write.software = std::string("deflect ") + DEFLECT_VERSION;
   return job;
 }
@@ -137,6 +139,7 @@ Subcommand add_warp_command(CLI::App& parent, int, char**) {
                 "Accept deflectors with |G| >= 0.6495 R (space folds over), with a warning");
   app->add_option("--png-level", args->png_level, "zlib level for PNG output, 0 (none) to 9 (smallest); default 1")
       ->check(CLI::Range(0, 9));
+  add_max_memory_option(*app, args->max_memory);
   app->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
   app->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
   return {app, [args] { return run_warp(*args); }};

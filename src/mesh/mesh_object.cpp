@@ -9,6 +9,7 @@
 #include "mesh/mesh_subdivide.h"
 #include "mesh/mesh_transform.h"
 #include "scene/json/input_error.h"
+#include "scene/memory_limit.h"
 
 namespace deflect {
 namespace {
@@ -37,7 +38,7 @@ MeshTransform read_transform(ObjectReader& r) {
 
 }  // namespace
 
-MeshObject read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir) {
+MeshObject read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir, std::uint64_t max_memory) {
   (void)r.required_string("type");
   const std::string file = r.required_string("file");
   if (file.empty()) r.fail("file", "must name a mesh file");
@@ -53,10 +54,18 @@ MeshObject read_mesh_object(ObjectReader& r, const std::filesystem::path& base_d
   } catch (const MeshImportError& e) {
     r.fail("file", e.what());
   }
+  // Each midpoint subdivision makes 4 triangles of one and, in a closed mesh,
+  // about 3 new vertices per 2 old triangles; bound both before subdividing.
   const double growth = std::pow(4.0, subdivide);
-  if (static_cast<double>(mesh.triangle_count()) * growth > static_cast<double>(kMaxMeshTriangles))
-    r.fail("subdivide", fmt::format("{} triangles subdivided {} times exceed the limit of {} triangles",
-                                    mesh.triangle_count(), subdivide, kMaxMeshTriangles));
+  const double triangles = static_cast<double>(mesh.triangle_count()) * growth;
+  const double vertices = static_cast<double>(mesh.positions.size()) + 1.5 * triangles;
+  const double bytes = triangles * kMeshBytesPerTriangle + vertices * kMeshBytesPerVertex;
+  const std::string what =
+      subdivide == 0 ? fmt::format("mesh '{}' ({} triangles)", path.string(), mesh.triangle_count())
+                     : fmt::format("mesh '{}' ({} triangles, subdivided {} times)", path.string(),
+                                   mesh.triangle_count(), subdivide);
+  if (const std::string excess = memory_excess(bytes, max_memory, what); !excess.empty())
+    r.fail(subdivide == 0 ? "file" : "subdivide", excess);
   subdivide_midpoint(mesh, subdivide);
   apply_transform(mesh, transform);
   MeshObject out;

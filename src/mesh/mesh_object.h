@@ -1,6 +1,7 @@
 #pragma once
 // The scene-file side of meshes: {"type": "mesh", "file": ..., "transform":
 // {...}, "subdivide": n} -> a MeshShape (docs/meshes.md has the format).
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 
@@ -18,9 +19,13 @@ struct MeshObject {
 // "subdivide"); the caller reads "material" and "name" and calls finish().
 // "file" resolves against `base_dir` (the scene file's folder) unless absolute.
 // Throws InputError naming the scene location and the mesh file.
-MeshObject read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir);
+// The mesh, subdivided, must fit in `max_memory` bytes (kMeshBytesPer*).
+MeshObject read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir, std::uint64_t max_memory);
 
-// The most triangles a mesh may have after subdivision.
-inline constexpr std::size_t kMaxMeshTriangles = 64'000'000;
+// What a mesh costs once loaded: our double positions and normals plus
+// Embree's float copy per vertex; indices plus Embree's BVH (about 64 bytes
+// a triangle for its build) per triangle.
+inline constexpr double kMeshBytesPerVertex = 2 * 24 + 16;
+inline constexpr double kMeshBytesPerTriangle = 12 + 64;
 
 }  // namespace deflect

@@ -146,7 +146,7 @@ ShapePtr read_shape(const JsonDocument& doc, ObjectReader& r, int depth) {
 }  // namespace
 
 std::vector<SceneObject> read_objects(const JsonDocument& doc, const std::filesystem::path& base_dir,
-                                     std::vector<SceneVolume>* volumes) {
+                                     std::vector<SceneVolume>* volumes, std::uint64_t max_memory) {
   std::vector<SceneObject> objects;
   if (!doc.json().contains("objects")) return objects;
   const std::size_t n = read_array_size(doc, "/objects");
@@ -156,12 +156,13 @@ std::vector<SceneObject> read_objects(const JsonDocument& doc, const std::filesy
     const nlohmann::json* type = r.find("type");
     if (type && type->is_string() && *type == "volume") {
       if (!volumes) fail_at(r.loc("type"), r.path() + ": volumes are not allowed here");
-      volumes->push_back(read_volume(r, base_dir, [&](ObjectReader& s) { return read_shape(doc, s, 0); }));
+      volumes->push_back(
+          read_volume(r, base_dir, [&](ObjectReader& s) { return read_shape(doc, s, 0); }, max_memory));
       continue;
     }
     std::optional<Vec3> file_color;  // a mesh file's own colour, unless the material names one
     if (type && type->is_string() && *type == "mesh") {
-      MeshObject mesh = read_mesh_object(r, base_dir);
+      MeshObject mesh = read_mesh_object(r, base_dir, max_memory);
       o.shape = std::move(mesh.shape);
       file_color = mesh.file_color;
     } else {

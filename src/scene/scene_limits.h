@@ -7,25 +7,28 @@
 #include <vector>
 
 #include "render/scene.h"
+#include "scene/memory_limit.h"
 #include "scene/json/input_error.h"
 #include "scene/json/json_reader.h"
 
 namespace deflect {
 
-inline constexpr int kMaxFilmSide = 32768;
-inline constexpr long long kMaxFilmPixels = 1LL << 28;  // 268 megapixels: 4 GiB of float RGBA
+inline constexpr int kMaxFilmSide = 65536;
+// What one pixel of film costs while rendering and writing: float RGBA plus the 8-bit copy.
+inline constexpr double kFilmBytesPerPixel = 4 * sizeof(float) + 4;
 inline constexpr int kMaxSpp = 65536;
 inline constexpr std::size_t kMaxDeflectors = 1'000'000;
 inline constexpr int kMaxCsgDepth = 64;
 
-inline void check_film_limits(const Film& f, const ObjectReader& r) {
+inline void check_film_limits(const Film& f, const ObjectReader& r, std::uint64_t max_memory) {
   if (f.width < 1 || f.width > kMaxFilmSide)
     fail_at(r.loc("width"), fmt::format("/film/width: {} is outside 1..{}", f.width, kMaxFilmSide));
   if (f.height < 1 || f.height > kMaxFilmSide)
     fail_at(r.loc("height"), fmt::format("/film/height: {} is outside 1..{}", f.height, kMaxFilmSide));
-  if (static_cast<long long>(f.width) * f.height > kMaxFilmPixels)
-    fail_at(r.loc("width"), fmt::format("/film: {}x{} pixels exceeds the limit of {} pixels", f.width, f.height,
-                                        kMaxFilmPixels));
+  const double bytes = static_cast<double>(f.width) * f.height * kFilmBytesPerPixel;
+  if (const std::string excess = memory_excess(bytes, max_memory, fmt::format("a {}x{} film", f.width, f.height));
+      !excess.empty())
+    fail_at(r.loc("width"), "/film: " + excess);
   if (f.spp < 1 || f.spp > kMaxSpp)
     fail_at(r.loc("spp"), fmt::format("/film/spp: {} is outside 1..{}", f.spp, kMaxSpp));
 }

@@ -45,7 +45,7 @@ Camera read_camera(const JsonDocument& doc) {
   return c;
 }
 
-Film read_film(const JsonDocument& doc) {
+Film read_film(const JsonDocument& doc, std::uint64_t max_memory) {
   Film f;
   if (!doc.json().contains("film")) return f;
   ObjectReader r(doc, "/film");
@@ -53,7 +53,7 @@ Film read_film(const JsonDocument& doc) {
   f.height = r.integer("height", f.height);
   f.spp = r.integer("spp", f.spp);
   r.finish();
-  check_film_limits(f, r);
+  check_film_limits(f, r, max_memory);
   return f;
 }
 
@@ -172,10 +172,10 @@ LoadedScene build(JsonDocument& doc, const std::filesystem::path& base_dir, cons
   root.finish();
 
   s.camera = read_camera(doc);
-  s.film = read_film(doc);
+  s.film = read_film(doc, options.max_memory);
   s.lights = read_lights(doc, s.camera);
   s.field = DeflectorField(read_deflectors(doc, options, loaded.warnings));
-  s.objects = read_objects(doc, base_dir, &s.volumes);
+  s.objects = read_objects(doc, base_dir, &s.volumes, options.max_memory);
   loaded.json = doc.json().dump();
   return loaded;
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "render/scene.h"
+#include "scene/memory_limit.h"
 
 namespace deflect {
 
@@ -19,6 +20,8 @@ struct LoadOptions {
   std::vector<std::string> overrides;  // "--set PATH=JSON" assignments, applied in order
   // --width, --height, --spp: applied after the overrides, creating "film" if absent.
   std::optional<int> film_width, film_height, film_spp;
+  // --max-memory: the budget for the film, volumes and meshes (memory_limit.h).
+  std::uint64_t max_memory = default_memory_limit();
 };
 
 struct LoadedScene {

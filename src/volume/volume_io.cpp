@@ -8,6 +8,8 @@
 #include <cstring>
 #include <limits>
 
+#include "scene/memory_limit.h"
+
 namespace deflect {
 
 void fail_volume(const std::filesystem::path& file, std::string_view what) {
@@ -33,11 +35,13 @@ void check_volume_memory(const std::filesystem::path& file, const GridSize& size
                        static_cast<double>(options.bytes_per_voxel);
   if (bytes > static_cast<double>(options.max_bytes) ||
       bytes > static_cast<double>(std::numeric_limits<std::size_t>::max() / 2))
-    fail_volume(file, fmt::format("a {} volume needs {:.1f} GiB ({} bytes a voxel), more than the limit of {:.1f} GiB; "
-                                  "if the machine has the memory, raise the volume's \"max_memory_mb\" to at least {}",
-                                  size_text(size), bytes / (1 << 30), options.bytes_per_voxel,
-                                  static_cast<double>(options.max_bytes) / (1 << 30),
-                                  static_cast<std::uint64_t>(std::ceil(bytes / (1 << 20)))));
+    fail_volume(file, memory_excess(bytes, options.max_bytes,
+                                    fmt::format("a {} volume ({} bytes a voxel)", size_text(size),
+                                                options.bytes_per_voxel)) +
+                          (bytes < std::ldexp(1.0, 60)
+                               ? fmt::format(" (or the volume's \"max_memory_mb\" to at least {})",
+                                             static_cast<std::uint64_t>(std::ceil(bytes / (1 << 20))))
+                               : ""));
 }
 
 // zlib's inflate over the FILE*, accepting gzip streams only (windowBits 16 + 15);

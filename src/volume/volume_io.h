@@ -25,8 +25,8 @@ class VolumeFileError : public std::runtime_error {
 [[noreturn]] void fail_volume(const std::filesystem::path& file, std::string_view what);
 
 struct VolumeReadOptions {
-  // Most memory a volume may take. Scenes set it with the volume's
-  // "max_memory_mb"; the default suits a desktop machine.
+  // Most memory a volume may take: --max-memory, or the volume's own
+  // "max_memory_mb" in the scene.
   std::uint64_t max_bytes = 4ull << 30;
   // What the volume will hold per voxel: 4 for the float values, 20 when
   // shaded dvr adds values with gradients (ShadingVolume).

@@ -207,13 +207,17 @@ VolumeShading read_shading(ObjectReader& r, VolumeMode mode) {
 
 }  // namespace
 
-SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, const ShapeReader& read_shape) {
+SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, const ShapeReader& read_shape,
+                        std::uint64_t max_memory) {
   VolumeSettings settings;
   settings.name = r.string("name", "");
-  const double memory_mb = r.number("max_memory_mb", 4096);
-  if (!(memory_mb > 0)) r.fail("max_memory_mb", "must be positive");
   VolumeReadOptions options;
-  options.max_bytes = static_cast<std::uint64_t>(memory_mb * (1 << 20));
+  options.max_bytes = max_memory;
+  if (r.has("max_memory_mb")) {
+    const double memory_mb = r.number("max_memory_mb", 0);
+    if (!(memory_mb > 0) || memory_mb > 1e12) r.fail("max_memory_mb", "must be a positive number of MiB");
+    options.max_bytes = static_cast<std::uint64_t>(memory_mb * (1 << 20));
+  }
 
   // Cheap checks first: a typo should not wait for a large file to load.
   const std::string mode = r.string("mode", "dvr");

@@ -6,6 +6,7 @@
 //    "max_memory_mb": 4096, "name": "..."}
 // docs/volumes.md documents every key. Errors throw InputError located in the
 // scene file; problems inside a volume file also name that file.
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 
@@ -19,6 +20,8 @@ namespace deflect {
 using ShapeReader = std::function<ShapePtr(ObjectReader&)>;
 
 // Reads the volume object `r` (whose "type" is "volume") and finishes it.
-SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, const ShapeReader& read_shape);
+// The volume must fit in `max_memory` bytes unless it sets its own "max_memory_mb".
+SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, const ShapeReader& read_shape,
+                        std::uint64_t max_memory);
 
 }  // namespace deflect

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "scene/json/input_error.h"
+#include "scene/memory_limit.h"
 #include "warp/png_reader.h"
 #include "warp/png_writer.h"
 #include "warp/warp_limits.h"
@@ -73,7 +74,8 @@ void check_channels_fit(const OutputFormat& format, int channels, const std::fil
                               format.min_channels, format.max_channels, channels));
 }
 
-ImageReader::ImageReader(const std::filesystem::path& path, bool add_alpha) : path_(path) {
+ImageReader::ImageReader(const std::filesystem::path& path, bool add_alpha, std::uint64_t max_memory)
+    : path_(path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) fail_file(path, "no such file");
   if (std::filesystem::is_directory(path, ec)) fail_file(path, "is a folder, not an image");
@@ -100,10 +102,14 @@ ImageReader::ImageReader(const std::filesystem::path& path, bool add_alpha) : pa
   layout_ = {spec_.width, spec_.height, spec_.nchannels + (alpha_added_ ? 1 : 0), memory_type(spec_)};
   if (alpha_added_ && layout_.channels > kMaxChannels)
     fail_file(path, fmt::format("{} channels plus alpha exceeds the limit of {}", spec_.nchannels, kMaxChannels));
-  if (layout_.total_bytes() > kMaxImageBytes)
-    fail_file(path, fmt::format("{}x{} pixels of {} {} channels need {} bytes, over the limit of {}", spec_.width,
-                                spec_.height, layout_.channels, sample_type_name(layout_.type),
-                                layout_.total_bytes(), kMaxImageBytes));
+  // The warp holds the input and the output in memory at once.
+  const double bytes = 2.0 * static_cast<double>(layout_.total_bytes());
+  if (const std::string excess =
+          memory_excess(bytes, max_memory,
+                        fmt::format("warping {}x{} pixels of {} {} channels (input and output)", spec_.width,
+                                    spec_.height, layout_.channels, sample_type_name(layout_.type)));
+      !excess.empty())
+    fail_file(path, excess);
 }
 
 ImageReader::~ImageReader() = default;

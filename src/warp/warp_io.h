@@ -39,7 +39,8 @@ class ImageReader {
   // allocation; `add_alpha` appends an opaque alpha channel when the file has
   // none. Throws InputError "<path>: error: ..." (missing, unreadable, not an
   // image, too large).
-  ImageReader(const std::filesystem::path& path, bool add_alpha);
+  // Refuses an image whose input and output buffers together exceed `max_memory` bytes.
+  ImageReader(const std::filesystem::path& path, bool add_alpha, std::uint64_t max_memory);
   ~ImageReader();
 
   const PixelLayout& layout() const { return layout_; }  // in memory, alpha added

@@ -70,7 +70,7 @@ double frame_factor(int k, int n) { return n <= 1 ? 1.0 : static_cast<double>(k)
 WarpReport run_warp_job(const WarpJob& job) {
   const auto format = output_format_for(job.output);
   if (!format) throw InputError(job.output.string() + ": error: unsupported output format");
-  ImageReader reader(job.input, job.options.border == Border::Transparent);
+  ImageReader reader(job.input, job.options.border == Border::Transparent, job.max_memory);
   check_channels_fit(*format, reader.layout().channels, job.output);
 
   PixelBuffer in(reader.layout());

@@ -4,10 +4,12 @@
 // warping and encoding overlap (see row_progress.h). Outputs appear all at
 // once or not at all: every file goes to a temporary sibling first and is
 // renamed into place only after all of them were written.
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "scene/memory_limit.h"
 #include "warp/pixel_buffer.h"
 #include "warp/warp_deflectors.h"
 #include "warp/warp_io.h"
@@ -21,6 +23,7 @@ struct WarpJob {
   WarpOptions options;
   int frames = 0;  // 0: one image at `output`; N >= 1: frames OUT_0000.ext ...
   WriteSettings write;
+  std::uint64_t max_memory = default_memory_limit();  // --max-memory: input and output images together
 };
 
 struct WarpReport {

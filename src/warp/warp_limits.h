@@ -10,8 +10,7 @@ namespace deflect::warp {
 inline constexpr int kMaxImageSide = 65536;
 inline constexpr std::int64_t kMaxImagePixels = std::int64_t{1} << 28;  // 268 megapixels
 inline constexpr int kMaxChannels = 64;
-// One buffer; a warp holds two (input and output). 4 GiB = 2^28 pixels of 8-bit RGBA x 4.
-inline constexpr std::uint64_t kMaxImageBytes = std::uint64_t{1} << 32;
+// Memory (input plus output buffers) is bounded by --max-memory instead (scene/memory_limit.h).
 inline constexpr int kMaxFrames = 10000;  // also keeps frame numbers at four digits
 // Samples per axis of one output pixel for the supersampling filter.
 inline constexpr int kMaxSupersample = 16;

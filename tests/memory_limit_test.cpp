@@ -1,0 +1,111 @@
+// --max-memory: sizes parse as documented, and every input that costs memory
+// (film, volume, mesh, warp image) is refused against the budget before it is
+// allocated, with a message naming the limit and how to raise it.
+#include "scene/memory_limit.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "scene/json/input_error.h"
+#include "scene/scene_loader.h"
+
+namespace deflect {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(MemoryLimit, SizesParseInPowersOf1024) {
+  EXPECT_EQ(parse_memory_size("8G"), std::uint64_t{8} << 30);
+  EXPECT_EQ(parse_memory_size("8g"), std::uint64_t{8} << 30);
+  EXPECT_EQ(parse_memory_size("8GiB"), std::uint64_t{8} << 30);
+  EXPECT_EQ(parse_memory_size("8GB"), std::uint64_t{8} << 30);
+  EXPECT_EQ(parse_memory_size("512M"), std::uint64_t{512} << 20);
+  EXPECT_EQ(parse_memory_size("1.5G"), std::uint64_t{3} << 29);
+  EXPECT_EQ(parse_memory_size("64k"), std::uint64_t{64} << 10);
+  EXPECT_EQ(parse_memory_size("2T"), std::uint64_t{2} << 40);
+  EXPECT_EQ(parse_memory_size("1000"), 1000u);
+  for (const char* bad : {"", "0", "-1G", "G", "8X", "8 G", "eight", "1e30", "nan"})
+    EXPECT_FALSE(parse_memory_size(bad).has_value()) << bad;
+}
+
+TEST(MemoryLimit, DefaultIsAtLeastOneGiB) { EXPECT_GE(default_memory_limit(), std::uint64_t{1} << 30); }
+
+TEST(MemoryLimit, ExcessNamesNeedLimitAndTheFlagWithASizeThatWouldDo) {
+  EXPECT_EQ(memory_excess(1000, 1000, "x"), "");
+  // 7.45 GiB needed against 1 GiB: the suggestion rounds up to whole GiB.
+  EXPECT_EQ(memory_excess(8e9, std::uint64_t{1} << 30, "a film"),
+            "a film needs 7.5 GiB, more than the memory limit of 1.0 GiB; if the machine has the memory, raise "
+            "it with --max-memory 8G");
+  EXPECT_NE(memory_excess(3.5 * (1 << 20), 1 << 20, "y").find("--max-memory 4M"), std::string::npos);
+  EXPECT_EQ(memory_excess(1e30, 1 << 20, "z"),
+            "z needs 1e+30 bytes, more than the memory limit of 1.0 MiB and more than any machine has");
+  const auto suggested = parse_memory_size("8G");
+  ASSERT_TRUE(suggested);
+  EXPECT_EQ(memory_excess(8e9, *suggested, "a film"), "");  // the suggestion is enough
+}
+
+class MemoryBudget : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("deflect_memory_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string error_of(const std::string& scene, std::uint64_t budget) {
+    LoadOptions options;
+    options.max_memory = budget;
+    try {
+      (void)load_scene_text(scene, "s.json", dir_, options);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  fs::path dir_;
+};
+
+TEST_F(MemoryBudget, FilmAgainstTheBudget) {
+  const std::string scene = R"({"film": {"width": 20000, "height": 20000}})";
+  // 20000^2 pixels at 20 bytes (float RGBA + 8-bit copy) = 8e9 bytes.
+  EXPECT_EQ(error_of(scene, std::uint64_t{1} << 30),
+            "s.json:1:11: error: /film: a 20000x20000 film needs 7.5 GiB, more than the memory limit of 1.0 GiB; "
+            "if the machine has the memory, raise it with --max-memory 8G");
+  EXPECT_EQ(error_of(R"({"film": {"width": 100, "height": 100}})", std::uint64_t{1} << 30), "");
+}
+
+TEST_F(MemoryBudget, VolumeAgainstTheBudgetUnlessItSetsItsOwn) {
+  std::ofstream(dir_ / "v.raw", std::ios::binary) << std::string(64 * 64 * 64, '\1');
+  const std::string volume = R"({"objects": [{"type": "volume", "file": "v.raw", "shading": false,
+      "raw": {"dimensions": [64, 64, 64], "type": "uint8"}%s}]})";
+  auto with = [&](const std::string& extra) {
+    std::string s = volume;
+    return s.replace(s.find("%s"), 2, extra);
+  };
+  // 64^3 floats = 1 MiB.
+  const std::string e = error_of(with(""), 512 << 10);
+  EXPECT_NE(e.find("v.raw: a 64x64x64 volume (4 bytes a voxel) needs 1.0 MiB, more than the memory limit of "
+                   "524288 bytes; if the machine has the memory, raise it with --max-memory 1M"),
+            std::string::npos)
+      << e;
+  EXPECT_EQ(error_of(with(""), 2 << 20), "");
+  EXPECT_EQ(error_of(with(R"(, "max_memory_mb": 2)"), 512 << 10), "");  // the volume's own limit wins
+}
+
+TEST_F(MemoryBudget, MeshAgainstTheBudgetBeforeSubdividing) {
+  std::ofstream(dir_ / "t.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n";
+  const std::string mesh = R"({"objects": [{"type": "mesh", "file": "t.obj", "subdivide": 10}]})";
+  // 4 * 4^10 = 4.2 million triangles: far more than 64 MiB.
+  const std::string e = error_of(mesh, 64 << 20);
+  EXPECT_NE(e.find("(4 triangles, subdivided 10 times) needs"), std::string::npos) << e;
+  EXPECT_NE(e.find("--max-memory"), std::string::npos) << e;
+  EXPECT_NE(e.find("/objects/0/subdivide"), std::string::npos) << e;
+  EXPECT_EQ(error_of(R"({"objects": [{"type": "mesh", "file": "t.obj", "subdivide": 2}]})", 64 << 20), "");
+}
+
+}  // namespace
+}  // namespace deflect
