@@ -1,5 +1,6 @@
 // The deflect executable end to end: exit codes, messages, and that bad input
 // never leaves a file behind.
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -226,6 +227,12 @@ TEST_F(Cli, TransformPrintsTheCompositeAndItsInverse) {
   EXPECT_NE(bad.err.find("<stdin>:2:1: error"), std::string::npos) << bad.err;
 }
 
+// Shell text that waits until process $pid catches SIGTERM (bit 15 of SigCgt
+// in /proc): on a loaded machine, loading the binary's libraries alone can take
+// longer than a fixed sleep, and a signal sent before then would just kill it.
+const std::string kWaitForHandler =
+    "until [ $(( 0x$(awk \"/^SigCgt/ {print \\$2}\" /proc/$pid/status) & 0x4000 )) -ne 0 ]; do sleep 0.05; done; ";
+
 TEST_F(Cli, InterruptStopsQuicklyAndWritesNothing) {
   // A render far too large to finish in the test's time.
   // SIGTERM only: a background job of a non-interactive shell starts with SIGINT
@@ -236,7 +243,7 @@ TEST_F(Cli, InterruptStopsQuicklyAndWritesNothing) {
   const fs::path out = write("keep.png", "previous image");
   for (const auto& [signal, code] : {std::pair{"TERM", 143}}) {
     const std::string script = std::string(DEFLECT_BINARY) + " render " + scene.string() + " -o " + out.string() +
-                               " -q & pid=$!; sleep 1; start=$(date +%s%N); kill -" + signal +
+                               " -q & pid=$!; " + kWaitForHandler + "sleep 1; start=$(date +%s%N); kill -" + signal +
                                " $pid; wait $pid; echo $? $(( ($(date +%s%N) - start) / 1000000 ))";
     const Result r = run("--version >/dev/null; sh -c '" + script + "'");
     std::istringstream words(r.out.substr(r.out.find_last_of('\n', r.out.size() - 2) + 1));
@@ -247,6 +254,50 @@ TEST_F(Cli, InterruptStopsQuicklyAndWritesNothing) {
     EXPECT_EQ(slurp(out), "previous image");
   }
   EXPECT_EQ(files(), (std::vector<std::string>{"big.json", "keep.png", "stderr.txt", "stdin.txt", "stdout.txt"}));
+}
+
+TEST_F(Cli, WritePartialKeepsTheFinishedTilesAndSaysSoInTheMetadata) {
+  const auto scene = write("big.json", R"({"film": {"width": 2000, "height": 2000, "spp": 16},
+    "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}],
+    "deflectors": [{"center": [1, 0, 0], "gravity": [-0.5, 0, 0], "radius": 0.8}]})");
+  const fs::path out = write("part.png", "previous image");
+  const std::string script = std::string(DEFLECT_BINARY) + " render " + scene.string() + " -o " + out.string() +
+                             " -q --write-partial & pid=$!; " + kWaitForHandler +
+                             "sleep 1; kill -TERM $pid; wait $pid; echo $?";
+  const Result r = run("--version >/dev/null; sh -c '" + script + "'");
+  EXPECT_EQ(r.out.substr(r.out.find_last_of('\n', r.out.size() - 2) + 1), "143\n") << r.out << r.err;
+  EXPECT_NE(r.err.find("wrote the partial image"), std::string::npos) << r.err;
+  const auto in = OIIO::ImageInput::open(out.string());
+  ASSERT_TRUE(in) << "the partial image is a readable PNG";
+  const OIIO::ImageSpec& spec = in->spec();
+  EXPECT_EQ(spec.width, 2000);
+  const std::string partial = spec.get_string_attribute("deflect:partial");
+  EXPECT_EQ(partial.rfind("interrupted by SIGTERM after ", 0), 0u) << partial;
+  // Some tiles were finished and some were not: the first tile's centre is
+  // background (opaque), the last tile never started (alpha 0).
+  std::vector<float> pixels(static_cast<std::size_t>(spec.width) * spec.height * 4);
+  ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::FLOAT, pixels.data()));
+  EXPECT_EQ(pixels.back(), 0.0f) << "the last pixel was not rendered";
+  EXPECT_EQ(files(), (std::vector<std::string>{"big.json", "part.png", "stderr.txt", "stdin.txt", "stdout.txt"}));
+}
+
+TEST_F(Cli, OutputsSayHowTheyWereMade) {
+  const auto scene = write("s.json", kGood);
+  for (const char* name : {"m.png", "m.exr"}) {
+    SCOPED_TRACE(name);
+    const fs::path out = dir_ / name;
+    const std::string args = "render " + scene.string() + " -o " + out.string() + " -q --set film/spp=2";
+    ASSERT_EQ(run(args).code, 0);
+    const auto in = OIIO::ImageInput::open(out.string());
+    ASSERT_TRUE(in);
+    const OIIO::ImageSpec& spec = in->spec();
+    EXPECT_EQ(spec.get_string_attribute("deflect:command"), std::string(DEFLECT_BINARY) + " " + args);
+    EXPECT_EQ(spec.get_string_attribute("deflect:version"), DEFLECT_VERSION);
+    const std::string json = spec.get_string_attribute("deflect:scene");
+    EXPECT_NE(json.find("\"spp\":2"), std::string::npos) << "the scene after overrides: " << json;
+    EXPECT_NE(json.find("\"gravity\":[-0.3,0,0]"), std::string::npos) << json;
+    EXPECT_EQ(spec.get_string_attribute("deflect:partial"), "");
+  }
 }
 
 TEST_F(Cli, ValidatePrintsASummary) {

@@ -2,8 +2,10 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <optional>
 
 #include "cli/command.h"
@@ -22,7 +24,10 @@ struct RenderArgs {
   std::string output;
   std::optional<int> width, height, spp, threads;
   bool quiet = false;
+  bool write_partial = false;
 };
+
+const char* signal_name(int signal) { return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a signal"; }
 
 int run_render(const RenderArgs& args, const std::string& command_line) {
   const std::filesystem::path output(args.output);
@@ -39,14 +44,25 @@ int run_render(const RenderArgs& args, const std::string& command_line) {
     RenderOptions render_options;
     render_options.threads = args.threads.value_or(0);
     render_options.progress = !args.quiet && ProgressBar::stderr_is_terminal();
+    render_options.keep_partial = args.write_partial;
     const auto start = std::chrono::steady_clock::now();
     RenderStats stats;
     const Image image = render(loaded.scene, render_options, &stats);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    write_image_atomically(image, output,
-                           {{"Software", std::string("deflect ") + DEFLECT_VERSION},
-                            {"deflect:command", command_line},
-                            {"deflect:scene", loaded.json}});
+    std::map<std::string, std::string> metadata = {{"Software", std::string("deflect ") + DEFLECT_VERSION},
+                                                   {"deflect:version", DEFLECT_VERSION},
+                                                   {"deflect:command", command_line},
+                                                   {"deflect:scene", loaded.json}};
+    if (stats.interrupted_by != 0)
+      metadata["deflect:partial"] = fmt::format("interrupted by {} after {} of {} tiles of 16x16 pixels; the rest "
+                                                "is transparent black",
+                                                signal_name(stats.interrupted_by), stats.tiles_done, stats.tiles_total);
+    write_image_atomically(image, output, metadata);
+    if (stats.interrupted_by != 0) {
+      std::cerr << fmt::format("deflect: interrupted: wrote the partial image {} ({} of {} tiles)\n", args.output,
+                               stats.tiles_done, stats.tiles_total);
+      return 128 + stats.interrupted_by;
+    }
     if (stats.truncated_rays > 0)
       std::cerr << fmt::format(
           "deflect: warning: {} rays reached the limit of {} flattening pieces (max_pieces_per_ray); their "
@@ -72,6 +88,9 @@ Subcommand add_render_command(CLI::App& parent, int argc, char** argv) {
   app->add_option("--spp", args->spp, "Override film/spp (samples per pixel)")->check(CLI::PositiveNumber);
   app->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
   app->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary line");
+  app->add_flag("--write-partial", args->write_partial,
+                "On Ctrl-C or SIGTERM, write the tiles finished so far (marked \"deflect:partial\" in the file's "
+                "metadata) instead of nothing");
   const std::string command_line = joined_command_line(argc, argv);
   return {app, [args, command_line] { return run_render(*args, command_line); }};
 }

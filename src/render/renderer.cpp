@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <atomic>
 #include <cmath>
 #include <memory>
 
@@ -54,9 +55,10 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
   const Tolerance tolerance = scene.flattening_tolerance();
   const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
 
+  std::atomic<std::size_t> tiles_done{0};
   ProgressBar progress(static_cast<std::size_t>(tiles_x) * tiles_y, options.progress);
   const auto render_tile = [&](int tile) {
-    if (interrupted()) return;  // Ctrl-C: finish quickly; the caller discards the image
+    if (interrupted()) return;  // Ctrl-C: finish quickly; started tiles complete
     thread_local TraceScratch scratch;
     thread_local VolumeScratch volume_scratch;
     const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
@@ -86,6 +88,7 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
         for (int c = 0; c < 3; ++c) px[c] = static_cast<float>(sum[c] / spp);
         px[3] = static_cast<float>(covered) / static_cast<float>(spp);
       }
+    tiles_done.fetch_add(1, std::memory_order_relaxed);
     progress.advance();
   };
 
@@ -96,8 +99,14 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
       for (int t = r.begin(); t != r.end(); ++t) render_tile(t);
     });
   });
-  if (interrupted()) throw Interrupted(interrupt_signal());
-  if (stats) stats->truncated_rays = tracer.truncated_rays();
+  const bool stopped = interrupted();
+  if (stopped && !options.keep_partial) throw Interrupted(interrupt_signal());
+  if (stats) {
+    stats->truncated_rays = tracer.truncated_rays();
+    stats->tiles_done = tiles_done.load();
+    stats->tiles_total = static_cast<std::size_t>(tiles_x) * tiles_y;
+    stats->interrupted_by = stopped ? interrupt_signal() : 0;
+  }
   return image;
 }
 

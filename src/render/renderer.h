@@ -9,12 +9,18 @@ namespace deflect {
 struct RenderOptions {
   int threads = 0;        // 0: all cores
   bool progress = false;  // draw a progress bar on stderr
+  // On SIGINT/SIGTERM, return the tiles finished so far (the rest transparent
+  // black) instead of throwing Interrupted; RenderStats says so.
+  bool keep_partial = false;
 };
 
 struct RenderStats {
   std::size_t truncated_rays = 0;  // rays whose flattening ran out of pieces
+  std::size_t tiles_done = 0, tiles_total = 0;
+  int interrupted_by = 0;  // the signal that stopped a keep_partial render, else 0
 };
 
+// Throws Interrupted when a signal stops it, unless options.keep_partial.
 Image render(const Scene& scene, const RenderOptions& options, RenderStats* stats = nullptr);
 
 // Film offset (sx, sy) in [0,1)^2 of sample s of pixel (i, j): the centre for a
