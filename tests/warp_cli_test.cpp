@@ -2,6 +2,7 @@
 // checked with clear messages, exit codes are 2 for usage and 1 for bad input,
 // and a failing run leaves no file behind. The parsing rules are tested in
 // process; the binary is run only for what needs it (each start costs ~0.5 s).
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -150,6 +151,35 @@ TEST_F(WarpCli, WritesAnAnimation) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   EXPECT_EQ(files(), (std::vector<std::string>{"anim_0000.png", "anim_0001.png", "anim_0002.png", "in.ppm"}));
+  const auto in = OIIO::ImageInput::open((dir_ / "anim_0001.png").string());
+  ASSERT_TRUE(in);
+  EXPECT_EQ(in->spec().get_string_attribute("deflect:frame"), "1 of 3, gravity x 0.5");
+}
+
+TEST_F(WarpCli, OutputsSayHowTheyWereMade) {
+  write("s.json", R"({"deflectors": [{"center": [3, 4], "gravity": [1, 0], "radius": 5}]})");
+  const std::string scene = R"({"deflectors":[{"center":[3.0,4.0],"gravity":[1.0,0.0],"radius":5.0},)"
+                            R"({"center":[12.0,8.0],"gravity":[2.0,0.0],"radius":6.0}]})";
+  for (const char* name : {"m.png", "m.exr", "m.tif", "m.jpg"}) {
+    SCOPED_TRACE(name);
+    const std::string args = std::string("in.ppm -o ") + name + " --scene s.json --deflector 12,8,2,0,6 -q";
+    ASSERT_EQ(run(args).code, 0);
+    const auto in = OIIO::ImageInput::open((dir_ / name).string());
+    ASSERT_TRUE(in);
+    const OIIO::ImageSpec& spec = in->spec();
+    const std::string command = std::string(DEFLECT_BINARY) + " warp " + args;
+    if (fs::path(name).extension() == ".png" || fs::path(name).extension() == ".exr") {
+      EXPECT_EQ(spec.get_string_attribute("deflect:command"), command);
+      EXPECT_EQ(spec.get_string_attribute("deflect:version"), DEFLECT_VERSION);
+      EXPECT_EQ(spec.get_string_attribute("deflect:scene"), scene);
+      EXPECT_EQ(spec.get_string_attribute("deflect:frame"), "") << "a single image is no frame";
+    } else {  // formats without free-form keys: the image description
+      EXPECT_EQ(spec.get_string_attribute("ImageDescription"),
+                std::string("deflect:version: ") + DEFLECT_VERSION + "\ndeflect:command: " + command +
+                    "\ndeflect:scene: " + scene + "\n");
+    }
+    EXPECT_EQ(spec.get_string_attribute("Software"), std::string("deflect ") + DEFLECT_VERSION);
+  }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // output extension, --frames range); 1 bad input (scene files, foldover,
 // unreadable or oversized images, write failures).
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 
 #include <chrono>
@@ -59,11 +60,20 @@ WarpJob usage_checked_job(const WarpArgs& args) {
   for (const auto& text : args.deflectors) job.deflectors.push_back(parse_deflector_arg(text, index++));
   job.write.png_level = args.png_level;
   job.max_memory = args.max_memory;
-  job.write.software = std::string("deflect ") + DEFLECT_VERSION;
   return job;
 }
 
-int run_warp(const WarpArgs& args) {
+// The deflectors that made the image, as a scene file would give them.
+std::string deflectors_json(const std::vector<WarpDeflector>& deflectors) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& d : deflectors)
+    list.push_back({{"center", {d.deflector.center[0], d.deflector.center[1]}},
+                    {"gravity", {d.deflector.gravity[0], d.deflector.gravity[1]}},
+                    {"radius", d.deflector.radius}});
+  return nlohmann::json{{"deflectors", list}}.dump();
+}
+
+int run_warp(const WarpArgs& args, const std::string& command_line) {
   WarpJob job;
   try {
     job = usage_checked_job(args);
@@ -81,6 +91,10 @@ int run_warp(const WarpArgs& args) {
       job.deflectors = std::move(from_scene);
     }
     for (const auto& w : check_foldover(job.deflectors, args.allow_foldover)) std::cerr << w << "\n";
+    job.write.metadata = {{"Software", std::string("deflect ") + DEFLECT_VERSION},
+                          {"deflect:version", DEFLECT_VERSION},
+                          {"deflect:command", command_line},
+                          {"deflect:scene", deflectors_json(job.deflectors)}};
     const fs::path folder = job.output.has_parent_path() ? job.output.parent_path() : fs::path(".");
     if (!fs::is_directory(folder))
       throw InputError(fmt::format("{}: error: the output folder '{}' does not exist", args.output, folder.string()));
@@ -109,7 +123,7 @@ int run_warp(const WarpArgs& args) {
 
 }  // namespace
 
-Subcommand add_warp_command(CLI::App& parent, int, char**) {
+Subcommand add_warp_command(CLI::App& parent, int argc, char** argv) {
   auto args = std::make_shared<WarpArgs>();
   auto* app = parent.add_subcommand(
       "warp",
@@ -142,7 +156,8 @@ Subcommand add_warp_command(CLI::App& parent, int, char**) {
   add_max_memory_option(*app, args->max_memory);
   app->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
   app->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
-  return {app, [args] { return run_warp(*args); }};
+  const std::string command_line = joined_command_line(argc, argv);
+  return {app, [args, command_line] { return run_warp(*args, command_line); }};
 }
 
 }  // namespace deflect::cli

@@ -164,10 +164,14 @@ void write_header(File& file, const PixelLayout& layout, int level, const PngMet
     const unsigned char intent = 0;
     file.chunk("sRGB", &intent, 1);
   }
-  if (!meta.software.empty()) {
-    std::vector<unsigned char> text = {'S', 'o', 'f', 't', 'w', 'a', 'r', 'e', 0};
-    text.insert(text.end(), meta.software.begin(), meta.software.end());
-    file.chunk("tEXt", text.data(), text.size());
+  for (const auto& [key, value] : meta.text) {
+    const bool ascii = std::all_of(value.begin(), value.end(), [](char c) { return c != 0 && (c & 0x80) == 0; });
+    std::vector<unsigned char> text(key.begin(), key.end());
+    text.push_back(0);
+    // iTXt: no compression, no language tag, no translated keyword, then UTF-8.
+    if (!ascii) text.insert(text.end(), {0, 0, 0, 0});
+    text.insert(text.end(), value.begin(), value.end());
+    file.chunk(ascii ? "tEXt" : "iTXt", text.data(), text.size());
   }
 }
 

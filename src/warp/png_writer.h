@@ -11,6 +11,7 @@
 // level 1, as small as libpng's adaptive choice on photographs.
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "warp/pixel_buffer.h"
@@ -19,7 +20,8 @@
 namespace deflect::warp {
 
 struct PngMetadata {
-  std::string software;           // a tEXt "Software" chunk when not empty
+  // Text chunks, keyword and value: tEXt when the value is ASCII, else iTXt (UTF-8).
+  std::vector<std::pair<std::string, std::string>> text;
   std::vector<unsigned char> icc;  // an iCCP chunk when not empty
   bool srgb = false;              // an sRGB chunk (perceptual intent)
 };

@@ -209,7 +209,15 @@ FrameWriter::FrameWriter(const OutputFormat& format, const std::filesystem::path
       spec_.attribute(key, p->type(), p->data());
     }
   spec_.attribute("oiio:UnassociatedAlpha", 1);  // the values are written as they were read
-  if (!settings.software.empty()) spec_.attribute("Software", settings.software);
+  for (const auto& [key, value] : settings.metadata) spec_.attribute(key, value);
+  // TIFF and JPEG writers keep only the attributes their formats define, so the
+  // deflect:* keys go into the image description there, one "key: value" a line.
+  if (format.oiio_name != "png" && format.oiio_name != "openexr") {
+    std::string description;
+    for (const auto& [key, value] : settings.metadata)
+      if (key.rfind("deflect:", 0) == 0) description += key + ": " + value + "\n";
+    if (!description.empty()) spec_.attribute("ImageDescription", description);
+  }
   if (format.oiio_name == "png") {
     spec_.attribute("png:compressionLevel", settings.png_level);
     // The "sub" filter alone: adaptive filter selection costs more time than
@@ -218,7 +226,7 @@ FrameWriter::FrameWriter(const OutputFormat& format, const std::filesystem::path
   }
   if (format.oiio_name == "png" && png_writer_handles(layout)) {
     png_level_ = settings.png_level;
-    png_.software = settings.software;
+    png_.text = settings.metadata;
     if (const OIIO::ParamValue* icc = in.find_attribute("ICCProfile"); icc && icc->type().basetype == OIIO::TypeDesc::UINT8) {
       const auto* bytes = static_cast<const unsigned char*>(icc->data());
       png_.icc.assign(bytes, bytes + icc->type().numelements() * static_cast<std::size_t>(icc->nvalues()));

@@ -61,7 +61,8 @@ class ImageReader {
 
 struct WriteSettings {
   int png_level = 1;  // zlib level 0-9; 1 encodes about 8x faster than OpenImageIO's default 6
-  std::string software = "deflect";
+  // "Software" and the deflect:* keys: PNG text chunks, attributes elsewhere.
+  std::vector<std::pair<std::string, std::string>> metadata;
 };
 
 // One output file, written to a hidden temporary sibling and renamed into

@@ -93,7 +93,11 @@ WarpReport run_warp_job(const WarpJob& job) {
       const int n = static_cast<int>(targets.size());
       for (int k = 0; k < n; ++k) {
         const DeflectorField2 field = scaled_field(job.deflectors, frame_factor(k, n));
-        auto writer = std::make_unique<FrameWriter>(*format, targets[static_cast<std::size_t>(k)], reader, job.write);
+        WriteSettings settings = job.write;
+        if (job.frames > 0)
+          settings.metadata.emplace_back("deflect:frame",
+                                         fmt::format("{} of {}, gravity x {}", k, n, frame_factor(k, n)));
+        auto writer = std::make_unique<FrameWriter>(*format, targets[static_cast<std::size_t>(k)], reader, settings);
         warp_frame(in, out, in_ready, field, job.options, *writer);
         if (in_ready.failed()) break;  // the decoder's error is thrown below
         writers.push_back(std::move(writer));
