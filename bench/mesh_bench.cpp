@@ -168,7 +168,7 @@ Scene baked_scene(Scene scene, std::vector<NamedMesh> baked, bool via_file) {
     if (via_file) {
       const std::filesystem::path file =
           std::filesystem::temp_directory_path() / ("deflect_bench_" + std::to_string(::getpid()) + ".ply");
-      write_meshes_atomically({{"baked", std::move(mesh)}}, file, "bench");
+      write_meshes_atomically({{"baked", std::move(mesh)}}, file, {"bench"});
       mesh = import_mesh(file);
       std::filesystem::remove(file);
     }

@@ -32,7 +32,7 @@ class MeshCli : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     // A sphere mesh as an OBJ file next to the scenes, and logs kept outside the folder.
-    write_meshes_atomically({{"ball", icosphere({}, 1.0, 2)}}, dir_ / "ball.obj", "test input");
+    write_meshes_atomically({{"ball", icosphere({}, 1.0, 2)}}, dir_ / "ball.obj", {"test input"});
     log_ = fs::temp_directory_path() / ("deflect_mesh_cli_" + std::to_string(::getpid()) + ".log");
   }
   void TearDown() override {
@@ -77,6 +77,15 @@ TEST_F(MeshCli, BakesObjAndPlyThatLoadBack) {
     EXPECT_NE(r.err.find("320 -> "), std::string::npos) << r.err;  // the summary: input and output counts
     const TriangleMesh m = import_mesh(dir_ / out);
     EXPECT_GT(m.triangle_count(), 320u);
+    // The header says how the file was made: version, command line, scene.
+    std::ifstream in(dir_ / out, std::ios::binary);
+    std::string head(4096, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    const std::string mark = fs::path(out).extension() == ".obj" ? "# " : "comment ";
+    EXPECT_NE(head.find(mark + "deflect " + DEFLECT_VERSION + "\n"), std::string::npos) << head.substr(0, 300);
+    EXPECT_NE(head.find(mark + "deflect:command " + DEFLECT_BINARY + " bake scene.json -o " + out + "\n"),
+              std::string::npos);
+    EXPECT_NE(head.find(mark + "deflect:scene {\"deflectors\":"), std::string::npos);
   }
   // The baked mesh renders with straight rays.
   write("baked.json", R"({"film": {"width": 32, "height": 24}, "objects": [{"type": "mesh", "file": "baked.obj"}]})");

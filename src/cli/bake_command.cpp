@@ -37,7 +37,9 @@ int run_bake(const BakeArgs& args, const std::string& command_line) {
                                args.scene.scene);
       return kExitBadInput;
     }
-    write_meshes_atomically(meshes, output, fmt::format("deflect {} bake: {}", DEFLECT_VERSION, command_line));
+    write_meshes_atomically(meshes, output,
+                            {fmt::format("deflect {}", DEFLECT_VERSION), "deflect:command " + command_line,
+                             "deflect:scene " + loaded.json});
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (stats.budget_reached)
       std::cerr << fmt::format(

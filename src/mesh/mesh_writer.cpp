@@ -21,8 +21,8 @@ std::string single_line(std::string s) {
   return s;
 }
 
-void write_obj(std::ofstream& out, const std::vector<NamedMesh>& meshes, const std::string& comment) {
-  out << "# " << single_line(comment) << "\n";
+void write_obj(std::ofstream& out, const std::vector<NamedMesh>& meshes, const std::vector<std::string>& comments) {
+  for (const std::string& comment : comments) out << "# " << single_line(comment) << "\n";
   std::size_t base = 1;  // OBJ indices are 1-based and global across objects
   for (const NamedMesh& m : meshes) {
     out << "o " << single_line(m.name) << "\n";
@@ -45,11 +45,13 @@ void put_le(std::ofstream& out, T value) {
   out.write(reinterpret_cast<const char*>(bytes), sizeof(T));
 }
 
-void write_ply(std::ofstream& out, const std::vector<NamedMesh>& meshes, const std::string& comment) {
+void write_ply(std::ofstream& out, const std::vector<NamedMesh>& meshes, const std::vector<std::string>& comments) {
   std::size_t vertices = 0, faces = 0;
   for (const NamedMesh& m : meshes) vertices += m.mesh.positions.size(), faces += m.mesh.triangles.size();
   if (vertices > UINT32_MAX) throw std::runtime_error("too many vertices for a PLY file");
-  out << "ply\nformat binary_little_endian 1.0\ncomment " << single_line(comment) << "\n"
+  out << "ply\nformat binary_little_endian 1.0\n";
+  for (const std::string& comment : comments) out << "comment " << single_line(comment) << "\n";
+  out
       << "element vertex " << vertices << "\n"
       << "property float x\nproperty float y\nproperty float z\n"
       << "property float nx\nproperty float ny\nproperty float nz\n"
@@ -83,7 +85,7 @@ MeshFormat mesh_format_for(const std::filesystem::path& path) {
 }
 
 void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::filesystem::path& out,
-                             const std::string& comment) {
+                             const std::vector<std::string>& comments) {
   const MeshFormat format = mesh_format_for(out);
   const std::filesystem::path folder = out.parent_path().empty() ? "." : out.parent_path();
   std::error_code ec;
@@ -95,8 +97,8 @@ void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::fi
   {
     std::ofstream file(temp.path(), std::ios::binary | std::ios::trunc);
     if (!file) throw std::runtime_error(fmt::format("{}: error: cannot create '{}'", out.string(), temp.path().string()));
-    if (format == MeshFormat::Obj) write_obj(file, meshes, comment);
-    else write_ply(file, meshes, comment);
+    if (format == MeshFormat::Obj) write_obj(file, meshes, comments);
+    else write_ply(file, meshes, comments);
     file.flush();
     if (!file) throw std::runtime_error(fmt::format("{}: error: writing the mesh failed (disk full?)", out.string()));
   }

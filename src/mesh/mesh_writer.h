@@ -23,10 +23,11 @@ struct NamedMesh {
   TriangleMesh mesh;
 };
 
+// `comments` go in the header, one line each (OBJ "#", PLY "comment").
 // Writes a temporary sibling and renames it over `out` once complete: a failed
 // write (missing folder, full disk) throws std::runtime_error, leaves no file
 // behind and leaves an existing `out` untouched.
 void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::filesystem::path& out,
-                             const std::string& comment);
+                             const std::vector<std::string>& comments);
 
 }  // namespace deflect
