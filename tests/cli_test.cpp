@@ -306,6 +306,13 @@ TEST_F(Cli, ValidatePrintsASummary) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("deflectors  1"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("objects     1"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("volumes"), std::string::npos) << "no volumes, no line";
+  write("v.raw", std::string(27, '\1'));
+  const auto with_volume = write("v.json", R"({"objects": [{"type": "volume", "file": "v.raw",
+      "raw": {"dimensions": [3, 3, 3], "type": "uint8"}}]})");
+  const Result v = run("validate " + with_volume.string());
+  EXPECT_EQ(v.code, 0) << v.err;
+  EXPECT_NE(v.out.find("objects     0\n  volumes     1\n"), std::string::npos) << v.out;
 }
 
 }  // namespace

@@ -24,6 +24,7 @@ int run_validate(const SceneArgs& args) {
                              s.camera.position[0], s.camera.position[1], s.camera.position[2])
               << fmt::format("  film        {}x{}, {} spp\n", s.film.width, s.film.height, s.film.spp)
               << fmt::format("  objects     {}\n", s.objects.size())
+              << (s.volumes.empty() ? std::string() : fmt::format("  volumes     {}\n", s.volumes.size()))
               << fmt::format("  lights      {}\n", s.lights.size())
               << fmt::format("  deflectors  {} (strongest |G|/R = {:.4f}, bound {:.4f})\n", s.field.size(),
                              strongest, kFoldoverBound)
