@@ -15,6 +15,17 @@ if(DEFLECT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer targets (fuzz/, docs/reliability.md): every file is instrumented for
+# coverage and built with ASan and UBSan; the targets link libFuzzer's main.
+option(DEFLECT_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+if(DEFLECT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DEFLECT_FUZZ needs clang (libFuzzer): configure with CXX=clang++ or use `make fuzz`")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(TBB REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -49,6 +60,9 @@ target_link_libraries(deflect PRIVATE deflect_lib deflect_warnings CLI11::CLI11)
 set_target_properties(deflect PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 include(CTest)
+if(BUILD_TESTING OR DEFLECT_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

@@ -4,8 +4,11 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
 SANITIZE_BUILD ?= build-sanitize
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 30
+FUZZ_TARGETS ?= scene nifti nrrd raw_volume mesh deflector_arg image
 
-.PHONY: all deps configure demo test test-sanitize bench clean
+.PHONY: all deps configure demo test test-sanitize fuzz bench clean
 
 all: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -31,8 +34,16 @@ test-sanitize: deps
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
 
+# libFuzzer targets (docs/reliability.md), clang only, in their own build:
+# FUZZ_SECONDS each (7 targets x 30 s by default), FUZZ_TARGETS to pick some.
+fuzz: deps
+	@test -f $(FUZZ_BUILD)/CMakeCache.txt || CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) \
+		-DCMAKE_BUILD_TYPE=RelWithDebInfo -DDEFLECT_FUZZ=ON -DBUILD_TESTING=OFF -DDEFLECT_BENCH=OFF $(CMAKE_FLAGS)
+	cmake --build $(FUZZ_BUILD) -j $(JOBS)
+	scripts/run-fuzzers $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
 bench: all
 	$(BUILD)/bench/deflect_bench --benchmark_min_time=0.2
 
 clean:
-	rm -rf $(BUILD) $(SANITIZE_BUILD) out
+	rm -rf $(BUILD) $(SANITIZE_BUILD) $(FUZZ_BUILD) out

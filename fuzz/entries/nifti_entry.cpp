@@ -1,0 +1,18 @@
+// NIfTI files through the reader the scene loader uses for a .nii "file",
+// with the default memory limit: a header may ask for anything.
+#include "scratch.h"
+#include "volume/volume_readers.h"
+
+namespace deflect::fuzz {
+
+Outcome nifti(Input data) {
+  const auto file = write_scratch(scratch_folder("nifti"), "input.nii", data);
+  try {
+    (void)read_volume_file(file, VolumeReadOptions{});
+    return Outcome::Accepted;
+  } catch (const VolumeFileError&) {
+    return Outcome::Refused;
+  }
+}
+
+}  // namespace deflect::fuzz
