@@ -206,10 +206,11 @@ VolumeGrid read_nifti(const std::filesystem::path& file, const VolumeReadOptions
   for (int k = 1; k <= ndim; ++k)
     if (h.dim[k] < 1) fail_volume(file, fmt::format("inconsistent: dim[{}] = {} must be positive", k, h.dim[k]));
   if (ndim < 3) fail_volume(file, fmt::format("a {}-D image, not a volume (dim[0] = {})", ndim, ndim));
-  std::int64_t frames = 1;
-  for (int k = 4; k <= ndim; ++k) frames *= h.dim[k];
+  // Counted in floating point: NIfTI-2's 64-bit dims overflow an integer product.
+  double frames = 1;
+  for (int k = 4; k <= ndim; ++k) frames *= static_cast<double>(h.dim[k]);
   if (frames > 1)
-    fail_volume(file, fmt::format("unsupported: {} volumes in one file (dim[4..7]); only single 3-D volumes are "
+    fail_volume(file, fmt::format("unsupported: {:.0f} volumes in one file (dim[4..7]); only single 3-D volumes are "
                                   "supported", frames));
 
   const DataType* type = nullptr;
@@ -224,7 +225,9 @@ VolumeGrid read_nifti(const std::filesystem::path& file, const VolumeReadOptions
     fail_volume(file, fmt::format("inconsistent: bitpix is {} but datatype {} ({}) has {} bits", h.bitpix,
                                   h.datatype, type->name, bits));
   const double header_size = h.version == 1 ? 348 : 540;
-  if (!(h.vox_offset >= header_size) || h.vox_offset != std::floor(h.vox_offset))
+  // The upper bound keeps the conversion to an integer defined (NIfTI-1 stores
+  // a float, which may be 1e30); no file is 2^53 bytes long anyway.
+  if (!(h.vox_offset >= header_size && h.vox_offset <= 0x1p53) || h.vox_offset != std::floor(h.vox_offset))
     fail_volume(file, fmt::format("inconsistent: vox_offset {} must be a whole byte offset past the {}-byte header",
                                   h.vox_offset, header_size));
 

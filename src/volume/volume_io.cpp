@@ -34,10 +34,12 @@ void check_volume_memory(const std::filesystem::path& file, const GridSize& size
   if (bytes > static_cast<double>(options.max_bytes) ||
       bytes > static_cast<double>(std::numeric_limits<std::size_t>::max() / 2))
     fail_volume(file, fmt::format("a {} volume needs {:.1f} GiB ({} bytes a voxel), more than the limit of {:.1f} GiB; "
-                                  "if the machine has the memory, raise the volume's \"max_memory_mb\" to at least {}",
+                                  "if the machine has the memory, raise the volume's \"max_memory_mb\" to at least {:.0f}",
                                   size_text(size), bytes / (1 << 30), options.bytes_per_voxel,
                                   static_cast<double>(options.max_bytes) / (1 << 30),
-                                  static_cast<std::uint64_t>(std::ceil(bytes / (1 << 20)))));
+                                  // Printed as a double: a header's sides can make this exceed
+                                  // every integer type (found by fuzzing).
+                                  std::ceil(bytes / (1 << 20))));
 }
 
 // zlib's inflate over the FILE*, accepting gzip streams only (windowBits 16 + 15);
@@ -146,6 +148,31 @@ bool looks_gzipped(const std::filesystem::path& file, std::uint64_t offset) {
   return ok && magic[0] == 0x1f && magic[1] == 0x8b;
 }
 
+namespace {
+
+// A gzip stream does not say how much it inflates to, and a few hundred bytes
+// can claim a header of gigabytes of voxels (found by fuzzing): inflate it
+// once without keeping anything, so a short stream is refused before the
+// grid is allocated, as a short uncompressed file is. This costs a second
+// inflate of a good file, small next to the conversion and the render.
+void check_inflated_size(const std::filesystem::path& file, const VoxelLayout& layout, std::uint64_t needed) {
+  ByteStream probe(file, layout.file_offset, Compression::Gzip);
+  const std::uint64_t wanted = layout.offset + needed;
+  const std::uint64_t got = probe.skip(wanted);
+  if (got < wanted)
+    fail_volume(file, fmt::format("truncated: {} {} voxels need {} bytes from byte {} of the inflated data, but "
+                                  "it ends after {}",
+                                  size_text(layout.size), scalar_name(layout.type), needed, layout.offset,
+                                  got > layout.offset ? got - layout.offset : 0));
+  unsigned char extra = 0;
+  if (layout.exact_size && probe.read(&extra, 1) == 1)
+    fail_volume(file, fmt::format("inconsistent: the data holds more than the {} bytes that {} {} voxels need; check "
+                                  "the dimensions, type and header size",
+                                  needed, size_text(layout.size), scalar_name(layout.type)));
+}
+
+}  // namespace
+
 std::vector<float> read_voxels(const std::filesystem::path& file, const VoxelLayout& layout,
                                const VolumeReadOptions& options) {
   check_volume_memory(file, layout.size, options);
@@ -166,6 +193,7 @@ std::vector<float> read_voxels(const std::filesystem::path& file, const VoxelLay
                                     size_text(layout.size), scalar_name(layout.type), needed,
                                     layout.file_offset + layout.offset, *left - layout.offset - needed));
   }
+  if (layout.compression == Compression::Gzip) check_inflated_size(file, layout, needed);
   if (in.skip(layout.offset) != layout.offset)
     fail_volume(file, fmt::format("truncated: the data ends before the first voxel (byte {})", layout.offset));
   std::vector<float> values(static_cast<std::size_t>(count));
@@ -181,11 +209,6 @@ std::vector<float> read_voxels(const std::filesystem::path& file, const VoxelLay
                     values.data() + done);
     done += n;
   }
-  unsigned char extra = 0;
-  if (layout.exact_size && layout.compression == Compression::Gzip && in.read(&extra, 1) == 1)
-    fail_volume(file, fmt::format("inconsistent: the data holds more than the {} bytes that {} {} voxels need; check "
-                                  "the dimensions, type and header size",
-                                  needed, size_text(layout.size), scalar_name(layout.type)));
   return values;
 }
 
