@@ -74,11 +74,15 @@ void check_ply(const std::filesystem::path& file, const std::string& start, std:
     unsigned long long min_bytes = 0;
   };
   std::vector<Element> elements;
+  bool ended = false;
   while (std::getline(in, line)) {
     std::istringstream words(line);
     std::string word;
     words >> word;
-    if (word == "end_header") break;
+    if (word == "end_header") {
+      ended = true;
+      break;
+    }
     if (word == "format") {
       std::string f;
       words >> f;
@@ -95,6 +99,12 @@ void check_ply(const std::filesystem::path& file, const std::string& start, std:
       elements.back().min_bytes += ascii ? 2 : (it != kSizes.end() ? it->second : 1);
     }
   }
+  // Assimp's PLY reader never returns from a header without its end (found
+  // by fuzzing: "end\xff\xff..._header" hung it), so that is refused here.
+  if (!ended)
+    throw MeshImportError(fmt::format("mesh file '{}' is a PLY file whose header has no \"end_header\" line in its "
+                                      "first {} KiB (a broken header)",
+                                      file.string(), kHeaderBytes >> 10));
   unsigned long long needed = 0;
   for (const Element& e : elements) {
     bool overflow = false;
