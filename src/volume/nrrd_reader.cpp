@@ -246,7 +246,11 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
     std::string skipped;
     for (double k = 0; k < n; ++k)
       if (!std::getline(in, skipped)) fail_volume(data, "truncated: fewer lines than \"line skip\" asks for");
-    start = static_cast<std::uint64_t>(in.tellg());
+    // A last skipped line without its newline leaves the stream at its end,
+    // where tellg() says -1 rather than the file's size.
+    const std::streamoff at = in.tellg();
+    if (at < 0) fail_volume(data, "truncated: the data ends within the lines \"line skip\" skips");
+    start = static_cast<std::uint64_t>(at);
   }
   layout.file_offset = start;
   if (const Field* byte_skip = r.find("byte skip")) {
@@ -264,7 +268,9 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
                                       size_text(layout.size), scalar_name(layout.type), needed, size - start));
       layout.offset = size - start - needed;
     } else {
-      if (!(n >= 0) || n != std::floor(n)) r.fail(*byte_skip, "byte skip must be -1 or a whole number >= 0");
+      // Bounded so the conversion below is defined; no file is 2^53 bytes long.
+      if (!(n >= 0 && n <= 0x1p53) || n != std::floor(n))
+        r.fail(*byte_skip, "byte skip must be -1 or a whole number of bytes >= 0");
       layout.offset = static_cast<std::uint64_t>(n);
     }
   }
