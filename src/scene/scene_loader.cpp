@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "scene/chain.h"
+#include "scene/deflector_bounds.h"
 #include "scene/json/input_error.h"
 #include "scene/json/json_document.h"
 #include "scene/json/json_reader.h"
@@ -122,7 +123,12 @@ std::vector<Deflector> read_deflectors(const JsonDocument& doc, const LoadOption
         fail_at(r.loc("spacing"), fmt::format("{}/spacing: must lie in (0, {:.4f}) of the radius", where,
                                               kFoldoverBound));
       try {
-        for (const Deflector& d : build_chain(spec)) out.push_back(d);
+        for (const Deflector& d : build_chain(spec)) {
+          if (const auto problem = deflector_bounds_problem(d))
+            fail_at(r.loc(problem->key == std::string("radius") ? "radius" : "points"),
+                    where + ": a deflector of the chain has a " + problem->what);
+          out.push_back(d);
+        }
       } catch (const std::invalid_argument& e) {
         fail_at(r.loc("points"), where + ": " + e.what());
       }
@@ -133,6 +139,8 @@ std::vector<Deflector> read_deflectors(const JsonDocument& doc, const LoadOption
       d.radius = r.required_number("radius");
       r.finish();
       if (!(d.radius > 0)) fail_at(r.loc("radius"), where + "/radius: must be positive");
+      if (const auto problem = deflector_bounds_problem(d))
+        fail_at(r.loc(problem->key), where + "/" + problem->key + ": " + problem->what);
       check_bound(d, where, r.loc("gravity"), options, warnings);
       out.push_back(d);
     } else {

@@ -7,6 +7,7 @@
 
 #include "scene/json/input_error.h"
 #include "scene/json/json_document.h"
+#include "scene/deflector_bounds.h"
 #include "scene/json/json_reader.h"
 #include "scene/scene_limits.h"
 
@@ -49,6 +50,7 @@ WarpDeflector parse_deflector_arg(const std::string& text, int index) {
   d.deflector.center = Vec2{{v[0], v[1]}};
   d.deflector.gravity = Vec2{{v[2], v[3]}};
   d.deflector.radius = v[4];
+  if (const auto problem = deflector_bounds_problem(d.deflector)) throw UsageError(name + ": " + problem->what);
   d.name = name;
   return d;
 }
@@ -72,6 +74,7 @@ std::vector<WarpDeflector> load_warp_scene(const std::filesystem::path& file) {
     d.deflector.radius = r.required_number("radius");
     r.finish();
     if (!(d.deflector.radius > 0)) r.fail("radius", "must be positive");
+    if (const auto problem = deflector_bounds_problem(d.deflector)) r.fail(problem->key, problem->what);
     d.name = where;
     d.location = r.loc("gravity").str();
     out.push_back(d);
