@@ -57,8 +57,12 @@ TEST_P(FuzzRegression, SeedsAreReadOrRefusedCleanly) {
   replay(GetParam(), folder);
 }
 
-INSTANTIATE_TEST_SUITE_P(Targets, FuzzRegression, testing::ValuesIn(deflect::fuzz::targets().begin(),
-                                                                     deflect::fuzz::targets().end()),
-                         [](const testing::TestParamInfo<Target>& info) { return std::string(info.param.name); });
+std::string target_name(const testing::TestParamInfo<Target>& param_info) {
+  return std::string(param_info.param.name);
+}
+
+INSTANTIATE_TEST_SUITE_P(Targets, FuzzRegression,
+                         testing::ValuesIn(deflect::fuzz::targets().begin(), deflect::fuzz::targets().end()),
+                         target_name);
 
 }  // namespace
