@@ -150,6 +150,31 @@ bool looks_gzipped(const std::filesystem::path& file, std::uint64_t offset) {
   return ok && magic[0] == 0x1f && magic[1] == 0x8b;
 }
 
+namespace {
+
+// A gzip stream does not say how much it inflates to, and a few hundred bytes
+// can claim a header of gigabytes of voxels (found by fuzzing): inflate it
+// once without keeping anything, so a short stream is refused before the
+// grid is allocated, as a short uncompressed file is. This costs a second
+// inflate of a good file, small next to the conversion and the render.
+void check_inflated_size(const std::filesystem::path& file, const VoxelLayout& layout, std::uint64_t needed) {
+  ByteStream probe(file, layout.file_offset, Compression::Gzip);
+  const std::uint64_t wanted = layout.offset + needed;
+  const std::uint64_t got = probe.skip(wanted);
+  if (got < wanted)
+    fail_volume(file, fmt::format("truncated: {} {} voxels need {} bytes from byte {} of the inflated data, but "
+                                  "it ends after {}",
+                                  size_text(layout.size), scalar_name(layout.type), needed, layout.offset,
+                                  got > layout.offset ? got - layout.offset : 0));
+  unsigned char extra = 0;
+  if (layout.exact_size && probe.read(&extra, 1) == 1)
+    fail_volume(file, fmt::format("inconsistent: the data holds more than the {} bytes that {} {} voxels need; check "
+                                  "the dimensions, type and header size",
+                                  needed, size_text(layout.size), scalar_name(layout.type)));
+}
+
+}  // namespace
+
 std::vector<float> read_voxels(const std::filesystem::path& file, const VoxelLayout& layout,
                                const VolumeReadOptions& options) {
   check_volume_memory(file, layout.size, options);
@@ -170,6 +195,7 @@ std::vector<float> read_voxels(const std::filesystem::path& file, const VoxelLay
                                     size_text(layout.size), scalar_name(layout.type), needed,
                                     layout.file_offset + layout.offset, *left - layout.offset - needed));
   }
+  if (layout.compression == Compression::Gzip) check_inflated_size(file, layout, needed);
   if (in.skip(layout.offset) != layout.offset)
     fail_volume(file, fmt::format("truncated: the data ends before the first voxel (byte {})", layout.offset));
   std::vector<float> values(static_cast<std::size_t>(count));
@@ -185,11 +211,6 @@ std::vector<float> read_voxels(const std::filesystem::path& file, const VoxelLay
                     values.data() + done);
     done += n;
   }
-  unsigned char extra = 0;
-  if (layout.exact_size && layout.compression == Compression::Gzip && in.read(&extra, 1) == 1)
-    fail_volume(file, fmt::format("inconsistent: the data holds more than the {} bytes that {} {} voxels need; check "
-                                  "the dimensions, type and header size",
-                                  needed, size_text(layout.size), scalar_name(layout.type)));
   return values;
 }
 
