@@ -16,6 +16,11 @@ enum class Outcome { Accepted, Refused };
 using Input = std::span<const std::uint8_t>;
 using Entry = Outcome (*)(Input);
 
+// The --max-memory the entries run under: well inside the fuzzers'
+// -rss_limit_mb, so an input asking for more is refused as the command would
+// refuse it on a small machine, and is not reported as running out of memory.
+inline constexpr std::uint64_t kMemoryBudget = std::uint64_t{512} << 20;
+
 // Scene text; after the first NUL byte, one "--set" assignment per line.
 Outcome scene(Input data);
 // A volume file, named .nii (NIfTI-1/2, gzip recognised by its bytes).

@@ -2,6 +2,7 @@
 // the size limits checked on the header) and decodes every row, which for a
 // plain PNG goes through libpng directly (png_reader). The extension is picked
 // from the first bytes, as a user's file would be named.
+#include <cstdint>
 #include <cstring>
 #include <string>
 #include <string_view>
@@ -33,7 +34,7 @@ Outcome image(Input data) {
   // `--border transparent` adds an alpha channel; odd-length inputs take that path.
   const bool add_alpha = data.size() % 2 == 1;
   try {
-    warp::ImageReader reader(file, add_alpha);
+    warp::ImageReader reader(file, add_alpha, kMemoryBudget);
     warp::PixelBuffer pixels(reader.layout());
     reader.read(pixels);
     return Outcome::Accepted;

@@ -8,7 +8,9 @@ namespace deflect::fuzz {
 Outcome nifti(Input data) {
   const auto file = write_scratch(scratch_folder("nifti"), "input.nii", data);
   try {
-    (void)read_volume_file(file, VolumeReadOptions{});
+    VolumeReadOptions options;
+    options.max_bytes = kMemoryBudget;
+    (void)read_volume_file(file, options);
     return Outcome::Accepted;
   } catch (const VolumeFileError&) {
     return Outcome::Refused;

@@ -11,7 +11,9 @@ Outcome nrrd(Input data) {
   const auto file = write_scratch(folder, "input.nrrd", data);
   (void)write_scratch(folder, "data.raw", split_at_nul(data).tail);
   try {
-    (void)read_volume_file(file, VolumeReadOptions{});
+    VolumeReadOptions options;
+    options.max_bytes = kMemoryBudget;
+    (void)read_volume_file(file, options);
     return Outcome::Accepted;
   } catch (const VolumeFileError&) {
     return Outcome::Refused;

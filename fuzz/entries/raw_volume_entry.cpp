@@ -20,7 +20,9 @@ Outcome raw_volume(Input data) {
   text.append(parts.head.begin(), parts.head.end());
   text += "}]}";
   try {
-    (void)load_scene_text(std::move(text), "fuzz.json", folder, {});
+    LoadOptions options;
+    options.max_memory = kMemoryBudget;
+    (void)load_scene_text(std::move(text), "fuzz.json", folder, options);
     return Outcome::Accepted;
   } catch (const InputError&) {
     return Outcome::Refused;

@@ -12,6 +12,7 @@ namespace deflect::fuzz {
 Outcome scene(Input data) {
   const Split parts = split_at_nul(data);
   LoadOptions options;
+  options.max_memory = kMemoryBudget;
   std::string line;
   for (const std::uint8_t c : parts.tail) {
     if (c == '\n') {
