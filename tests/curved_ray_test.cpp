@@ -89,6 +89,89 @@ TEST(CurvedRay, FlatteningStaysWithinToleranceOfDenselySampledCurve) {
   }
 }
 
+// The bound over any sub-interval, against |q''| sampled by central differences
+// of the true curve (composed deflector by deflector here), and its tightness
+// where one deflector acts on the straight line (there it is exact).
+TEST(CurvedRay, CurvatureBoundHoldsOnSubintervalsAgainstSampledSecondDerivative) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int checked = 0, single = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const auto ds = random_field(rng, trial % 3 == 0 ? 1 : 6, 0.8, 0.64);
+    const DeflectorField field(ds);
+    const Ray ray{random_unit(rng) * -6.0, {}};
+    const Ray aimed{ray.origin, normalize(Vec3{{0, 0, 0}} - ray.origin + random_unit(rng) * 0.6)};
+    CurvedRayScratch scratch;
+    const CurvedRay curved(field, aimed, {0.0, 12.0}, scratch);
+    const auto q = [&](double t) {
+      Vec3 p = aimed.at(t);
+      for (const auto& d : ds) p = d.transform(p);
+      return p;
+    };
+    for (const RayPart& part : curved.parts()) {
+      if (!part.curved) continue;
+      for (int k = 0; k < 20; ++k) {
+        // Sub-intervals from a thousandth of the part to all of it.
+        const double len = part.range.length() * std::pow(10.0, -3.0 * unit(rng));
+        const double t0 = part.range.lo + (part.range.length() - len) * unit(rng), t1 = t0 + len;
+        const double bound = curved.curvature_bound(part, t0, t1);
+        // Central differences: truncation error ~ step^2 |q''''|, rounding ~ 1e-16 |q| / step^2.
+        const double step = 1e-5;
+        double sampled = 0;
+        for (int s = 1; s < 200; ++s) {
+          const double t = t0 + step + (len - 2 * step) * s / 200.0;
+          const Vec3 second = (q(t + step) - q(t) * 2.0 + q(t - step)) / (step * step);
+          sampled = std::max(sampled, length(second));
+        }
+        EXPECT_LE(sampled, bound * (1 + 1e-4) + 1e-4)
+            << "trial " << trial << " [" << t0 << ", " << t1 << "]";
+        ++checked;
+        if (ds.size() == 1 && len < 0.01 * part.range.length()) {
+          // Exact along the line: on a short piece the bound is |q''| itself.
+          EXPECT_LE(bound, sampled * 1.05 + 1e-3) << "trial " << trial;
+          ++single;
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 200);
+  EXPECT_GT(single, 20);
+}
+
+TEST(CurvedRay, FlattenerVerticesAndPointsAreTheFieldsTransform) {
+  std::mt19937_64 rng(24);
+  for (int trial = 0; trial < 30; ++trial) {
+    const auto ds = random_field(rng, 10, 1.0, 0.64);
+    const DeflectorField field(ds);
+    const Ray ray{random_unit(rng) * -6.0, {}};
+    const Ray aimed{ray.origin, normalize(Vec3{{0, 0, 0}} - ray.origin + random_unit(rng) * 0.5)};
+    CurvedRayScratch scratch;
+    const CurvedRay curved(field, aimed, {0.0, 12.0}, scratch);
+    for (const RayPart& part : curved.parts()) {
+      if (!part.curved) continue;
+      std::vector<PolylineVertex> whole;
+      const FlattenStats stats = curved.flatten(part, {1e-3, 0.0}, 1u << 20, whole);
+      PartFlattener lazy(curved, part, {1e-3, 0.0}, 1u << 20);
+      std::size_t k = 0;
+      do {
+        ASSERT_LT(k, whole.size());
+        EXPECT_EQ(lazy.vertex().t, whole[k].t);
+        const Vec3 want = field.transform(aimed.at(whole[k].t));
+        EXPECT_LE(length(whole[k].q - want), 1e-12);
+        EXPECT_LE(length(lazy.point(whole[k].t) - want), 1e-12);
+        ++k;
+      } while (lazy.next());
+      EXPECT_EQ(k, whole.size());
+      EXPECT_EQ(lazy.stats().pieces, stats.pieces);
+      EXPECT_DOUBLE_EQ(whole.front().t, part.range.lo);
+      EXPECT_DOUBLE_EQ(whole.back().t, part.range.hi);
+      // Outside the part the flattener's point is still T_all.
+      const double outside = part.range.hi + 0.37;
+      EXPECT_LE(length(lazy.point(outside) - field.transform(aimed.at(outside))), 1e-12);
+    }
+  }
+}
+
 TEST(CurvedRay, PiecesAdaptToCurvature) {
   // Weaker gravity needs fewer pieces for the same tolerance.
   const Ray ray{{{-3, 0.2, 0}}, {{1, 0, 0}}};

@@ -2,14 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace deflect {
 namespace {
 
 constexpr double kInvSqrt3 = 0.57735026918962576;
-constexpr int kMaxDepth = 24;
-constexpr std::size_t kDirectPieces = 4;
-constexpr int kSplit = 4;
+// Halvings of a trial chord before the flattener gives up on the bound (a
+// chord 2^-60 of the part's length: only a non-finite bound gets there).
+constexpr int kMaxTries = 60;
 
 // Maximum of u (1 - u^2) over [ua, ub] within [0, 1]: |grad S| = 4 u (1 - u^2) / R.
 double max_slope_factor(double ua, double ub) {
@@ -47,22 +48,25 @@ CurvedRay::CurvedRay(const DeflectorField& field, const Ray& ray, Interval range
             [](const auto& a, const auto& b) { return a.range.lo < b.range.lo; });
 
   // Merge overlapping fields into curved parts; the gaps between are straight.
+  auto& parts = scratch_.parts;
+  parts.clear();
   double cursor = range.lo;
   for (std::size_t k = 0; k < crossings.size();) {
     Interval curved = crossings[k].range;
     for (++k; k < crossings.size() && crossings[k].range.lo <= curved.hi; ++k)
       curved.hi = std::max(curved.hi, crossings[k].range.hi);
-    if (curved.lo > cursor) parts_.push_back({{cursor, curved.lo}, false});
-    parts_.push_back({curved, true});
+    if (curved.lo > cursor) parts.push_back({{cursor, curved.lo}, false});
+    parts.push_back({curved, true});
     cursor = curved.hi;
   }
-  if (cursor < range.hi || parts_.empty()) parts_.push_back({{cursor, range.hi}, false});
+  if (cursor < range.hi || parts.empty()) parts.push_back({{cursor, range.hi}, false});
 }
 
 // Every deflector that can act on a point of the part: the fields the ray
-// crosses there, and transitively the later fields that overlap them.
+// crosses there, and transitively the later fields that overlap them; with,
+// for each, where the straight ray passes it.
 void CurvedRay::collect_candidates(const RayPart& part) const {
-  auto& cand = scratch_.candidates;
+  auto& cand = scratch_.closure;
   cand.clear();
   if (scratch_.stamp.size() < field_.size()) scratch_.stamp.assign(field_.size(), 0);
   if (++scratch_.epoch == 0) {
@@ -82,23 +86,80 @@ void CurvedRay::collect_candidates(const RayPart& part) const {
         cand.push_back(j);
       }
   std::sort(cand.begin(), cand.end());
+  auto& out = scratch_.candidates;
+  out.clear();
+  for (std::uint32_t k : cand) {
+    const Deflector& d = field_.deflectors()[k];
+    const double tc = dot(d.center - ray_.origin, ray_.direction);
+    const double a2 = d.radius * d.radius - length_squared(ray_.at(tc) - d.center);
+    const double r2 = d.radius * d.radius;
+    out.push_back({k, tc, a2, a2 > 0 ? std::sqrt(a2) : 0.0, length(d.gravity), 1.0 / (r2 * r2)});
+  }
 }
 
-double CurvedRay::curvature_bound(double t0, double t1) const {
-  // Ball holding the image of the segment after each deflector in turn; with
-  // unit d the straight segment has |c'| = 1 and c'' = 0.
-  Vec3 center = ray_.at(0.5 * (t0 + t1));
-  double radius = 0.5 * (t1 - t0);
+double CurvedRay::curvature_bound(const RayPart& part, double t0, double t1) const {
+  collect_candidates(part);
+  return piece_bound(t0, t1);
+}
+
+// The chain rule over the composition c_0 = L, c_{k+1} = T_k(c_k), with a ball
+// holding the image of the segment after each deflector (docs/curved-rays.md).
+// Until a first deflector acts the curve is the straight line itself, so that
+// first one is bounded exactly along the line instead of over a ball: there
+// q = L + G S(t) with S(t) = ((a^2 - s^2) / R^2)^2, s = t - tc, whence
+// S' = -4 s (a^2 - s^2) / R^4 and S'' = (12 s^2 - 4 a^2) / R^4.
+double CurvedRay::piece_bound(double t0, double t1) const {
+  auto& active = scratch_.active;
+  active.clear();
   double speed = 1.0, accel = 0.0;  // bounds on |c'| and |c''|
-  for (std::uint32_t k : scratch_.candidates) {
-    const Deflector& d = field_.deflectors()[k];
-    const double dist = length(center - d.center);
-    if (dist - radius >= d.radius) continue;  // this deflector cannot touch the segment
+  // The ball holding the image of the segment so far; its centre is computed
+  // only once a second deflector needs it (most pieces meet just one).
+  Vec3 center;
+  double radius = 0.0;
+  bool straight = true, center_known = false;
+  std::uint32_t first = 0;
+  for (const auto& c : scratch_.candidates) {
+    const Deflector& d = field_.deflectors()[c.deflector];
+    if (straight) {
+      if (c.a2 <= 0) continue;  // the line misses the ball
+      const double a = c.a;
+      // A hair of slack, so a vertex that rounding puts on the sphere still
+      // sees this deflector (it moves such a point by about G * 1e-18).
+      const double slack = 1e-9 * d.radius;
+      if (t1 - c.tc < -a - slack || t0 - c.tc > a + slack) continue;
+      active.push_back(c.deflector);
+      const double s0 = std::max(t0 - c.tc, -a), s1 = std::min(t1 - c.tc, a);
+      double max_s2 = 0.0, max_s1 = 0.0;  // max |S''| R^4 and max |S'| R^4 / 4 over [s0, s1]
+      if (s0 <= s1) {
+        const auto f2 = [&](double s) { return std::abs(12.0 * s * s - 4.0 * c.a2); };
+        const auto f1 = [&](double m) { return m * (c.a2 - m * m); };
+        const bool spans_zero = s0 <= 0 && 0 <= s1;
+        max_s2 = std::max({f2(s0), f2(s1), spans_zero ? 4.0 * c.a2 : 0.0});
+        const double m0 = spans_zero ? 0.0 : std::min(std::abs(s0), std::abs(s1));
+        const double m1 = std::max(std::abs(s0), std::abs(s1));
+        const double peak = a * kInvSqrt3;
+        max_s1 = (m0 <= peak && peak <= m1) ? f1(peak) : std::max(f1(m0), f1(m1));
+      }
+      accel = c.gravity * max_s2 * c.inv_r4;
+      speed = 1.0 + c.gravity * 4.0 * max_s1 * c.inv_r4;
+      radius = 0.5 * (t1 - t0) * speed;
+      first = c.deflector;
+      straight = false;
+      continue;
+    }
+    if (!center_known) {
+      center = field_.deflectors()[first].transform(ray_.at(0.5 * (t0 + t1)));
+      center_known = true;
+    }
+    const double reach = d.radius + radius;
+    const double dist2 = length_squared(center - d.center);
+    if (dist2 >= reach * reach) continue;  // this deflector cannot touch the segment
+    active.push_back(c.deflector);
+    const double dist = std::sqrt(dist2);
     const double ua = std::max(0.0, dist - radius) / d.radius;
     const double ub = std::min(d.radius, dist + radius) / d.radius;
-    const double g = length(d.gravity);
-    const double jac = 1.0 + g * 4.0 * max_slope_factor(ua, ub) / d.radius;
-    const double hess = g * 4.0 * max_curvature_factor(ua, ub) / (d.radius * d.radius);
+    const double jac = 1.0 + c.gravity * 4.0 * max_slope_factor(ua, ub) / d.radius;
+    const double hess = c.gravity * 4.0 * max_curvature_factor(ua, ub) / (d.radius * d.radius);
     accel = hess * speed * speed + jac * accel;
     speed *= jac;
     center = d.transform(center);
@@ -109,42 +170,66 @@ double CurvedRay::curvature_bound(double t0, double t1) const {
 
 FlattenStats CurvedRay::flatten(const RayPart& part, const Tolerance& tolerance,
                                 std::size_t max_pieces, std::vector<PolylineVertex>& out) const {
-  FlattenStats stats;
-  collect_candidates(part);
-  out.push_back({part.range.lo, point(part.range.lo)});
-  auto& stack = scratch_.stack;
-  stack.clear();
-  stack.push_back({part.range.lo, part.range.hi, 0});
-  while (!stack.empty()) {
-    const auto seg = stack.back();
-    stack.pop_back();
-    const double h = seg.t1 - seg.t0;
-    const double eps = tolerance.at(seg.t0);
-    // Linear interpolation error of a C1, piecewise C2 curve: h^2/8 max|q''|,
-    // so chords no longer than sqrt(8 eps / M) meet the tolerance.
-    const double bound = curvature_bound(seg.t0, seg.t1);
-    const double needed = bound > 0 ? h * std::sqrt(bound / (8.0 * eps)) : 0.0;
-    const std::size_t budget = max_pieces - std::min(max_pieces, stats.pieces + stack.size());
-    // A few equal chords settle the segment under its own bound; beyond that the
-    // bound is likely loose, and quartering the segment tightens it locally.
-    if (needed <= kDirectPieces || seg.depth >= kMaxDepth || budget <= kDirectPieces) {
-      std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(needed)));
-      if (n > budget || n > kDirectPieces) {
-        stats.truncated = true;
-        n = std::max<std::size_t>(1, std::min(budget, kDirectPieces));
-      }
-      for (std::size_t k = 1; k <= n; ++k) {
-        const double t = k == n ? seg.t1 : seg.t0 + h * static_cast<double>(k) / static_cast<double>(n);
-        out.push_back({t, point(t)});
-      }
-      stats.pieces += n;
-      continue;
-    }
-    for (int k = kSplit; k-- > 0;)
-      stack.push_back({seg.t0 + h * k / kSplit, k + 1 == kSplit ? seg.t1 : seg.t0 + h * (k + 1) / kSplit,
-                       seg.depth + 1});
+  PartFlattener flattener(*this, part, tolerance, max_pieces);
+  out.push_back(flattener.vertex());
+  while (flattener.next()) out.push_back(flattener.vertex());
+  return flattener.stats();
+}
+
+PartFlattener::PartFlattener(const CurvedRay& ray, const RayPart& part, const Tolerance& tolerance,
+                             std::size_t max_pieces)
+    : ray_(ray), part_(part), tolerance_(tolerance), max_pieces_(max_pieces), step_(part.range.length()) {
+  ray_.collect_candidates(part_);
+  vertex_ = {part_.range.lo, point(part_.range.lo)};
+}
+
+// T_all in index order, each deflector acting if it holds the point as the
+// earlier ones left it; over the part, only candidates can.
+Vec3 PartFlattener::point(double t) const {
+  if (!part_.range.contains(t)) return ray_.point(t);
+  const auto& ds = ray_.field().deflectors();
+  Vec3 p = ray_.ray().at(t);
+  for (const auto& c : ray_.scratch_.candidates) {
+    const Deflector& d = ds[c.deflector];
+    if (d.contains(p)) p = d.transform(p);
   }
-  return stats;
+  return p;
+}
+
+// One chord [t, t1], accepted when the bound M over that very range gives
+// (t1 - t)^2 M / 8 <= eps, the interpolation error of a C1, piecewise C2 curve.
+// A failed trial shrinks to the length its own bound allows (or halves), and
+// the next chord starts from the length the last bound allowed, so most chords
+// take one or two bound evaluations and come out near the longest the bound permits.
+bool PartFlattener::next() {
+  const double t = vertex_.t, hi = part_.range.hi;
+  if (!(t < hi)) return false;
+  const double rem = hi - t;
+  const double eps = tolerance_.at(t);
+  const bool last = stats_.pieces + 1 >= max_pieces_;
+  // Near the end, two equal chords rather than a long one and a sliver.
+  double h = last || step_ >= rem ? rem : 2.0 * step_ >= rem ? 0.5 * rem : step_;
+  double t1 = h >= rem ? hi : t + h;
+  double fit = 0.0;
+  for (int tries = 0;; ++tries) {
+    const double m = ray_.piece_bound(t, t1);
+    fit = m > 0 ? std::sqrt(8.0 * eps / m) : std::numeric_limits<double>::infinity();
+    if (h <= fit) break;
+    if (last || tries == kMaxTries) {
+      stats_.truncated = true;
+      break;
+    }
+    h = fit > 0.5 * h ? 0.999 * fit : 0.5 * h;
+    t1 = t + h;
+  }
+  step_ = std::min(fit, 4.0 * h);
+  const auto& ds = ray_.field().deflectors();
+  Vec3 p = ray_.ray().at(t1);
+  for (std::uint32_t k : ray_.scratch_.active)
+    if (ds[k].contains(p)) p = ds[k].transform(p);
+  vertex_ = {t1, p};
+  ++stats_.pieces;
+  return true;
 }
 
 }  // namespace deflect

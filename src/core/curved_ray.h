@@ -2,7 +2,7 @@
 // A sight ray through a deflector field, L(t) = o + t d with unit d, split into
 // straight parts (outside every field, where T_all is the identity) and curved
 // parts q(t) = T_all(L(t)). Curved parts are flattened into polylines whose
-// distance from the true curve is provably below a tolerance (docs/deflectors.md).
+// distance from the true curve is provably below a tolerance (docs/curved-rays.md).
 #include <cstdint>
 #include <vector>
 
@@ -28,14 +28,20 @@ struct CurvedRayScratch {
     Interval range;
   };
   std::vector<Crossing> crossings;
-  std::vector<std::uint32_t> candidates;
-  std::vector<std::uint32_t> stamp;  // per deflector: last closure that visited it
-  std::uint32_t epoch = 0;
-  struct Pending {
-    double t0, t1;
-    int depth;
+  std::vector<RayPart> parts;
+  // A deflector that can act on the part being flattened, with where the
+  // straight ray passes it: closest approach at t = tc, squared half chord
+  // a2 = R^2 - (distance at tc)^2 (negative: the line misses the ball).
+  struct Candidate {
+    std::uint32_t deflector;
+    double tc, a2;
+    double a, gravity, inv_r4;  // sqrt(a2) (0 if the line misses), |G|, 1 / R^4
   };
-  std::vector<Pending> stack;
+  std::vector<Candidate> candidates;
+  std::vector<std::uint32_t> closure;
+  std::vector<std::uint32_t> active;  // the deflectors that can act on the current piece
+  std::vector<std::uint32_t> stamp;   // per deflector: last closure that visited it
+  std::uint32_t epoch = 0;
 };
 
 struct FlattenStats {
@@ -43,13 +49,16 @@ struct FlattenStats {
   bool truncated = false;  // the piece budget was hit; the bound may not hold
 };
 
+class PartFlattener;
+
 class CurvedRay {
  public:
   // Splits `range` of the ray into parts. `ray.direction` must be unit length.
   CurvedRay(const DeflectorField& field, const Ray& ray, Interval range, CurvedRayScratch& scratch);
 
-  const std::vector<RayPart>& parts() const { return parts_; }
+  const std::vector<RayPart>& parts() const { return scratch_.parts; }
   const Ray& ray() const { return ray_; }
+  const DeflectorField& field() const { return field_; }
   Vec3 point(double t) const { return field_.transform(ray_.at(t)); }
 
   // Appends to `out` the vertices of a polyline through q(t) over the curved
@@ -57,17 +66,45 @@ class CurvedRay {
   FlattenStats flatten(const RayPart& part, const Tolerance& tolerance, std::size_t max_pieces,
                        std::vector<PolylineVertex>& out) const;
 
-  // A proven bound on |q''| over [t0, t1], from local maxima of each deflector's
-  // first and second derivatives over a ball holding the image of the segment.
-  double curvature_bound(double t0, double t1) const;
+  // A proven bound on |q''| over [t0, t1] within `part`, from local maxima of
+  // each deflector's first and second derivatives (docs/curved-rays.md).
+  double curvature_bound(const RayPart& part, double t0, double t1) const;
 
  private:
+  friend class PartFlattener;
   void collect_candidates(const RayPart& part) const;
+  // The bound over [t0, t1] for the collected candidates; leaves in
+  // scratch.active the deflectors that can act there, in index order.
+  double piece_bound(double t0, double t1) const;
 
   const DeflectorField& field_;
   Ray ray_;
-  CurvedRayScratch& scratch_;
-  std::vector<RayPart> parts_;
+  CurvedRayScratch& scratch_;  // holds the parts too: one CurvedRay per scratch at a time
+};
+
+// Flattens one curved part chord by chord, from its start: a caller that stops
+// at the first hit never pays for the rest of the part. Chords are as long as
+// the bound allows, each one checked against the bound over its own range.
+// One flattener per CurvedRay at a time: they share its scratch buffers.
+class PartFlattener {
+ public:
+  PartFlattener(const CurvedRay& ray, const RayPart& part, const Tolerance& tolerance, std::size_t max_pieces);
+
+  const PolylineVertex& vertex() const { return vertex_; }
+  // Moves to the next vertex; false once the part's end was reached.
+  bool next();
+  const FlattenStats& stats() const { return stats_; }
+  // q(t), walking only the part's candidates for t inside the part.
+  Vec3 point(double t) const;
+
+ private:
+  const CurvedRay& ray_;
+  RayPart part_;
+  Tolerance tolerance_;
+  std::size_t max_pieces_;
+  double step_;  // the next chord's trial length
+  PolylineVertex vertex_;
+  FlattenStats stats_;
 };
 
 }  // namespace deflect
