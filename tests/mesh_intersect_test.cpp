@@ -213,6 +213,8 @@ TEST(MeshIntersect, MeshAndSphereOccludeEachOtherThroughDeflectors) {
         previous = q;
       }
       const int got = hit ? static_cast<int>(hit->object) : -1;
+      // Shadow rays ask only whether something is there: the same chords, unrefined.
+      EXPECT_EQ(tracer.occluded(ray, {}, {1e-6, 0}, scratch), hit.has_value());
       mismatches += got != expected;
       if (got >= 0) ++seen[got];
     }

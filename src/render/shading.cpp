@@ -55,7 +55,7 @@ Vec3 shade(const Scene& scene, const Tracer& tracer, const SurfaceHit& hit, cons
     const double cosine = dot(n, to_light);
     if (cosine <= 0) continue;
     const Ray shadow{origin, to_light};
-    if (tracer.first_hit(shadow, {0.0, distance * (1 - 1e-9)}, shadow_tolerance, scratch)) continue;
+    if (tracer.occluded(shadow, {0.0, distance * (1 - 1e-9)}, shadow_tolerance, scratch)) continue;
     color += hadamard(albedo, irradiance) * (m.diffuse * cosine);
     if (m.specular > 0) {
       const Vec3 half = normalize(to_light - view_direction);

@@ -31,7 +31,7 @@ std::optional<SurfaceHit> Tracer::first_hit(const Ray& ray, Interval range, cons
   const CurvedRay curved(scene_.field, ray, range, scratch.curved);
   for (const RayPart& part : curved.parts()) {
     if (part.curved) {
-      if (auto hit = hit_on_curved_part(curved, part, tolerance, scratch)) return hit;
+      if (auto hit = hit_on_curved_part(curved, part, tolerance, true)) return hit;
       continue;
     }
     if (auto hit = intersect_objects(ray, part.range)) {
@@ -42,16 +42,24 @@ std::optional<SurfaceHit> Tracer::first_hit(const Ray& ray, Interval range, cons
   return std::nullopt;
 }
 
+bool Tracer::occluded(const Ray& ray, Interval range, const Tolerance& tolerance, TraceScratch& scratch) const {
+  if (scene_.field.empty()) return intersect_objects(ray, range).has_value();
+  const CurvedRay curved(scene_.field, ray, range, scratch.curved);
+  for (const RayPart& part : curved.parts())
+    if (part.curved ? hit_on_curved_part(curved, part, tolerance, false).has_value()
+                    : intersect_objects(ray, part.range).has_value())
+      return true;
+  return false;
+}
+
+// Chords are made and queried one at a time, so the part beyond the first hit
+// is never flattened.
 std::optional<SurfaceHit> Tracer::hit_on_curved_part(const CurvedRay& curved, const RayPart& part,
-                                                     const Tolerance& tolerance,
-                                                     TraceScratch& scratch) const {
-  auto& poly = scratch.polyline;
-  poly.clear();
-  const FlattenStats stats = curved.flatten(part, tolerance, scene_.max_pieces_per_ray, poly);
-  if (stats.truncated) truncated_.fetch_add(1, std::memory_order_relaxed);
-  for (std::size_t k = 0; k + 1 < poly.size(); ++k) {
-    const PolylineVertex& a = poly[k];
-    const PolylineVertex& b = poly[k + 1];
+                                                     const Tolerance& tolerance, bool refine) const {
+  PartFlattener curve(curved, part, tolerance, scene_.max_pieces_per_ray);
+  std::optional<SurfaceHit> result;
+  for (PolylineVertex a = curve.vertex(); curve.next(); a = curve.vertex()) {
+    const PolylineVertex& b = curve.vertex();
     const Vec3 chord = b.q - a.q;
     const double len = length(chord);
     if (len <= 0) continue;
@@ -61,26 +69,32 @@ std::optional<SurfaceHit> Tracer::hit_on_curved_part(const CurvedRay& curved, co
     if (!hit) continue;
     const double s = std::clamp(hit->first / len, 0.0, 1.0);
     double t = a.t + s * (b.t - a.t);
-    t = refine_on_curve(curved, hit->second, t, a.t, b.t);
+    if (!refine) {
+      result = SurfaceHit{t, hit->second, curved.ray().at(t), a.q + chord * s, piece.direction, true};
+      break;
+    }
+    t = refine_on_curve(curve, hit->second, t, a.t, b.t);
     t = std::clamp(t, part.range.lo, part.range.hi);
     // The curve's direction at the hit, for shapes that re-derive their normal from a ray.
     const double dt = 1e-7 * (b.t - a.t) + 1e-12;
-    Vec3 tangent = normalize(curved.point(t + dt) - curved.point(t - dt));
+    Vec3 tangent = normalize(curve.point(t + dt) - curve.point(t - dt));
     if (!(length(tangent) > 0.5)) tangent = piece.direction;
-    return SurfaceHit{t, hit->second, curved.ray().at(t), curved.point(t), tangent, true};
+    result = SurfaceHit{t, hit->second, curved.ray().at(t), curve.point(t), tangent, true};
+    break;
   }
-  return std::nullopt;
+  if (curve.stats().truncated) truncated_.fetch_add(1, std::memory_order_relaxed);
+  return result;
 }
 
 // The chord hit is within the tolerance of the curve; move it onto the curve by
 // finding the root of the surface's signed distance along q(t), bracketed by the
 // piece's ends (or by the chord estimate), with the Illinois variant of regula
 // falsi. Without a sign change the chord estimate stands: it is within tolerance.
-double Tracer::refine_on_curve(const CurvedRay& curved, std::uint32_t object, double t, double t0,
+double Tracer::refine_on_curve(const PartFlattener& curve, std::uint32_t object, double t, double t0,
                                double t1) const {
   const Shape& shape = *scene_.objects[object].shape;
-  if (!shape.has_signed_distance()) return refine_by_chords(curved, shape, t, t1 - t0);
-  const auto f = [&](double u) { return shape.signed_distance(curved.point(u)); };
+  if (!shape.has_signed_distance()) return refine_by_chords(curve, shape, t, t1 - t0);
+  const auto f = [&](double u) { return shape.signed_distance(curve.point(u)); };
   double lo = t0, hi = t1, f_lo = f(t0), f_hi = f(t1);
   if ((f_lo > 0) == (f_hi > 0)) {
     const double f_t = f(t);
@@ -114,17 +128,23 @@ double Tracer::refine_on_curve(const CurvedRay& curved, std::uint32_t object, do
 // For shapes without a reliable inside/outside (open meshes): intersect the shape
 // along ever shorter chords of the true curve centred on the current estimate.
 // A chord of length 2w strays about w^2 |q''| / 2 from the curve, so shrinking w
-// eightfold per round quickly reaches the curve.
-double Tracer::refine_by_chords(const CurvedRay& curved, const Shape& shape, double t, double window) const {
+// eightfold per round quickly reaches the curve. From the third round on, the
+// estimate's error is far below the last move (it shrinks 64-fold a round), so a
+// move under 1e-6 of the parameter ends the refinement: that is already below
+// what the shapes' float arithmetic resolves.
+double Tracer::refine_by_chords(const PartFlattener& curve, const Shape& shape, double t, double window) const {
   double w = 0.5 * window;
   for (int round = 0; round < 12 && w > 1e-12 * (1.0 + std::abs(t)); ++round) {
-    const Vec3 qa = curved.point(t - w), qb = curved.point(t + w);
+    const Vec3 qa = curve.point(t - w), qb = curve.point(t + w);
     const Vec3 chord = qb - qa;
     const double len = length(chord);
     if (!(len > 0)) break;
     const auto s = shape.intersect({qa, chord / len}, {0.0, len});
     if (!s) break;  // the estimate stands: it is within the flattening tolerance
-    t = (t - w) + (*s / len) * (2 * w);
+    const double moved = (t - w) + (*s / len) * (2 * w);
+    const bool settled = round >= 2 && std::abs(moved - t) < 1e-6 * (1.0 + std::abs(t));
+    t = moved;
+    if (settled) break;
     w *= 0.125;
   }
   return t;

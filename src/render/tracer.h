@@ -24,7 +24,6 @@ struct SurfaceHit {
 // Per-thread buffers for tracing.
 struct TraceScratch {
   CurvedRayScratch curved;
-  std::vector<PolylineVertex> polyline;
 };
 
 class Tracer {
@@ -33,6 +32,9 @@ class Tracer {
 
   std::optional<SurfaceHit> first_hit(const Ray& ray, Interval range, const Tolerance& tolerance,
                                       TraceScratch& scratch) const;
+  // Whether anything lies on the (deflected) ray over `range`: first_hit's
+  // answer, without placing the hit onto the curve, which only shading needs.
+  bool occluded(const Ray& ray, Interval range, const Tolerance& tolerance, TraceScratch& scratch) const;
 
   // Nearest hit of a straight ray over all objects.
   std::optional<std::pair<double, std::uint32_t>> intersect_objects(const Ray& ray,
@@ -42,10 +44,11 @@ class Tracer {
   std::size_t truncated_rays() const { return truncated_.load(std::memory_order_relaxed); }
 
  private:
+  // The first hit on a curved part; with `refine` false, the chord's hit as it stands.
   std::optional<SurfaceHit> hit_on_curved_part(const CurvedRay& curved, const RayPart& part,
-                                               const Tolerance& tolerance, TraceScratch& scratch) const;
-  double refine_on_curve(const CurvedRay& curved, std::uint32_t object, double t, double t0, double t1) const;
-  double refine_by_chords(const CurvedRay& curved, const Shape& shape, double t, double window) const;
+                                               const Tolerance& tolerance, bool refine) const;
+  double refine_on_curve(const PartFlattener& curve, std::uint32_t object, double t, double t0, double t1) const;
+  double refine_by_chords(const PartFlattener& curve, const Shape& shape, double t, double window) const;
 
   const Scene& scene_;
   mutable std::atomic<std::size_t> truncated_{0};
