@@ -27,13 +27,13 @@ struct FlattenCase {
   Tolerance tolerance;
   std::size_t max_pieces = 0;
   std::vector<Ray> rays;  // only rays with at least one curved part
-  double pieces_per_ray = 0, parts_per_ray = 0, crossings_per_ray = 0;
+  double pieces_per_ray = 0, bounds_per_ray = 0, parts_per_ray = 0, crossings_per_ray = 0;
   std::size_t truncated = 0, pixels = 0;
 };
 
 // The pieces, curved parts and field crossings of one ray.
 struct RayCount {
-  std::size_t pieces = 0, curved_parts = 0, crossings = 0;
+  std::size_t pieces = 0, bounds = 0, curved_parts = 0, crossings = 0;
   bool truncated = false;
 };
 
@@ -47,6 +47,7 @@ RayCount flatten_ray(const FlattenCase& c, const Ray& ray, CurvedRayScratch& scr
     poly.clear();
     const FlattenStats stats = curved.flatten(part, c.tolerance, c.max_pieces, poly);
     n.pieces += stats.pieces;
+    n.bounds += stats.bounds;
     n.truncated = n.truncated || stats.truncated;
     ++n.curved_parts;
   }
@@ -76,12 +77,14 @@ const FlattenCase& flatten_case(std::size_t n) {
       if (k.curved_parts == 0) continue;
       c.rays.push_back(ray);
       sum.pieces += k.pieces;
+      sum.bounds += k.bounds;
       sum.curved_parts += k.curved_parts;
       sum.crossings += k.crossings;
       c.truncated += k.truncated ? 1 : 0;
     }
   const double rays = static_cast<double>(std::max<std::size_t>(1, c.rays.size()));
   c.pieces_per_ray = static_cast<double>(sum.pieces) / rays;
+  c.bounds_per_ray = static_cast<double>(sum.bounds) / rays;
   c.parts_per_ray = static_cast<double>(sum.curved_parts) / rays;
   c.crossings_per_ray = static_cast<double>(sum.crossings) / rays;
   return c;
@@ -103,6 +106,7 @@ void run_flatten(benchmark::State& state, std::size_t n) {
   state.SetItemsProcessed(state.iterations());
   state.counters["rays"] = static_cast<double>(c.rays.size());
   state.counters["pieces/ray"] = c.pieces_per_ray;
+  state.counters["bounds/ray"] = c.bounds_per_ray;
   state.counters["curved/ray"] = c.parts_per_ray;
   state.counters["fields/ray"] = c.crossings_per_ray;
   state.counters["truncated"] = static_cast<double>(c.truncated);

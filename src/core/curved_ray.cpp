@@ -34,7 +34,7 @@ CurvedRay::CurvedRay(const DeflectorField& field, const Ray& ray, Interval range
     : field_(field), ray_(ray), scratch_(scratch) {
   auto& crossings = scratch_.crossings;
   crossings.clear();
-  field_.bvh().for_each_along(ray_, range, [&](std::uint32_t i) {
+  const auto visit = [&](std::uint32_t i) {
     // A deflector without gravity is the identity: its ball bends nothing, so
     // the ray stays straight (and bit-identical to a scene without it).
     const Deflector& d = field_.deflectors()[i];
@@ -43,7 +43,15 @@ CurvedRay::CurvedRay(const DeflectorField& field, const Ray& ray, Interval range
       const Interval inside = overlap->intersect(range);
       if (!inside.empty() && inside.length() > 0) crossings.push_back({i, inside});
     }
-  });
+  };
+  // A few balls are cheaper to test one by one than to reach through the BVH;
+  // every ray of a deflected scene, shadow rays included, starts here.
+  constexpr std::size_t kDirect = 8;
+  if (field_.size() <= kDirect) {
+    for (std::uint32_t i = 0; i < field_.size(); ++i) visit(i);
+  } else {
+    field_.bvh().for_each_along(ray_, range, visit);
+  }
   std::sort(crossings.begin(), crossings.end(),
             [](const auto& a, const auto& b) { return a.range.lo < b.range.lo; });
 
@@ -213,6 +221,7 @@ bool PartFlattener::next() {
   double fit = 0.0;
   for (int tries = 0;; ++tries) {
     const double m = ray_.piece_bound(t, t1);
+    ++stats_.bounds;
     fit = m > 0 ? std::sqrt(8.0 * eps / m) : std::numeric_limits<double>::infinity();
     if (h <= fit) break;
     if (last || tries == kMaxTries) {

@@ -46,6 +46,7 @@ struct CurvedRayScratch {
 
 struct FlattenStats {
   std::size_t pieces = 0;
+  std::size_t bounds = 0;  // curvature bounds evaluated (trial chords), for the benchmarks
   bool truncated = false;  // the piece budget was hit; the bound may not hold
 };
 
