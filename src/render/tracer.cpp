@@ -128,22 +128,29 @@ double Tracer::refine_on_curve(const PartFlattener& curve, std::uint32_t object,
 // For shapes without a reliable inside/outside (open meshes): intersect the shape
 // along ever shorter chords of the true curve centred on the current estimate.
 // A chord of length 2w strays about w^2 |q''| / 2 from the curve, so shrinking w
-// eightfold per round quickly reaches the curve. From the third round on, the
-// estimate's error is far below the last move (it shrinks 64-fold a round), so a
-// move under 1e-6 of the parameter ends the refinement: that is already below
-// what the shapes' float arithmetic resolves.
+// eightfold per round quickly reaches the curve. The first chord is a quarter of
+// the flattening chord (a sixteenth of its error); only if it misses the shape
+// (a grazing hit, far along the curve from the estimate) is the whole chord's
+// width tried. Each round's error is then about 64 times the next one's, so from
+// the second round on, a move under 1e-6 of the parameter means the estimate is
+// already far below what the shapes' float arithmetic resolves: stop there.
 double Tracer::refine_by_chords(const PartFlattener& curve, const Shape& shape, double t, double window) const {
-  double w = 0.5 * window;
-  for (int round = 0; round < 12 && w > 1e-12 * (1.0 + std::abs(t)); ++round) {
-    const Vec3 qa = curve.point(t - w), qb = curve.point(t + w);
+  const auto along = [&](double at, double w) -> std::optional<double> {
+    const Vec3 qa = curve.point(at - w), qb = curve.point(at + w);
     const Vec3 chord = qb - qa;
     const double len = length(chord);
-    if (!(len > 0)) break;
+    if (!(len > 0)) return std::nullopt;
     const auto s = shape.intersect({qa, chord / len}, {0.0, len});
-    if (!s) break;  // the estimate stands: it is within the flattening tolerance
-    const double moved = (t - w) + (*s / len) * (2 * w);
-    const bool settled = round >= 2 && std::abs(moved - t) < 1e-6 * (1.0 + std::abs(t));
-    t = moved;
+    if (!s) return std::nullopt;
+    return (at - w) + (*s / len) * (2 * w);
+  };
+  double w = 0.125 * window;
+  for (int round = 0; round < 12 && w > 1e-12 * (1.0 + std::abs(t)); ++round) {
+    auto moved = along(t, w);
+    if (!moved && round == 0) moved = along(t, w = 0.5 * window);
+    if (!moved) break;  // the estimate stands: it is within the flattening tolerance
+    const bool settled = round >= 1 && std::abs(*moved - t) < 1e-6 * (1.0 + std::abs(t));
+    t = *moved;
     if (settled) break;
     w *= 0.125;
   }
