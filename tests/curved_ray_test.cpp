@@ -172,6 +172,60 @@ TEST(CurvedRay, FlattenerVerticesAndPointsAreTheFieldsTransform) {
   }
 }
 
+// With target boxes, a chord is either within the tolerance of the curve or
+// clear: the curve along it stays outside every box.
+TEST(CurvedRay, ClearChordsKeepTheCurveOutsideTheTargets) {
+  std::mt19937_64 rng(25);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), size(0.05, 0.8);
+  const double eps = 1e-3;
+  int clear = 0, tight = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const auto ds = random_field(rng, 6, 1.0, 0.64);
+    const DeflectorField field(ds);
+    std::vector<TargetBox> targets;
+    for (int k = 0; k < 2; ++k) {
+      const Vec3 c{{u(rng), u(rng), u(rng)}}, e = splat<3>(size(rng));
+      targets.push_back({c - e, c + e});
+    }
+    const Ray ray{random_unit(rng) * -6.0, {}};
+    const Ray aimed{ray.origin, normalize(Vec3{{0, 0, 0}} - ray.origin + random_unit(rng) * 0.5)};
+    CurvedRayScratch scratch;
+    const CurvedRay curved(field, aimed, {0.0, 12.0}, scratch);
+    const auto inside = [&](const Vec3& p) {
+      for (const auto& b : targets)
+        if (p[0] >= b.lo[0] && p[1] >= b.lo[1] && p[2] >= b.lo[2] && p[0] <= b.hi[0] && p[1] <= b.hi[1] &&
+            p[2] <= b.hi[2])
+          return true;
+      return false;
+    };
+    for (const RayPart& part : curved.parts()) {
+      if (!part.curved) continue;
+      PartFlattener flat(curved, part, {eps, 0.0}, 1u << 20, &targets);
+      for (PolylineVertex a = flat.vertex(); flat.next(); a = flat.vertex()) {
+        const PolylineVertex b = flat.vertex();
+        const std::vector<PolylineVertex> chord{a, b};
+        double worst = 0;
+        bool entered = false;
+        for (int s = 0; s <= 400; ++s) {
+          Vec3 p = aimed.at(a.t + (b.t - a.t) * s / 400.0);
+          for (const auto& d : ds) p = d.transform(p);
+          worst = std::max(worst, distance_to_polyline(p, chord));
+          entered = entered || inside(p);
+        }
+        if (flat.clear()) {
+          EXPECT_FALSE(entered) << "trial " << trial;
+          ++clear;
+        } else {
+          EXPECT_LE(worst, eps) << "trial " << trial;
+          ++tight;
+        }
+      }
+    }
+  }
+  EXPECT_GT(clear, 20);
+  EXPECT_GT(tight, 200);
+}
+
 TEST(CurvedRay, PiecesAdaptToCurvature) {
   // Weaker gravity needs fewer pieces for the same tolerance.
   const Ray ray{{{-3, 0.2, 0}}, {{1, 0, 0}}};

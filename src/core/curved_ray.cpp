@@ -121,9 +121,9 @@ double CurvedRay::piece_bound(double t0, double t1) const {
   active.clear();
   double speed = 1.0, accel = 0.0;  // bounds on |c'| and |c''|
   // The ball holding the image of the segment so far; its centre is computed
-  // only once a second deflector needs it (most pieces meet just one).
+  // only once a second deflector (or piece_meets) needs it: most pieces meet just one.
   Vec3 center;
-  double radius = 0.0;
+  double radius = 0.5 * (t1 - t0);
   bool straight = true, center_known = false;
   std::uint32_t first = 0;
   for (const auto& c : scratch_.candidates) {
@@ -173,7 +173,29 @@ double CurvedRay::piece_bound(double t0, double t1) const {
     center = d.transform(center);
     radius *= jac;
   }
+  auto& ball = scratch_.ball;
+  ball.t0 = t0, ball.t1 = t1, ball.first = first, ball.straight = straight, ball.known = center_known;
+  ball.center = center, ball.radius = radius;
   return accel;
+}
+
+bool CurvedRay::piece_meets(const std::vector<TargetBox>& boxes) const {
+  auto& ball = scratch_.ball;
+  if (!ball.known) {
+    const Vec3 mid = ray_.at(0.5 * (ball.t0 + ball.t1));
+    ball.center = ball.straight ? mid : field_.deflectors()[ball.first].transform(mid);
+    ball.known = true;
+  }
+  for (const TargetBox& b : boxes) {
+    double d2 = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double below = b.lo[i] - ball.center[i], above = ball.center[i] - b.hi[i];
+      const double gap = std::max({below, above, 0.0});
+      d2 += gap * gap;
+    }
+    if (d2 <= ball.radius * ball.radius) return true;
+  }
+  return false;
 }
 
 FlattenStats CurvedRay::flatten(const RayPart& part, const Tolerance& tolerance,
@@ -185,8 +207,13 @@ FlattenStats CurvedRay::flatten(const RayPart& part, const Tolerance& tolerance,
 }
 
 PartFlattener::PartFlattener(const CurvedRay& ray, const RayPart& part, const Tolerance& tolerance,
-                             std::size_t max_pieces)
-    : ray_(ray), part_(part), tolerance_(tolerance), max_pieces_(max_pieces), step_(part.range.length()) {
+                             std::size_t max_pieces, const std::vector<TargetBox>* targets)
+    : ray_(ray),
+      part_(part),
+      tolerance_(tolerance),
+      max_pieces_(max_pieces),
+      targets_(targets),
+      step_(part.range.length()) {
   ray_.collect_candidates(part_);
   vertex_ = {part_.range.lo, point(part_.range.lo)};
 }
@@ -219,11 +246,18 @@ bool PartFlattener::next() {
   double h = last || step_ >= rem ? rem : 2.0 * step_ >= rem ? 0.5 * rem : step_;
   double t1 = h >= rem ? hi : t + h;
   double fit = 0.0;
+  clear_ = false;
   for (int tries = 0;; ++tries) {
     const double m = ray_.piece_bound(t, t1);
     ++stats_.bounds;
     fit = m > 0 ? std::sqrt(8.0 * eps / m) : std::numeric_limits<double>::infinity();
     if (h <= fit) break;
+    // The chord joins two points of the curve, so it lies in the ball too.
+    if (targets_ && !ray_.piece_meets(*targets_)) {
+      clear_ = true;
+      fit = 4.0 * h;  // room to grow: the next stretch may be clear as well
+      break;
+    }
     if (last || tries == kMaxTries) {
       stats_.truncated = true;
       break;

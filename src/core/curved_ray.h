@@ -40,8 +40,23 @@ struct CurvedRayScratch {
   std::vector<Candidate> candidates;
   std::vector<std::uint32_t> closure;
   std::vector<std::uint32_t> active;  // the deflectors that can act on the current piece
+  // The ball holding the current piece's image, as far as piece_bound worked it
+  // out: first acting deflector (or none) and, once known, the ball itself.
+  struct PieceBall {
+    double t0 = 0, t1 = 0;
+    std::uint32_t first = 0;
+    bool straight = true, known = false;
+    Vec3 center;
+    double radius = 0;
+  } ball;
   std::vector<std::uint32_t> stamp;   // per deflector: last closure that visited it
   std::uint32_t epoch = 0;
+};
+
+// Where something can be hit, for a flattener that feeds ray queries: a chord
+// whose curve provably stays clear of every box need not meet the tolerance.
+struct TargetBox {
+  Vec3 lo, hi;
 };
 
 struct FlattenStats {
@@ -77,6 +92,8 @@ class CurvedRay {
   // The bound over [t0, t1] for the collected candidates; leaves in
   // scratch.active the deflectors that can act there, in index order.
   double piece_bound(double t0, double t1) const;
+  // Whether the ball holding the last bounded piece's image meets one of the boxes.
+  bool piece_meets(const std::vector<TargetBox>& boxes) const;
 
   const DeflectorField& field_;
   Ray ray_;
@@ -87,13 +104,20 @@ class CurvedRay {
 // at the first hit never pays for the rest of the part. Chords are as long as
 // the bound allows, each one checked against the bound over its own range.
 // One flattener per CurvedRay at a time: they share its scratch buffers.
+//
+// With `targets`, a trial chord whose image provably misses every box is taken
+// whatever its curvature, and marked clear: nothing can be hit along it, so the
+// caller need not query it. Such polylines are for hit queries only.
 class PartFlattener {
  public:
-  PartFlattener(const CurvedRay& ray, const RayPart& part, const Tolerance& tolerance, std::size_t max_pieces);
+  PartFlattener(const CurvedRay& ray, const RayPart& part, const Tolerance& tolerance, std::size_t max_pieces,
+                const std::vector<TargetBox>* targets = nullptr);
 
   const PolylineVertex& vertex() const { return vertex_; }
   // Moves to the next vertex; false once the part's end was reached.
   bool next();
+  // The chord that ends at vertex() misses every target box (and so does the curve there).
+  bool clear() const { return clear_; }
   const FlattenStats& stats() const { return stats_; }
   // q(t), walking only the part's candidates for t inside the part.
   Vec3 point(double t) const;
@@ -103,7 +127,9 @@ class PartFlattener {
   RayPart part_;
   Tolerance tolerance_;
   std::size_t max_pieces_;
+  const std::vector<TargetBox>* targets_;
   double step_;  // the next chord's trial length
+  bool clear_ = false;
   PolylineVertex vertex_;
   FlattenStats stats_;
 };
