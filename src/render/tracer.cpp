@@ -4,6 +4,11 @@
 
 namespace deflect {
 
+Tracer::Tracer(const Scene& scene) : scene_(scene) {
+  targets_.reserve(scene_.objects.size());
+  for (const SceneObject& o : scene_.objects) targets_.push_back({o.bounds.lo, o.bounds.hi});
+}
+
 std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_objects(const Ray& ray,
                                                                           Interval range) const {
   std::optional<std::pair<double, std::uint32_t>> best;
@@ -52,20 +57,42 @@ bool Tracer::occluded(const Ray& ray, Interval range, const Tolerance& tolerance
   return false;
 }
 
+// intersect_objects for a chord from piece.origin to `end`: the box test is on
+// the chord's own extent (a chord is short, so this rejects about as much as
+// the slab test, without its divisions).
+std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_chord(const Ray& piece, const Vec3& end,
+                                                                        Interval range) const {
+  const Vec3 lo = min(piece.origin, end), hi = max(piece.origin, end);
+  std::optional<std::pair<double, std::uint32_t>> best;
+  for (std::uint32_t i = 0; i < scene_.objects.size(); ++i) {
+    const SceneObject& o = scene_.objects[i];
+    const Bounds& b = o.bounds;
+    if (lo[0] > b.hi[0] || lo[1] > b.hi[1] || lo[2] > b.hi[2] || hi[0] < b.lo[0] || hi[1] < b.lo[1] ||
+        hi[2] < b.lo[2])
+      continue;
+    if (auto t = o.shape->intersect(piece, range)) {
+      best = {*t, i};
+      range.hi = *t;
+    }
+  }
+  return best;
+}
+
 // Chords are made and queried one at a time, so the part beyond the first hit
 // is never flattened.
 std::optional<SurfaceHit> Tracer::hit_on_curved_part(const CurvedRay& curved, const RayPart& part,
                                                      const Tolerance& tolerance, bool refine) const {
-  PartFlattener curve(curved, part, tolerance, scene_.max_pieces_per_ray);
+  PartFlattener curve(curved, part, tolerance, scene_.max_pieces_per_ray, &targets_);
   std::optional<SurfaceHit> result;
   for (PolylineVertex a = curve.vertex(); curve.next(); a = curve.vertex()) {
+    if (curve.clear()) continue;  // no object's box comes near this stretch of the curve
     const PolylineVertex& b = curve.vertex();
     const Vec3 chord = b.q - a.q;
     const double len = length(chord);
     if (len <= 0) continue;
     // A sliver of overlap so a hit exactly on a shared vertex is not lost.
     const Ray piece{a.q, chord / len};
-    const auto hit = intersect_objects(piece, {-1e-12 * len, len * (1 + 1e-12)});
+    const auto hit = intersect_chord(piece, b.q, {-1e-12 * len, len * (1 + 1e-12)});
     if (!hit) continue;
     const double s = std::clamp(hit->first / len, 0.0, 1.0);
     double t = a.t + s * (b.t - a.t);

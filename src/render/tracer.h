@@ -28,7 +28,7 @@ struct TraceScratch {
 
 class Tracer {
  public:
-  explicit Tracer(const Scene& scene) : scene_(scene) {}
+  explicit Tracer(const Scene& scene);
 
   std::optional<SurfaceHit> first_hit(const Ray& ray, Interval range, const Tolerance& tolerance,
                                       TraceScratch& scratch) const;
@@ -47,10 +47,13 @@ class Tracer {
   // The first hit on a curved part; with `refine` false, the chord's hit as it stands.
   std::optional<SurfaceHit> hit_on_curved_part(const CurvedRay& curved, const RayPart& part,
                                                const Tolerance& tolerance, bool refine) const;
+  std::optional<std::pair<double, std::uint32_t>> intersect_chord(const Ray& piece, const Vec3& end,
+                                                                  Interval range) const;
   double refine_on_curve(const PartFlattener& curve, std::uint32_t object, double t, double t0, double t1) const;
   double refine_by_chords(const PartFlattener& curve, const Shape& shape, double t, double window) const;
 
   const Scene& scene_;
+  std::vector<TargetBox> targets_;  // the objects' boxes: curved stretches clear of them need no chords
   mutable std::atomic<std::size_t> truncated_{0};
 };
 
