@@ -52,8 +52,15 @@ CurvedRay::CurvedRay(const DeflectorField& field, const Ray& ray, Interval range
   } else {
     field_.bvh().for_each_along(ray_, range, visit);
   }
-  std::sort(crossings.begin(), crossings.end(),
-            [](const auto& a, const auto& b) { return a.range.lo < b.range.lo; });
+  // Most rays cross a handful of fields: insertion sort, without std::sort's set-up.
+  const auto earlier = [](const auto& a, const auto& b) { return a.range.lo < b.range.lo; };
+  if (crossings.size() > 16) {
+    std::sort(crossings.begin(), crossings.end(), earlier);
+  } else {
+    for (std::size_t k = 1; k < crossings.size(); ++k)
+      for (std::size_t j = k; j > 0 && earlier(crossings[j], crossings[j - 1]); --j)
+        std::swap(crossings[j], crossings[j - 1]);
+  }
 
   // Merge overlapping fields into curved parts; the gaps between are straight.
   auto& parts = scratch_.parts;
