@@ -83,6 +83,24 @@ def main():
     camera.SetViewUp(*cam["up"])
     camera.SetViewAngle(cam["fov"])
     renderer.ResetCameraClippingRange()
+    # The scene's lights, not VTK's automatic headlight: the same lighting on
+    # both sides (VTK folds every light into its per-frame shading tables).
+    for light in scene.get("lights", []):
+        if light.get("type", "directional") != "directional":
+            continue
+        d = light["direction"]
+        l = vtk.vtkLight()
+        l.SetLightTypeToSceneLight()
+        l.PositionalOff()
+        l.SetPosition(-d[0], -d[1], -d[2])  # the light shines from Position towards FocalPoint
+        l.SetFocalPoint(0, 0, 0)
+        e = light.get("intensity", [1, 1, 1])
+        peak = max(e)
+        if peak <= 0:
+            continue
+        l.SetColor(e[0] / peak, e[1] / peak, e[2] / peak)
+        l.SetIntensity(peak)
+        renderer.AddLight(l)
 
     window = vtk.vtkRenderWindow()
     window.SetOffScreenRendering(1)
