@@ -10,6 +10,8 @@
 # rounds of each round's figure (deflect: the fastest of its 3 repetitions;
 # VTK: the fastest of 5 steady frames), wall clock and process CPU time.
 # VTK needs python3-vtk9, xvfb and xauth (apt-get install python3-vtk9 xvfb xauth).
+# BASE_BENCH=/path/to/an/older/deflect_bench adds its volume frames to each
+# round too ("base ..."), for before/after figures under the same load.
 set -euo pipefail
 build=${1:?usage: volume_compare.sh BUILD_DIR [ROUNDS]}
 rounds=${2:-3}
@@ -20,6 +22,9 @@ work=$(mktemp -d /tmp/volume_compare.XXXXXX)
 echo "== machine: $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 for r in $(seq "$rounds"); do
   "$build/bench/deflect_bench" --benchmark_filter='Volume' --benchmark_format=json 2>/dev/null >"$work/deflect_$r.json"
+  if [ -n "${BASE_BENCH:-}" ]; then
+    "$BASE_BENCH" --benchmark_filter='Volume' --benchmark_format=json 2>/dev/null >"$work/base_$r.json"
+  fi
   xvfb-run -a -s "-screen 0 1024x768x24" "$python" "$here/volume_vtk.py" 6 >"$work/vtk_$r.txt" 2>/dev/null
   echo "   round $r done, load $(cut -d' ' -f1-3 /proc/loadavg)"
 done
@@ -32,6 +37,13 @@ for r in range(1, rounds + 1):
         if b.get("aggregate_name") == "min":
             name = b["run_name"].split("/")[0].replace("BM_VolumeHead", "deflect ")
             rows.setdefault(name, []).append((b["real_time"], b["cpu_time"]))
+    try:
+        for b in json.load(open(f"{work}/base_{r}.json"))["benchmarks"]:
+            if b.get("aggregate_name") == "min":
+                name = b["run_name"].split("/")[0].replace("BM_VolumeHead", "base ")
+                rows.setdefault(name, []).append((b["real_time"], b["cpu_time"]))
+    except FileNotFoundError:
+        pass
     text = open(f"{work}/vtk_{r}.txt").read()
     m = re.search(r"best of the next \d+: ([\d.]+) ms .*all threads: ([\d.]+) ms", text)
     rows.setdefault("VTK steady", []).append((float(m.group(1)), float(m.group(2))))
@@ -45,7 +57,10 @@ def ratio(a, b, i):
     return med[a][i] / med[b][i]
 vtk = "VTK steady"
 for a, b in (("deflect Deflected", vtk), ("deflect Undeflected", vtk), ("deflect Deflected", "deflect Undeflected"),
-             ("deflect ResampleThenRender", "deflect Deflected")):
+             ("deflect ResampleThenRender", "deflect Deflected"), ("base Deflected", vtk),
+             ("base Deflected", "deflect Deflected"), ("base Undeflected", "deflect Undeflected")):
+    if a not in med or b not in med:
+        continue
     print(f"{a} / {b}: wall {ratio(a, b, 0):.2f}, cpu {ratio(a, b, 1):.2f}")
 # Per round, side by side: the ratio that matters, taken within each round.
 per = [rows["deflect Deflected"][r][0] / rows[vtk][r][0] for r in range(rounds)]

@@ -11,10 +11,14 @@ SceneVolume::SceneVolume(std::shared_ptr<const VolumeGrid> grid, VolumeSettings 
   bricks_ = std::make_shared<const BrickMap>(*grid_);
   table_ = TransferTable(settings_.transfer, settings_.step);
   visible_.resize(bricks_->count());
-  for (std::size_t b = 0; b < visible_.size(); ++b)
-    visible_[b] = table_.any_opacity(bricks_->min(b), bricks_->max(b)) ? 1 : 0;
+  if (settings_.mode == VolumeMode::Dvr) {
+    cell_mask_ = CellMask(*grid_, *bricks_, table_);
+    // A brick is visible when any of its cells is: finer than the brick's own
+    // value range, which may straddle an opacity peak no cell reaches.
+    for (std::size_t b = 0; b < visible_.size(); ++b) visible_[b] = cell_mask_.brick_any(b) ? 1 : 0;
+  }
   const Vec3 extent = grid_->index_extent();
-  if (settings_.mode != VolumeMode::Dvr) {
+  if (settings_.mode != VolumeMode::Dvr || !settings_.skip_empty) {
     region_ = {{}, extent};
   } else {
     for (std::size_t b = 0; b < visible_.size(); ++b) {

@@ -8,6 +8,7 @@
 
 #include "geometry/bounds.h"
 #include "volume/brick_map.h"
+#include "volume/cell_mask.h"
 #include "volume/shading_volume.h"
 #include "volume/transfer_function.h"
 #include "volume/transfer_table.h"
@@ -38,6 +39,9 @@ struct VolumeSettings {
   double iso_value = 0.5;   // iso mode
   VolumeShading shading;
   std::string name;
+  // Skip empty space (bricks, cells, the ray's clip to the visible region).
+  // Off only in tests, to show that skipping changes no pixel.
+  bool skip_empty = true;
 };
 
 class SceneVolume {
@@ -52,8 +56,10 @@ class SceneVolume {
   // Index space the rays must visit: for dvr the bricks of non-zero opacity
   // (rays that miss them do no work at all), else the whole extent.
   const Bounds& region() const { return region_; }
-  // dvr: whether brick b holds any value of non-zero opacity.
+  // dvr: whether brick b holds any cell of non-zero opacity.
   bool brick_visible(std::size_t b) const { return visible_[b] != 0; }
+  // dvr: which cells hold a value of non-zero opacity.
+  const CellMask& cell_mask() const { return cell_mask_; }
   // Shaded dvr: values and gradients packed for shading (null otherwise).
   const ShadingVolume* shading_volume() const { return shading_volume_.get(); }
   const SpecularTable& specular() const { return specular_; }
@@ -66,6 +72,7 @@ class SceneVolume {
   VolumeSettings settings_;
   TransferTable table_;
   std::vector<std::uint8_t> visible_;
+  CellMask cell_mask_;
   Bounds region_;
   std::shared_ptr<const ShadingVolume> shading_volume_;
   SpecularTable specular_;

@@ -11,8 +11,10 @@ namespace deflect {
 namespace {
 
 // Past this accumulated opacity, what lies behind could change a pixel by at
-// most 1/256 of its light, about one 8-bit step (VTK's fixed-point caster stops at 1/128).
-constexpr float kOpaque = 1.0f - 1.0f / 256.0f;
+// most 1/128 of its light (two 8-bit steps). VTK's fixed-point caster stops at
+// the same point (remaining opacity under 255/32767), so benchmarks against it
+// compare the same work.
+constexpr float kOpaque = 1.0f - 1.0f / 128.0f;
 
 // The apparent normal at sight-ray parameter t: J^T grad V (paper 4.4, exactly).
 Vec3 apparent_gradient(const Scene& scene, const VolumeGrid& grid, const Vec3& index_point, const Ray& ray, double t,
@@ -49,7 +51,7 @@ class LegJacobian {
 };
 
 VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const std::vector<RayLeg>& legs,
-                          const Ray& ray) {
+                          const Ray& ray, SampleBatch& batch) {
   const VolumeGrid& grid = volume.grid();
   const TransferTable& table = volume.table();
   const ShadingVolume* shaded = volume.shading_volume();  // null: unshaded
@@ -58,33 +60,54 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
   LegJacobian jacobian(scene.field, ray);
   VolumeLayer out;
   float r = 0, g = 0, b = 0, a = 0;
-  march_volume(
-      volume, volume.region(), legs, ray, [&](std::size_t brick) { return !volume.brick_visible(brick); },
-      [&](const MarchSample& s) __attribute__((always_inline)) {
-        ShadingVolume::Float4 voxel{};
-        if (shaded) {
-          constexpr float kAhead = 4;  // samples: enough to hide a miss, near enough to stay on course
-          shaded->prefetch(s.x + kAhead * s.dx, s.y + kAhead * s.dy, s.z + kAhead * s.dz);
-          voxel = shaded->sample(s.x, s.y, s.z);
+  const CellMask& mask = volume.cell_mask();
+  const bool skip_empty = volume.settings().skip_empty;
+  constexpr int kSize = SampleBatch::kSize;
+  // Two passes over a batch of samples in cells that can show: (1) their
+  // values and transfer entries, keeping those of non-zero opacity (the list
+  // is built without branches: write, then advance by the test's outcome);
+  // (2) gradient, shading and compositing, in ray order, up to the opaque point.
+  const auto keep = [&](float x, float y, float z) __attribute__((always_inline)) {
+    return !skip_empty || mask.visible(x, y, z);
+  };
+  const auto flush = [&](const SampleBatch& s) {
+    int shown[kSize], entry[kSize];
+    int n = 0;
+    for (int q = 0; q < s.count; ++q) {
+      const int i = table.index(grid.sample(s.x[q], s.y[q], s.z[q]));
+      shown[n] = q, entry[n] = i;
+      n += table.entry(i).alpha > 0 ? 1 : 0;
+    }
+    for (int c = 0; c < n; ++c) {
+      const int q = shown[c], i = entry[c];
+      const RayLeg& leg = *s.leg[q];
+      const TransferTable::Entry& e = table.entry(i);
+      // A sample standing for a ray-space length other than one step.
+      const float alpha =
+          leg.curved ? -std::expm1(-table.optical_depth(i) * static_cast<float>((leg.t1 - leg.t0) / leg.length))
+                     : e.alpha;
+      float cr = e.r, cg = e.g, cb = e.b;
+      if (shaded) {
+        const ShadingVolume::Float4 voxel = shaded->sample(s.x[q], s.y[q], s.z[q]);
+        if (!lighting) lighting.emplace(scene.lights, volume.settings().shading, volume.specular(), ray.direction);
+        if (leg.curved) {
+          const Vec3 normal = jacobian.at(leg, s.t[q]).transposed() * Vec3{{voxel[1], voxel[2], voxel[3]}};  // J^T grad V
+          lighting->shade(cr, cg, cb, normal, ray, s.t[q], true);
+        } else {
+          lighting->shade(cr, cg, cb, voxel[1], voxel[2], voxel[3], ray, s.t[q], true);
         }
-        const int i = table.index(shaded ? voxel[0] : grid.sample(s.x, s.y, s.z));
-        const TransferTable::Entry& e = table.entry(i);
-        if (!(e.alpha > 0)) return true;
-        // A sample standing for a ray-space length other than one step.
-        const float alpha = s.leg->curved ? -std::expm1(-table.optical_depth(i) * static_cast<float>(s.dt_ds)) : e.alpha;
-        float cr = e.r, cg = e.g, cb = e.b;
-        if (shaded) {
-          Vec3 normal{{voxel[1], voxel[2], voxel[3]}};
-          if (s.leg->curved) normal = jacobian.at(*s.leg, s.t).transposed() * normal;  // J^T grad V
-          if (!lighting) lighting.emplace(scene.lights, volume.settings().shading, volume.specular(), ray.direction);
-          lighting->shade(cr, cg, cb, normal, ray, s.t, true);
-        }
-        if (a == 0) out.t_first = s.t;
-        const float w = (1.0f - a) * alpha;
-        r += w * cr, g += w * cg, b += w * cb;
-        a += w;
-        return a < kOpaque;
-      });
+      }
+      if (a == 0) out.t_first = s.t[q];
+      const float w = (1.0f - a) * alpha;
+      r += w * cr, g += w * cg, b += w * cb;
+      a += w;
+      if (!(a < kOpaque)) return false;
+    }
+    return true;
+  };
+  march_volume_batched(
+      volume, volume.region(), legs, ray, batch,
+      [&](std::size_t brick) { return skip_empty && !volume.brick_visible(brick); }, keep, flush);
   out.color = {{r, g, b}};
   out.alpha = a;
   return out;
@@ -177,7 +200,10 @@ VolumeLayer integrate_iso(const Scene& scene, const SceneVolume& volume, const s
 VolumeLayer integrate_volume(const Scene& scene, const SceneVolume& volume, const std::vector<RayLeg>& legs,
                              const Ray& ray) {
   switch (volume.settings().mode) {
-    case VolumeMode::Dvr: return integrate_dvr(scene, volume, legs, ray);
+    case VolumeMode::Dvr: {
+      thread_local SampleBatch batch;  // 700 bytes: kept off the stack of every ray
+      return integrate_dvr(scene, volume, legs, ray, batch);
+    }
     case VolumeMode::Mip: return integrate_mip(volume, legs, ray);
     case VolumeMode::Iso: return integrate_iso(scene, volume, legs, ray);
   }

@@ -24,7 +24,13 @@ class VolumeLighting {
   // gradient the colour is lit head-on. Float arithmetic: in a shaded dvr
   // frame this runs for most samples.
   void shade(float& r, float& g, float& b, const Vec3& normal, const Ray& ray, double t, bool two_sided) const {
-    float nx = static_cast<float>(normal[0]), ny = static_cast<float>(normal[1]), nz = static_cast<float>(normal[2]);
+    shade(r, g, b, static_cast<float>(normal[0]), static_cast<float>(normal[1]), static_cast<float>(normal[2]), ray, t,
+          two_sided);
+  }
+  // The same for a float normal (straight dvr samples: the interpolated
+  // gradient as fetched, with no round trip through doubles).
+  void shade(float& r, float& g, float& b, float nx, float ny, float nz, const Ray& ray, double t,
+             bool two_sided) const {
     const float len2 = nx * nx + ny * ny + nz * nz;
     if (!(len2 > 0)) {
       const float k = ambient_ + diffuse_;
