@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/curved_ray.h"
 #include "render/renderer.h"
+#include "render/tracer.h"
 #include "scene/scene_loader.h"
 
 namespace deflect {
@@ -115,6 +117,46 @@ TEST(Camera, FollowsTheDocumentedConvention) {
   EXPECT_NEAR(o.origin[0], 4, 1e-12);
   EXPECT_NEAR(o.origin[1], -2, 1e-12);
   EXPECT_NEAR(o.direction[2], -1, 1e-12);
+}
+
+}  // namespace
+}  // namespace deflect
+
+namespace deflect {
+namespace {
+
+// max_pieces_per_ray holds for a whole ray, not for each of its curved parts:
+// a ray through two separate fields spends one budget on both.
+TEST(PieceBudget, IsSharedByEveryCurvedPartOfARay) {
+  const std::string scene = R"({"tolerance": 1e-4,
+    "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 30}],
+    "deflectors": [{"center": [0, 0, 0], "gravity": [0, 0.3, 0], "radius": 1},
+                   {"center": [4, 0, 0], "gravity": [0, -0.3, 0], "radius": 1}]})";
+  const Ray ray{{{-3, 0.2, 0}}, {{1, 0, 0}}};
+  const Tolerance tolerance{1e-4, 0.0};
+  // Each part's own need, counted here with the core's flattener alone.
+  const LoadedScene counted = load(scene);
+  CurvedRayScratch curved_scratch;
+  const CurvedRay curved(counted.scene.field, ray, {0.0, 40.0}, curved_scratch);
+  std::vector<std::size_t> need;
+  for (const RayPart& part : curved.parts()) {
+    if (!part.curved) continue;
+    std::vector<PolylineVertex> poly;
+    need.push_back(curved.flatten(part, tolerance, 1u << 20, poly).pieces);
+  }
+  ASSERT_EQ(need.size(), 2u);
+  ASSERT_GT(std::min(need[0], need[1]), 2u);
+  const auto truncated_with = [&](std::size_t budget) {
+    const LoadedScene s = load(scene, {"max_pieces_per_ray=" + std::to_string(budget)});
+    const Tracer tracer(s.scene);
+    TraceScratch scratch;
+    const auto hit = tracer.first_hit(ray, {0.0, 40.0}, tolerance, scratch);
+    EXPECT_TRUE(hit.has_value()) << "the ray still reaches the sphere";
+    return tracer.truncated_rays();
+  };
+  EXPECT_EQ(truncated_with(need[0] + need[1] + 4), 0u);
+  // Enough for either part alone, not for both.
+  EXPECT_EQ(truncated_with(std::max(need[0], need[1]) + 1), 1u);
 }
 
 }  // namespace

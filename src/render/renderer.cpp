@@ -56,6 +56,7 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
   const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
 
   std::atomic<std::size_t> tiles_done{0};
+  std::atomic<std::size_t> volume_truncated{0};  // volume legs of rays that ran out of pieces
   ProgressBar progress(static_cast<std::size_t>(tiles_x) * tiles_y, options.progress);
   const auto render_tile = [&](int tile) {
     if (interrupted()) return;  // Ctrl-C: finish quickly; started tiles complete
@@ -81,6 +82,7 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
           // Volumes in front of the surface (or of the background), composited over it:
           // the surface hit ends the integration, alpha is the accumulated opacity.
           const VolumeLayer v = integrate_volumes(scene, ray, hit ? hit->t : far, tolerance, volume_scratch);
+          if (v.truncated) volume_truncated.fetch_add(1, std::memory_order_relaxed);
           sum += v.color + behind * (1.0 - v.alpha);
           covered += hit ? 1.0 : v.alpha;
         }
@@ -102,7 +104,7 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
   const bool stopped = interrupted();
   if (stopped && !options.keep_partial) throw Interrupted(interrupt_signal());
   if (stats) {
-    stats->truncated_rays = tracer.truncated_rays();
+    stats->truncated_rays = tracer.truncated_rays() + volume_truncated.load();
     stats->tiles_done = tiles_done.load();
     stats->tiles_total = static_cast<std::size_t>(tiles_x) * tiles_y;
     stats->interrupted_by = stopped ? interrupt_signal() : 0;

@@ -1,5 +1,6 @@
 #include "render/tracer.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace deflect {
@@ -34,27 +35,36 @@ std::optional<SurfaceHit> Tracer::first_hit(const Ray& ray, Interval range, cons
     return SurfaceHit{hit->first, hit->second, p, p, ray.direction, false};
   }
   const CurvedRay curved(scene_.field, ray, range, scratch.curved);
+  PieceBudget budget{scene_.max_pieces_per_ray};
+  std::optional<SurfaceHit> found;
   for (const RayPart& part : curved.parts()) {
     if (part.curved) {
-      if (auto hit = hit_on_curved_part(curved, part, tolerance, true)) return hit;
+      if ((found = hit_on_curved_part(curved, part, tolerance, true, budget))) break;
       continue;
     }
     if (auto hit = intersect_objects(ray, part.range)) {
       const Vec3 p = ray.at(hit->first);
-      return SurfaceHit{hit->first, hit->second, p, p, ray.direction, false};
+      found = SurfaceHit{hit->first, hit->second, p, p, ray.direction, false};
+      break;
     }
   }
-  return std::nullopt;
+  if (budget.exhausted) truncated_.fetch_add(1, std::memory_order_relaxed);
+  return found;
 }
 
 bool Tracer::occluded(const Ray& ray, Interval range, const Tolerance& tolerance, TraceScratch& scratch) const {
   if (scene_.field.empty()) return intersect_objects(ray, range).has_value();
   const CurvedRay curved(scene_.field, ray, range, scratch.curved);
+  PieceBudget budget{scene_.max_pieces_per_ray};
+  bool blocked = false;
   for (const RayPart& part : curved.parts())
-    if (part.curved ? hit_on_curved_part(curved, part, tolerance, false).has_value()
-                    : intersect_objects(ray, part.range).has_value())
-      return true;
-  return false;
+    if (part.curved ? hit_on_curved_part(curved, part, tolerance, false, budget).has_value()
+                    : intersect_objects(ray, part.range).has_value()) {
+      blocked = true;
+      break;
+    }
+  if (budget.exhausted) truncated_.fetch_add(1, std::memory_order_relaxed);
+  return blocked;
 }
 
 // intersect_objects for a chord from piece.origin to `end`: the box test is on
@@ -81,8 +91,10 @@ std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_chord(const Ra
 // Chords are made and queried one at a time, so the part beyond the first hit
 // is never flattened.
 std::optional<SurfaceHit> Tracer::hit_on_curved_part(const CurvedRay& curved, const RayPart& part,
-                                                     const Tolerance& tolerance, bool refine) const {
-  PartFlattener curve(curved, part, tolerance, scene_.max_pieces_per_ray, &targets_);
+                                                     const Tolerance& tolerance, bool refine,
+                                                     PieceBudget& budget) const {
+  // A spent budget still gives each later part one chord: coarse, but the ray goes on.
+  PartFlattener curve(curved, part, tolerance, std::max<std::size_t>(budget.left, 1), &targets_);
   std::optional<SurfaceHit> result;
   for (PolylineVertex a = curve.vertex(); curve.next(); a = curve.vertex()) {
     if (curve.clear()) continue;  // no object's box comes near this stretch of the curve
@@ -109,7 +121,8 @@ std::optional<SurfaceHit> Tracer::hit_on_curved_part(const CurvedRay& curved, co
     result = SurfaceHit{t, hit->second, curved.ray().at(t), curve.point(t), tangent, true};
     break;
   }
-  if (curve.stats().truncated) truncated_.fetch_add(1, std::memory_order_relaxed);
+  budget.left -= std::min(budget.left, curve.stats().pieces);
+  budget.exhausted = budget.exhausted || curve.stats().truncated;
   return result;
 }
 

@@ -28,7 +28,7 @@ struct RayLegStats {
 };
 
 // The legs of `ray` (unit direction) over [0, t_end). Curved parts are
-// flattened within `tolerance`, at most `max_pieces` chords each.
+// flattened within `tolerance`, at most `max_pieces` chords for the whole ray.
 RayLegStats build_ray_legs(const DeflectorField& field, const Ray& ray, double t_end, const Tolerance& tolerance,
                            std::size_t max_pieces, RayLegScratch& scratch, std::vector<RayLeg>& out);
 

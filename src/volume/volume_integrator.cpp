@@ -212,8 +212,14 @@ VolumeLayer integrate_volume(const Scene& scene, const SceneVolume& volume, cons
 
 VolumeLayer integrate_volumes(const Scene& scene, const Ray& ray, double t_end, const Tolerance& tolerance,
                               VolumeScratch& scratch) {
-  build_ray_legs(scene.field, ray, t_end, tolerance, scene.max_pieces_per_ray, scratch.leg_scratch, scratch.legs);
-  if (scene.volumes.size() == 1) return integrate_volume(scene, scene.volumes.front(), scratch.legs, ray);
+  const bool truncated =
+      build_ray_legs(scene.field, ray, t_end, tolerance, scene.max_pieces_per_ray, scratch.leg_scratch, scratch.legs)
+          .truncated;
+  if (scene.volumes.size() == 1) {
+    VolumeLayer layer = integrate_volume(scene, scene.volumes.front(), scratch.legs, ray);
+    layer.truncated = truncated;
+    return layer;
+  }
   auto& layers = scratch.layers;
   layers.clear();
   for (const SceneVolume& v : scene.volumes) {
@@ -227,6 +233,7 @@ VolumeLayer integrate_volumes(const Scene& scene, const Ray& ray, double t_end, 
     out.color += layer.color * (1.0 - out.alpha);
     out.alpha += layer.alpha * (1.0 - out.alpha);
   }
+  out.truncated = truncated;
   return out;
 }
 

@@ -21,6 +21,7 @@ struct VolumeLayer {
   Vec3 color;      // premultiplied
   double alpha = 0;
   double t_first = std::numeric_limits<double>::infinity();  // where it starts to show
+  bool truncated = false;  // the ray's flattening ran out of pieces (max_pieces_per_ray)
 };
 
 struct VolumeScratch {
