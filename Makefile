@@ -28,11 +28,13 @@ test: all
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # The whole test suite under ASan + UBSan, in its own lean build (no benchmarks).
+# Leaks inside OpenImageIO and assimp that we cannot fix are suppressed (fuzz/lsan.supp).
 test-sanitize: deps
 	@test -f $(SANITIZE_BUILD)/CMakeCache.txt || cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 		-DDEFLECT_SANITIZE=ON -DDEFLECT_BENCH=OFF $(CMAKE_FLAGS)
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
-	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
+	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+		LSAN_OPTIONS=suppressions=$(CURDIR)/fuzz/lsan.supp ctest --output-on-failure -j $(JOBS)
 
 # libFuzzer targets (docs/reliability.md), clang only, in their own build:
 # FUZZ_SECONDS each (7 targets x 30 s by default), FUZZ_TARGETS to pick some.
