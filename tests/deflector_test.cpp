@@ -177,6 +177,22 @@ TEST(DeflectorField, CompositeMatchesBruteForce) {
   }
 }
 
+// Fields spread wider than any grid can hold (1e200 apart, far past what the
+// scene loader accepts) still answer exactly, through the BVH.
+TEST(DeflectorField, FieldsTooFarApartForTheGridStillAnswer) {
+  const std::vector<Deflector> ds = {{{{-1e200, 0, 0}}, {{0, 0.3, 0}}, 1.0},
+                                     {{{0, 0, 0}}, {{0.2, 0, 0}}, 1.0},
+                                     {{{1e200, 0, 0}}, {{0, 0, 0.3}}, 1.0}};
+  const DeflectorField field(ds);
+  for (const Vec3& p : {Vec3{{0.3, 0.1, 0}}, Vec3{{1e200, 0.2, 0}}, Vec3{{5, 5, 5}}}) {
+    EXPECT_EQ(field.transform(p), brute_force_composite(ds, p));
+  }
+  EXPECT_EQ(field.primary(Vec3{{1e200, 0.5, 0}}), 2u);
+  const std::vector<Deflector2> flat = {{{{-1e300, 0}}, {{0.3, 0}}, 1.0}, {{{1e300, 0}}, {{0, 0.3}}, 2.0}};
+  const DeflectorField2 field2(flat);
+  EXPECT_EQ(field2.transform(Vec2{{1e300, 0.5}}), flat[1].transform(Vec2{{1e300, 0.5}}));
+}
+
 TEST(DeflectorField, OverlapListsMatchBruteForce) {
   std::mt19937_64 rng(8);
   const auto ds = random_field(rng, 300, 6.0);

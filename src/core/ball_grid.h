@@ -36,15 +36,26 @@ class BallGrid {
     // and each cell meets a few balls.
     std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
     double cell = 1.2 * radii[radii.size() / 2];
-    std::size_t cells = 1;
-    for (int attempt = 0; attempt < 64; ++attempt, cell *= 1.5) {
-      cells = 1;
+    // Counted in floating point: balls spread over 1e100 would overflow any
+    // integer cell count (a fuzzer found that); a spread no grid can hold
+    // leaves the grid unusable and callers use the BVH.
+    const double max_cells = 4.0 * static_cast<double>(balls.size()) + 64;
+    std::size_t cells = 0;
+    for (int attempt = 0; attempt < 64; ++attempt) {
+      double total = 1;
+      Vec<N> sides;
       for (std::size_t i = 0; i < N; ++i) {
-        dims_[i] = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil((hi[i] - lo[i]) / cell)));
-        cells *= static_cast<std::size_t>(dims_[i]);
+        sides[i] = std::max(1.0, std::ceil((hi[i] - lo[i]) / cell));
+        total *= sides[i];
       }
-      if (cells <= 4 * balls.size() + 64) break;
+      if (total <= max_cells) {
+        for (std::size_t i = 0; i < N; ++i) dims_[i] = static_cast<std::int64_t>(sides[i]);
+        cells = static_cast<std::size_t>(total);
+        break;
+      }
+      cell *= 1.5;
     }
+    if (cells == 0) return;
     origin_ = lo;
     inv_cell_ = 1.0 / cell;
 

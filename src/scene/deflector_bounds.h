@@ -1,10 +1,10 @@
 #pragma once
 // Bounds on a deflector's numbers, for the scene loader and the 2-D warp alike.
-// The field's lookup grid divides the spread of the centres by a typical
-// radius and turns the quotient into an integer, so a centre at 1e200 or a
-// radius of 1e-300 overflowed that conversion (found by fuzzing). The bounds
-// are far beyond any useful scene (world units) or image (pixels), and keep
-// the quotient well inside a 64-bit integer.
+// A centre at 1e200 or a radius of 1e-300 once overflowed the field's lookup
+// grid (found by fuzzing; the grid now counts its cells in floating point). The
+// bounds stay as a second line: far beyond any useful scene (world units) or
+// image (pixels), they keep spread / radius inside a 64-bit integer, and a
+// number that large in a scene is far more likely a typo than a wish.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -16,9 +16,9 @@
 
 namespace deflect {
 
-inline constexpr double kMaxDeflectorCoordinate = 1e6;  // centre and gravity components
-inline constexpr double kMinDeflectorRadius = 1e-6;
-inline constexpr double kMaxDeflectorRadius = 1e6;
+inline constexpr double kMaxDeflectorCoordinate = 1e9;  // centre and gravity components
+inline constexpr double kMinDeflectorRadius = 1e-9;
+inline constexpr double kMaxDeflectorRadius = 1e9;
 
 struct DeflectorBoundsProblem {
   const char* key;  // "center", "gravity" or "radius"
