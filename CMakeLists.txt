@@ -45,19 +45,33 @@ target_compile_options(deflect_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
                        $<$<BOOL:${DEFLECT_WERROR}>:-Werror>)
 
 file(GLOB_RECURSE DEFLECT_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-list(FILTER DEFLECT_LIB_SOURCES EXCLUDE REGEX ".*/src/cli/.*")
+list(FILTER DEFLECT_LIB_SOURCES EXCLUDE REGEX ".*/src/(cli|warp/oiio)/.*")
 add_library(deflect_lib STATIC ${DEFLECT_LIB_SOURCES})
 target_include_directories(deflect_lib PUBLIC src)
-target_compile_definitions(deflect_lib PUBLIC DEFLECT_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(deflect_lib PUBLIC DEFLECT_VERSION="${PROJECT_VERSION}"
+                           PRIVATE DEFLECT_MODULE_DIR="${CMAKE_BINARY_DIR}")
 target_link_libraries(deflect_lib PUBLIC TBB::tbb nlohmann_json::nlohmann_json fmt::fmt PNG::PNG
-                      OpenEXR::OpenEXR embree assimp::assimp PkgConfig::OIIO ZLIB::ZLIB
+                      OpenEXR::OpenEXR embree assimp::assimp ZLIB::ZLIB ${CMAKE_DL_LIBS}
                       PRIVATE deflect_warnings)
+
+# OpenImageIO (JPEG, TIFF, EXR and unusual PNG for `warp`) lives in a module
+# loaded on first use: linked in, its 200-odd dependencies cost every start of
+# the binary about 0.6 s of CPU. It sits next to the executable, which looks
+# there first (warp/image_codec_loader.cpp); being part of this project it gets
+# the same compile flags, sanitizers included.
+file(GLOB DEFLECT_OIIO_SOURCES CONFIGURE_DEPENDS src/warp/oiio/*.cpp)
+add_library(deflect_oiio MODULE ${DEFLECT_OIIO_SOURCES})
+target_include_directories(deflect_oiio PRIVATE src)
+target_link_libraries(deflect_oiio PRIVATE PkgConfig::OIIO deflect_warnings)
+set_target_properties(deflect_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 # The command line: one file per subcommand, kept out of the library.
 file(GLOB DEFLECT_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(deflect ${DEFLECT_CLI_SOURCES})
 target_link_libraries(deflect PRIVATE deflect_lib deflect_warnings CLI11::CLI11)
 set_target_properties(deflect PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_dependencies(deflect deflect_oiio)
 
 include(CTest)
 if(BUILD_TESTING OR DEFLECT_FUZZ)

@@ -13,6 +13,7 @@ if(DEFLECT_FUZZ)
     target_compile_definitions(fuzz_${target} PRIVATE DEFLECT_FUZZ_TARGET="${target}")
     target_link_libraries(fuzz_${target} PRIVATE deflect_fuzz_entries deflect_warnings)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+    add_dependencies(fuzz_${target} deflect_oiio)  # `image` loads it for anything but plain PNG
     set_target_properties(fuzz_${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
   endforeach()
 endif()

@@ -1,7 +1,10 @@
 find_package(GTest REQUIRED)
 file(GLOB DEFLECT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(deflect_tests ${DEFLECT_TEST_SOURCES})
-target_link_libraries(deflect_tests PRIVATE deflect_lib deflect_warnings deflect_fuzz_entries GTest::gtest_main)
+# OpenImageIO directly: the tests make and inspect files with it (the shipped
+# binary loads it only through the deflect_oiio module).
+target_link_libraries(deflect_tests PRIVATE deflect_lib deflect_warnings deflect_fuzz_entries GTest::gtest_main
+                      PkgConfig::OIIO)
 # The command-line tests run the real binary against scenes in a scratch folder.
 target_compile_definitions(deflect_tests PRIVATE
   DEFLECT_BINARY="$<TARGET_FILE:deflect>"

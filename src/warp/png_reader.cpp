@@ -26,6 +26,15 @@ void on_error(png_structp png, png_const_charp msg) {
 }
 void on_warning(png_structp, png_const_charp) {}  // e.g. unknown chunks: not our concern
 
+// Grey, grey+alpha, RGB or RGBA, no tRNS, not interlaced: rows as libpng
+// gives them are rows of samples.
+bool plain_png(png_structp png, png_infop info) {
+  const int type = png_get_color_type(png, info);
+  return (type == PNG_COLOR_TYPE_GRAY || type == PNG_COLOR_TYPE_GRAY_ALPHA || type == PNG_COLOR_TYPE_RGB ||
+          type == PNG_COLOR_TYPE_RGB_ALPHA) &&
+         !png_get_valid(png, info, PNG_INFO_tRNS) && png_get_interlace_type(png, info) == PNG_INTERLACE_NONE;
+}
+
 // Reads the header; false when this path does not handle the file.
 bool read_header(Decode& d, int file_channels, const PixelLayout& layout, bool& failed) {
   if (setjmp(png_jmpbuf(d.png))) {
@@ -34,12 +43,8 @@ bool read_header(Decode& d, int file_channels, const PixelLayout& layout, bool& 
   }
   png_read_info(d.png, d.info);
   const int depth = png_get_bit_depth(d.png, d.info);
-  const int type = png_get_color_type(d.png, d.info);
   const int channels = png_get_channels(d.png, d.info);
-  const bool plain = (type == PNG_COLOR_TYPE_GRAY || type == PNG_COLOR_TYPE_GRAY_ALPHA ||
-                      type == PNG_COLOR_TYPE_RGB || type == PNG_COLOR_TYPE_RGB_ALPHA) &&
-                     !png_get_valid(d.png, d.info, PNG_INFO_tRNS) &&
-                     png_get_interlace_type(d.png, d.info) == PNG_INTERLACE_NONE;
+  const bool plain = plain_png(d.png, d.info);
   const bool fits = (depth == 8 && layout.type == SampleType::U8) || (depth == 16 && layout.type == SampleType::U16);
   if (!plain || !fits || channels != file_channels ||
       png_get_image_width(d.png, d.info) != static_cast<png_uint_32>(layout.width) ||
@@ -47,6 +52,34 @@ bool read_header(Decode& d, int file_channels, const PixelLayout& layout, bool& 
     return false;
   if (depth == 16) png_set_swap(d.png);  // PNG stores big-endian
   png_read_update_info(d.png, d.info);
+  return true;
+}
+
+// What read_png_header learns, in plain fields that survive a longjmp.
+struct HeaderInfo {
+  png_uint_32 width = 0, height = 0;
+  int depth = 0, type = 0, channels = 0;
+  bool plain = false, srgb = false;
+  png_bytep icc = nullptr;  // owned by libpng's info struct
+  png_uint_32 icc_length = 0;
+};
+
+bool read_info(Decode& d, HeaderInfo& h) {
+  if (setjmp(png_jmpbuf(d.png))) return false;
+  png_read_info(d.png, d.info);
+  h.width = png_get_image_width(d.png, d.info);
+  h.height = png_get_image_height(d.png, d.info);
+  h.depth = png_get_bit_depth(d.png, d.info);
+  h.type = png_get_color_type(d.png, d.info);
+  h.channels = png_get_channels(d.png, d.info);
+  h.plain = plain_png(d.png, d.info) && (h.depth == 8 || h.depth == 16);
+  // OpenImageIO's rule: sRGB unless a gAMA chunk without an sRGB one says otherwise.
+  int intent = 0;
+  double gamma = 0.0;
+  h.srgb = png_get_sRGB(d.png, d.info, &intent) || !(png_get_gAMA(d.png, d.info, &gamma) && gamma > 0.0);
+  png_charp name = nullptr;
+  int compression = 0;
+  if (!png_get_iCCP(d.png, d.info, &name, &compression, &h.icc, &h.icc_length)) h.icc = nullptr;
   return true;
 }
 
@@ -85,6 +118,41 @@ bool read_body(Decode& d, const Rows& r) {
 }
 
 }  // namespace
+
+bool read_png_header(const std::filesystem::path& path, ImageHeader& header) {
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (!file) return false;
+  png_byte signature[8] = {};
+  bool ok = std::fread(signature, 1, sizeof signature, file) == sizeof signature &&
+            png_sig_cmp(signature, 0, sizeof signature) == 0;
+  Decode d;
+  if (ok) {
+    d.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &d, on_error, on_warning);
+    d.info = d.png ? png_create_info_struct(d.png) : nullptr;
+  }
+  HeaderInfo h;
+  if (ok && d.png && d.info) {
+    png_init_io(d.png, file);
+    png_set_sig_bytes(d.png, sizeof signature);
+    ok = read_info(d, h) && h.plain;
+  } else {
+    ok = false;
+  }
+  if (ok) {
+    header = ImageHeader{};
+    header.width = static_cast<int>(h.width);
+    header.height = static_cast<int>(h.height);
+    header.channels = h.channels;
+    header.alpha_channel = (h.type & PNG_COLOR_MASK_ALPHA) ? h.channels - 1 : -1;
+    header.type = h.depth == 16 ? SampleType::U16 : SampleType::U8;
+    header.png = true;
+    if (h.icc) header.icc.assign(h.icc, h.icc + h.icc_length);
+    header.srgb = h.srgb;
+  }
+  png_destroy_read_struct(d.png ? &d.png : nullptr, d.info ? &d.info : nullptr, nullptr);
+  std::fclose(file);
+  return ok;
+}
 
 PngReadResult read_png_rows(const std::filesystem::path& path, int file_channels, PixelBuffer& out,
                             RowProgress* progress, std::string& error) {

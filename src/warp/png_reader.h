@@ -3,15 +3,24 @@
 // grey, grey+alpha, RGB, RGBA, not interlaced, no palette or tRNS): rows go
 // directly into the warp's buffer. OpenImageIO decodes the same files with
 // the same library but through an extra row buffer and conversion, which cost
-// a third more time on a 4096x4096 picture; every other file still goes
-// through OpenImageIO (ImageReader).
+// a third more time on a 4096x4096 picture. The header is read here too, so
+// that such a file never loads the OpenImageIO module (image_codec.h); every
+// other file goes through it (ImageReader).
 #include <filesystem>
 #include <string>
 
+#include "warp/image_codec.h"
 #include "warp/pixel_buffer.h"
 #include "warp/row_progress.h"
 
 namespace deflect::warp {
+
+// Fills `header` as OpenImageIO would for a PNG that read_png_rows decodes
+// (signature checked first, so any file name will do): size, channels,
+// alpha, depth, ICC profile and whether the colour space is sRGB. False for
+// every other file, good or bad, which is then left to OpenImageIO and its
+// words for what is wrong.
+bool read_png_header(const std::filesystem::path& path, ImageHeader& header);
 
 enum class PngReadResult {
   Done,           // every row decoded into the buffer

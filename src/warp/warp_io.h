@@ -1,18 +1,21 @@
 #pragma once
-// Image files for `deflect warp`, through OpenImageIO: any channel count and
-// depth in, the same out (8- and 16-bit PNG, JPEG, TIFF, half/float EXR).
-// Both directions stream rows through a RowProgress, so decoding, warping and
-// encoding can overlap. Values are kept as stored: colour is not linearised,
-// and alpha stays as the file has it (straight in PNG and TIFF, premultiplied
-// in EXR) because OpenImageIO is told not to (un)premultiply.
-#include <OpenImageIO/imageio.h>
-
+// Image files for `deflect warp`: any channel count and depth in, the same
+// out (8- and 16-bit PNG, JPEG, TIFF, half/float EXR). Plain 8- and 16-bit
+// PNG is read and written by our own code; everything else goes through
+// OpenImageIO in a module loaded on first use (image_codec.h), so that a
+// PNG-to-PNG warp never loads it. Both directions stream rows through a
+// RowProgress, so decoding, warping and encoding can overlap. Values are kept
+// as stored: colour is not linearised, and alpha stays as the file has it
+// (straight in PNG and TIFF, premultiplied in EXR) because OpenImageIO is
+// told not to (un)premultiply.
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 
 #include "image/temporary_file.h"
+#include "warp/image_codec.h"
 #include "warp/pixel_buffer.h"
 #include "warp/png_writer.h"
 #include "warp/row_progress.h"
@@ -44,8 +47,12 @@ class ImageReader {
   ~ImageReader();
 
   const PixelLayout& layout() const { return layout_; }  // in memory, alpha added
-  const OIIO::ImageSpec& spec() const { return spec_; }  // as in the file
+  const ImageHeader& header() const { return header_; }  // as in the file
   bool alpha_added() const { return alpha_added_; }
+  // The file as the OpenImageIO module opened it, for writers that carry its
+  // attributes over: opened (and the module loaded) on the first call when
+  // the header was read without it. Thread-safe; throws like the constructor.
+  ImageSource& codec_source() const;
 
   // Decodes every row into `out` (of layout()), publishing progress as it
   // goes. On a decoding error it fails `progress` and throws InputError.
@@ -53,10 +60,11 @@ class ImageReader {
 
  private:
   std::filesystem::path path_;
-  std::unique_ptr<OIIO::ImageInput> input_;
-  OIIO::ImageSpec spec_;
+  ImageHeader header_;
   PixelLayout layout_;
   bool alpha_added_ = false;
+  mutable std::mutex source_mutex_;               // the decoder and the writers may both ask for it
+  mutable std::unique_ptr<ImageSource> source_;  // null: a plain PNG, not opened through the module
 };
 
 struct WriteSettings {
@@ -68,7 +76,7 @@ struct WriteSettings {
 // One output file, written to a hidden temporary sibling and renamed into
 // place only by commit(); destroyed uncommitted, it leaves nothing behind.
 // 8- and 16-bit PNG goes through the parallel encoder (png_writer.h), every
-// other format through OpenImageIO.
+// other format through the OpenImageIO module.
 class FrameWriter {
  public:
   FrameWriter(const OutputFormat& format, const std::filesystem::path& target, const ImageReader& source,
@@ -84,8 +92,7 @@ class FrameWriter {
 
  private:
   std::unique_ptr<TemporaryFile> temp_;
-  std::unique_ptr<OIIO::ImageOutput> output_;  // null: PNG through write_png_parallel
-  OIIO::ImageSpec spec_;
+  std::unique_ptr<ImageSink> sink_;  // null: PNG through write_png_parallel
   PngMetadata png_;
   int png_level_ = 1;
 };

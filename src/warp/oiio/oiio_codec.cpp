@@ -1,0 +1,199 @@
+// The OpenImageIO side of image_codec.h, built as the module
+// libdeflect_oiio.so: what warp_io.cpp did through OpenImageIO directly
+// before the library was moved out of the binary's start-up.
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <string>
+
+#include "warp/image_codec.h"
+
+namespace deflect::warp {
+namespace {
+
+// OpenImageIO's messages can span lines and end in one; keep them to a line.
+std::string one_line(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s.empty() ? "unknown error" : s;
+}
+
+OIIO::TypeDesc oiio_type(SampleType t) {
+  switch (t) {
+    case SampleType::U8: return OIIO::TypeDesc::UINT8;
+    case SampleType::U16: return OIIO::TypeDesc::UINT16;
+    case SampleType::F32: return OIIO::TypeDesc::FLOAT;
+  }
+  return OIIO::TypeDesc::FLOAT;
+}
+
+// The in-memory type for a file: integers of 8 and 16 bits stay integers
+// (only when every channel has that type), anything else becomes float.
+SampleType memory_type(const OIIO::ImageSpec& spec) {
+  bool all_same = true;
+  for (const auto& t : spec.channelformats) all_same = all_same && t == spec.format;
+  if (all_same && spec.format == OIIO::TypeDesc::UINT8) return SampleType::U8;
+  if (all_same && spec.format == OIIO::TypeDesc::UINT16) return SampleType::U16;
+  return SampleType::F32;
+}
+
+class OiioSource final : public ImageSource {
+ public:
+  OiioSource(std::unique_ptr<OIIO::ImageInput> input) : input_(std::move(input)), spec_(input_->spec()) {
+    header_.width = spec_.width;
+    header_.height = spec_.height;
+    header_.channels = spec_.nchannels;
+    header_.alpha_channel = spec_.alpha_channel;
+    header_.type = memory_type(spec_);
+    header_.deep = spec_.deep;
+    header_.depth = spec_.depth;
+    header_.png = std::string(input_->format_name()) == "png";
+    if (const OIIO::ParamValue* icc = spec_.find_attribute("ICCProfile");
+        icc && icc->type().basetype == OIIO::TypeDesc::UINT8) {
+      const auto* bytes = static_cast<const unsigned char*>(icc->data());
+      header_.icc.assign(bytes, bytes + icc->type().numelements() * static_cast<std::size_t>(icc->nvalues()));
+    }
+    header_.srgb = spec_.get_string_attribute("oiio:ColorSpace") == "sRGB";
+  }
+
+  const ImageHeader& header() const override { return header_; }
+  // As in the file; read by writers while the decoder runs, never changed.
+  const OIIO::ImageSpec& spec() const { return spec_; }
+
+  bool read_rows(int y0, int y1, SampleType type, std::byte* data, std::size_t pixel_stride, std::size_t row_stride,
+                 std::string& error) override {
+    if (input_->read_scanlines(0, 0, spec_.y + y0, spec_.y + y1, spec_.z, 0, spec_.nchannels, oiio_type(type), data,
+                               static_cast<OIIO::stride_t>(pixel_stride), static_cast<OIIO::stride_t>(row_stride)))
+      return true;
+    error = one_line(input_->geterror());
+    return false;
+  }
+  void close() override { input_->close(); }
+
+ private:
+  std::unique_ptr<OIIO::ImageInput> input_;
+  OIIO::ImageSpec spec_;
+  ImageHeader header_;
+};
+
+// The output spec: the file's own type where the format can hold it (8 and
+// 16 bits stay, half stays half; PNG has no float, so 16-bit then, JPEG only
+// 8 bits), the input's channel names and carried attributes, and the metadata.
+OIIO::ImageSpec output_spec(const SinkRequest& r, const OIIO::ImageSpec& in) {
+  const PixelLayout& layout = r.layout;
+  OIIO::TypeDesc type = oiio_type(layout.type);
+  std::vector<OIIO::TypeDesc> channel_types;
+  if (layout.type == SampleType::F32) {
+    type = in.format;
+    channel_types = in.channelformats;
+    if (r.format == "png") type = OIIO::TypeDesc::UINT16, channel_types.clear();
+  }
+  if (r.format == "openexr" && layout.type == SampleType::U8) type = OIIO::TypeDesc::HALF;
+  if (r.format == "openexr" && layout.type == SampleType::U16) type = OIIO::TypeDesc::FLOAT;
+  if (r.format == "jpeg") type = OIIO::TypeDesc::UINT8, channel_types.clear();
+
+  OIIO::ImageSpec spec(layout.width, layout.height, layout.channels, type);
+  spec.channelnames = in.channelnames;
+  spec.channelnames.resize(static_cast<std::size_t>(in.nchannels));
+  spec.alpha_channel = in.alpha_channel;
+  if (r.alpha_added) {
+    spec.channelnames.push_back("A");
+    spec.alpha_channel = layout.channels - 1;
+    if (!channel_types.empty()) channel_types.push_back(in.format);
+  }
+  spec.channelformats = channel_types;
+  // Colour space and resolution survive; codec settings of the input do not.
+  for (const char* key : {"oiio:ColorSpace", "ICCProfile", "Orientation", "XResolution", "YResolution",
+                          "ResolutionUnit", "Copyright", "Artist", "ImageDescription"})
+    if (const OIIO::ParamValue* p = in.find_attribute(key)) {
+      // OpenImageIO 2.4's JPEG writer asserts on empty strings (IPTC): skip them.
+      if (p->type() == OIIO::TypeDesc::STRING && p->get_string().empty()) continue;
+      spec.attribute(key, p->type(), p->data());
+    }
+  spec.attribute("oiio:UnassociatedAlpha", 1);  // the values are written as they were read
+  for (const auto& [key, value] : r.metadata) spec.attribute(key, value);
+  // TIFF and JPEG writers keep only the attributes their formats define, so the
+  // deflect:* keys go into the image description there, one "key: value" a line.
+  if (r.format != "png" && r.format != "openexr") {
+    std::string description;
+    for (const auto& [key, value] : r.metadata)
+      if (key.rfind("deflect:", 0) == 0) description += key + ": " + value + "\n";
+    if (!description.empty()) spec.attribute("ImageDescription", description);
+  }
+  if (r.format == "png") {
+    spec.attribute("png:compressionLevel", r.png_level);
+    // The "sub" filter alone: adaptive filter selection costs more time than
+    // it saves space at low zlib levels.
+    spec.attribute("png:filter", 0x10);
+  }
+  return spec;
+}
+
+class OiioSink final : public ImageSink {
+ public:
+  OiioSink(std::unique_ptr<OIIO::ImageOutput> output, OIIO::ImageSpec spec)
+      : output_(std::move(output)), spec_(std::move(spec)) {}
+  ~OiioSink() override {
+    if (open_) output_->close();
+  }
+
+  bool open(const std::string& path, std::string& error) override {
+    open_ = output_->open(path, spec_);
+    if (!open_) error = one_line(output_->geterror());
+    return open_;
+  }
+  bool write_rows(int y0, int y1, SampleType type, const std::byte* data, std::size_t row_stride,
+                  std::string& error) override {
+    if (output_->write_scanlines(y0, y1, 0, oiio_type(type), data, OIIO::AutoStride,
+                                 static_cast<OIIO::stride_t>(row_stride)))
+      return true;
+    error = one_line(output_->geterror());
+    return false;
+  }
+  bool close(std::string& error) override {
+    open_ = false;
+    if (output_->close()) return true;
+    error = one_line(output_->geterror());
+    return false;
+  }
+
+ private:
+  std::unique_ptr<OIIO::ImageOutput> output_;
+  OIIO::ImageSpec spec_;
+  bool open_ = false;
+};
+
+class OiioCodec final : public ImageCodec {
+ public:
+  std::unique_ptr<ImageSource> open(const std::string& path, std::string& error) override {
+    // Keep straight alpha straight: by default OpenImageIO premultiplies on
+    // read and divides again on write, which is lossy for 8-bit values.
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto input = OIIO::ImageInput::open(path, &config);
+    if (!input) {
+      error = one_line(OIIO::geterror());
+      return nullptr;
+    }
+    return std::make_unique<OiioSource>(std::move(input));
+  }
+
+  std::unique_ptr<ImageSink> create_writer(const SinkRequest& request, const ImageSource& source,
+                                           std::string& error) override {
+    auto output = OIIO::ImageOutput::create(request.format);
+    if (!output) {
+      error = one_line(OIIO::geterror());
+      return nullptr;
+    }
+    return std::make_unique<OiioSink>(std::move(output),
+                                      output_spec(request, static_cast<const OiioSource&>(source).spec()));
+  }
+};
+
+}  // namespace
+}  // namespace deflect::warp
+
+extern "C" __attribute__((visibility("default"))) deflect::warp::ImageCodec* deflect_image_codec(int version) {
+  static deflect::warp::OiioCodec codec;
+  return version == deflect::warp::kImageCodecVersion ? &codec : nullptr;
+}
