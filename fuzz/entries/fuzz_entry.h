@@ -33,8 +33,8 @@ Outcome raw_volume(Input data);
 Outcome mesh(Input data);
 // `--deflector` texts, one per line, then the foldover check.
 Outcome deflector_arg(Input data);
-// An image file for `warp`, decoded through ImageReader (OpenImageIO, and
-// libpng directly for plain PNG files).
+// An image file for `warp`, decoded through ImageReader (the OpenImageIO
+// module, and libpng directly for plain PNG files).
 Outcome image(Input data);
 
 struct Target {

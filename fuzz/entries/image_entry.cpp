@@ -1,4 +1,5 @@
-// An input image for `deflect warp`: ImageReader opens it (OpenImageIO, with
+// An input image for `deflect warp`: ImageReader opens it (a plain PNG's
+// header through libpng, anything else through the OpenImageIO module, with
 // the size limits checked on the header) and decodes every row, which for a
 // plain PNG goes through libpng directly (png_reader). The extension is picked
 // from the first bytes, as a user's file would be named.
