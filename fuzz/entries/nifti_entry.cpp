@@ -1,5 +1,5 @@
 // NIfTI files through the reader the scene loader uses for a .nii "file",
-// with the default memory limit: a header may ask for anything.
+// under the entries' memory budget: a header may ask for anything.
 #include "scratch.h"
 #include "volume/volume_readers.h"
 

@@ -17,6 +17,14 @@ std::string joined_command_line(int argc, char** argv) {
   return line;
 }
 
+std::vector<std::pair<std::string, std::string>> provenance(const std::string& command_line,
+                                                            const std::string& scene_json) {
+  return {{"Software", std::string("deflect ") + DEFLECT_VERSION},
+          {"deflect:version", DEFLECT_VERSION},
+          {"deflect:command", command_line},
+          {"deflect:scene", scene_json}};
+}
+
 void add_scene_options(CLI::App& app, SceneArgs& args) {
   app.add_option("scene", args.scene, "Scene file (JSON, comments allowed)")->required();
   app.add_flag("--allow-foldover", args.allow_foldover,

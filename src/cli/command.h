@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "scene/scene_loader.h"
@@ -25,6 +26,11 @@ struct Subcommand {
 
 // The full command line, for output metadata.
 std::string joined_command_line(int argc, char** argv);
+
+// What every output image says of how it was made: "Software", "deflect:version",
+// "deflect:command" and "deflect:scene" (the scene as loaded, compact JSON).
+std::vector<std::pair<std::string, std::string>> provenance(const std::string& command_line,
+                                                            const std::string& scene_json);
 
 Subcommand add_render_command(CLI::App& parent, int argc, char** argv);
 Subcommand add_transform_command(CLI::App& parent);

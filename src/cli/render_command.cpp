@@ -49,10 +49,8 @@ int run_render(const RenderArgs& args, const std::string& command_line) {
     RenderStats stats;
     const Image image = render(loaded.scene, render_options, &stats);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::map<std::string, std::string> metadata = {{"Software", std::string("deflect ") + DEFLECT_VERSION},
-                                                   {"deflect:version", DEFLECT_VERSION},
-                                                   {"deflect:command", command_line},
-                                                   {"deflect:scene", loaded.json}};
+    const auto made = provenance(command_line, loaded.json);
+    std::map<std::string, std::string> metadata(made.begin(), made.end());
     if (stats.interrupted_by != 0)
       metadata["deflect:partial"] = fmt::format("interrupted by {} after {} of {} tiles of 16x16 pixels; the rest "
                                                 "is transparent black",

@@ -91,10 +91,7 @@ int run_warp(const WarpArgs& args, const std::string& command_line) {
       job.deflectors = std::move(from_scene);
     }
     for (const auto& w : check_foldover(job.deflectors, args.allow_foldover)) std::cerr << w << "\n";
-    job.write.metadata = {{"Software", std::string("deflect ") + DEFLECT_VERSION},
-                          {"deflect:version", DEFLECT_VERSION},
-                          {"deflect:command", command_line},
-                          {"deflect:scene", deflectors_json(job.deflectors)}};
+    job.write.metadata = provenance(command_line, deflectors_json(job.deflectors));
     const fs::path folder = job.output.has_parent_path() ? job.output.parent_path() : fs::path(".");
     if (!fs::is_directory(folder))
       throw InputError(fmt::format("{}: error: the output folder '{}' does not exist", args.output, folder.string()));

@@ -65,6 +65,21 @@ struct FlattenStats {
   bool truncated = false;  // the piece budget was hit; the bound may not hold
 };
 
+// One ray's flattening budget (a scene's max_pieces_per_ray), spent by its
+// curved parts in turn, so thousands of fields along a ray cannot multiply it.
+struct PieceBudget {
+  std::size_t left;
+  bool exhausted = false;
+
+  // The pieces the next part may use: a spent budget still gives one chord,
+  // coarse, so the ray goes on.
+  std::size_t grant() const { return left > 1 ? left : 1; }
+  void spend(const FlattenStats& part) {
+    left -= part.pieces < left ? part.pieces : left;
+    exhausted = exhausted || part.truncated;
+  }
+};
+
 class PartFlattener;
 
 class CurvedRay {

@@ -55,7 +55,6 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
   const Tolerance tolerance = scene.flattening_tolerance();
   const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
 
-  std::atomic<std::size_t> tiles_done{0};
   std::atomic<std::size_t> volume_truncated{0};  // volume legs of rays that ran out of pieces
   ProgressBar progress(static_cast<std::size_t>(tiles_x) * tiles_y, options.progress);
   const auto render_tile = [&](int tile) {
@@ -90,7 +89,6 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
         for (int c = 0; c < 3; ++c) px[c] = static_cast<float>(sum[c] / spp);
         px[3] = static_cast<float>(covered) / static_cast<float>(spp);
       }
-    tiles_done.fetch_add(1, std::memory_order_relaxed);
     progress.advance();
   };
 
@@ -105,7 +103,7 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
   if (stopped && !options.keep_partial) throw Interrupted(interrupt_signal());
   if (stats) {
     stats->truncated_rays = tracer.truncated_rays() + volume_truncated.load();
-    stats->tiles_done = tiles_done.load();
+    stats->tiles_done = progress.done();
     stats->tiles_total = static_cast<std::size_t>(tiles_x) * tiles_y;
     stats->interrupted_by = stopped ? interrupt_signal() : 0;
   }

@@ -93,8 +93,7 @@ std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_chord(const Ra
 std::optional<SurfaceHit> Tracer::hit_on_curved_part(const CurvedRay& curved, const RayPart& part,
                                                      const Tolerance& tolerance, bool refine,
                                                      PieceBudget& budget) const {
-  // A spent budget still gives each later part one chord: coarse, but the ray goes on.
-  PartFlattener curve(curved, part, tolerance, std::max<std::size_t>(budget.left, 1), &targets_);
+  PartFlattener curve(curved, part, tolerance, budget.grant(), &targets_);
   std::optional<SurfaceHit> result;
   for (PolylineVertex a = curve.vertex(); curve.next(); a = curve.vertex()) {
     if (curve.clear()) continue;  // no object's box comes near this stretch of the curve
@@ -121,8 +120,7 @@ std::optional<SurfaceHit> Tracer::hit_on_curved_part(const CurvedRay& curved, co
     result = SurfaceHit{t, hit->second, curved.ray().at(t), curve.point(t), tangent, true};
     break;
   }
-  budget.left -= std::min(budget.left, curve.stats().pieces);
-  budget.exhausted = budget.exhausted || curve.stats().truncated;
+  budget.spend(curve.stats());
   return result;
 }
 

@@ -44,12 +44,6 @@ class Tracer {
   std::size_t truncated_rays() const { return truncated_.load(std::memory_order_relaxed); }
 
  private:
-  // What is left of one ray's flattening budget (max_pieces_per_ray) as its
-  // curved parts spend it, so thousands of fields along a ray cannot multiply it.
-  struct PieceBudget {
-    std::size_t left;
-    bool exhausted = false;
-  };
   // The first hit on a curved part; with `refine` false, the chord's hit as it stands.
   std::optional<SurfaceHit> hit_on_curved_part(const CurvedRay& curved, const RayPart& part,
                                                const Tolerance& tolerance, bool refine, PieceBudget& budget) const;

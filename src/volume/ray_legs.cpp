@@ -1,6 +1,5 @@
 #include "volume/ray_legs.h"
 
-#include <algorithm>
 #include <limits>
 
 namespace deflect {
@@ -15,7 +14,7 @@ RayLegStats build_ray_legs(const DeflectorField& field, const Ray& ray, double t
   }
   const CurvedRay curved(field, ray, {0.0, t_end}, scratch.curved);
   double s = 0;
-  std::size_t pieces_left = max_pieces;  // one budget for the whole ray, as for surfaces
+  PieceBudget budget{max_pieces};  // one budget for the whole ray, as for surfaces
   for (const RayPart& part : curved.parts()) {
     if (!part.curved) {
       const double length = part.range.hi - part.range.lo;
@@ -25,16 +24,14 @@ RayLegStats build_ray_legs(const DeflectorField& field, const Ray& ray, double t
     }
     auto& poly = scratch.polyline;
     poly.clear();
-    // A spent budget still gives each later part one chord.
-    const FlattenStats part_stats = curved.flatten(part, tolerance, std::max<std::size_t>(pieces_left, 1), poly);
-    stats.truncated |= part_stats.truncated;
-    pieces_left -= std::min(pieces_left, part_stats.pieces);
+    budget.spend(curved.flatten(part, tolerance, budget.grant(), poly));
     for (std::size_t k = 0; k + 1 < poly.size(); ++k) {
       const double length = deflect::length(poly[k + 1].q - poly[k].q);
       out.push_back({poly[k].t, poly[k + 1].t, poly[k].q, poly[k + 1].q, s, length, true});
       s += length;
     }
   }
+  stats.truncated = budget.exhausted;
   return stats;
 }
 

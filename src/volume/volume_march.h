@@ -147,103 +147,21 @@ struct SampleBatch {
 };
 
 // skip(brick) -> bool; keep(x, y, z) -> bool; flush(SampleBatch&) -> bool (false stops the march).
+// The lattice is march_volume's own, so the samples are the same.
 template <typename Skip, typename Keep, typename Flush>
 void march_volume_batched(const SceneVolume& volume, const Bounds& region, const std::vector<RayLeg>& legs,
                           const Ray& ray, SampleBatch& batch, Skip&& skip, Keep&& keep, Flush&& flush) {
-  const VolumeGrid& grid = volume.grid();
-  const BrickMap& bricks = volume.bricks();
-  const Affine3& to_index = grid.world_to_index();
-  const Vec3 extent = grid.index_extent();
-  const Bounds& box = region;
   batch.count = 0;
-  if (box.is_empty()) return;
-  const double h = volume.world_step();
-  const float ex = static_cast<float>(extent[0]), ey = static_cast<float>(extent[1]), ez = static_cast<float>(extent[2]);
-  const Ray index_ray{to_index.apply(ray.origin), to_index.apply_direction(ray.direction)};
-  const RayLeg* previous = nullptr;
-  Vec3 previous_end;
-  constexpr int kSize = SampleBatch::kSize;
   // Writes the sample into the next slot and keeps it there only if keep() says so.
-  const auto add = [&](float x, float y, float z, double t, const RayLeg* leg) __attribute__((always_inline)) {
+  march_volume(volume, region, legs, ray, skip, [&](const MarchSample& s) __attribute__((always_inline)) {
     const int n = batch.count;
-    batch.x[n] = x, batch.y[n] = y, batch.z[n] = z, batch.t[n] = t, batch.leg[n] = leg;
-    batch.count = n + (keep(x, y, z) ? 1 : 0);
-    if (batch.count < kSize) return true;
+    batch.x[n] = s.x, batch.y[n] = s.y, batch.z[n] = s.z, batch.t[n] = s.t, batch.leg[n] = s.leg;
+    batch.count = n + (keep(s.x, s.y, s.z) ? 1 : 0);
+    if (batch.count < SampleBatch::kSize) return true;
     const bool go_on = flush(batch);
-    batch.count = 0;
+    batch.count = 0;  // after a stop too: nothing is left to flush below
     return go_on;
-  };
-
-  for (const RayLeg& leg : legs) {
-    Vec3 p0, dp;
-    double dt_ds = 1.0;
-    if (!leg.curved) {
-      p0 = index_ray.at(leg.t0);
-      dp = index_ray.direction;
-      previous = nullptr;
-    } else {
-      p0 = previous && previous->t1 == leg.t0 ? previous_end : to_index.apply(leg.q0);
-      previous_end = to_index.apply(leg.q1);
-      previous = &leg;
-      if (!(leg.length > 0)) continue;
-      dp = (previous_end - p0) / leg.length;
-      dt_ds = (leg.t1 - leg.t0) / leg.length;
-    }
-    Interval inside{0.0, leg.length};
-    if (!leg.curved || !box_holds(box, p0) || !box_holds(box, previous_end)) {
-      inside = box.clip({p0, dp}, inside);
-      if (!(inside.lo < inside.hi)) continue;
-    }
-    const double u_end = inside.hi;
-    double k = std::ceil((leg.s0 + inside.lo) / h - 0.5);
-
-    if (leg.curved) {
-      for (double u = (k + 0.5) * h - leg.s0; u < u_end; u += h) {
-        const float x = std::clamp(static_cast<float>(p0[0] + dp[0] * u), 0.0f, ex);
-        const float y = std::clamp(static_cast<float>(p0[1] + dp[1] * u), 0.0f, ey);
-        const float z = std::clamp(static_cast<float>(p0[2] + dp[2] * u), 0.0f, ez);
-        if (skip(bricks.brick_of(x, y, z))) continue;
-        if (!add(x, y, z, leg.t0 + u * dt_ds, &leg)) return;
-      }
-      continue;
-    }
-    Vec3 p = p0 + dp * inside.lo;
-    for (int a = 0; a < 3; ++a) p[a] = std::clamp(p[a], 0.0, extent[a]);
-    std::array<int, 3> cell = bricks.brick_coords(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]));
-    double next[3], delta[3];
-    int dir[3];
-    for (int a = 0; a < 3; ++a) {
-      const double lo = cell[a] * BrickMap::kBrick;
-      dir[a] = dp[a] > 0 ? 1 : dp[a] < 0 ? -1 : 0;
-      next[a] = dir[a] > 0   ? inside.lo + (lo + BrickMap::kBrick - p[a]) / dp[a]
-                : dir[a] < 0 ? inside.lo + (lo - p[a]) / dp[a]
-                             : std::numeric_limits<double>::infinity();
-      delta[a] = dir[a] != 0 ? BrickMap::kBrick / std::abs(dp[a]) : 0.0;
-    }
-    const auto& count = bricks.bricks();
-    const float step = static_cast<float>(h);
-    const float dx = static_cast<float>(dp[0]) * step, dy = static_cast<float>(dp[1]) * step,
-                dz = static_cast<float>(dp[2]) * step;
-    for (;;) {
-      const int axis = next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
-      const double u_exit = std::min(next[axis], u_end);
-      const double last = std::ceil((leg.s0 + u_exit) / h - 0.5) - 1.0;
-      if (k <= last && !skip(bricks.brick_index(cell))) {
-        // The same float steps as march_volume, so the samples are the same.
-        double u = (k + 0.5) * h - leg.s0;
-        float x = static_cast<float>(p0[0] + dp[0] * u), y = static_cast<float>(p0[1] + dp[1] * u),
-              z = static_cast<float>(p0[2] + dp[2] * u);
-        for (; k <= last; k += 1.0, u += h, x += dx, y += dy, z += dz)
-          if (!add(std::clamp(x, 0.0f, ex), std::clamp(y, 0.0f, ey), std::clamp(z, 0.0f, ez), leg.t0 + u * dt_ds, &leg))
-            return;
-      }
-      k = std::max(k, last + 1.0);
-      if (!(u_exit < u_end)) break;
-      cell[axis] += dir[axis];
-      if (cell[axis] < 0 || cell[axis] >= count[axis]) break;
-      next[axis] += delta[axis];
-    }
-  }
+  });
   if (batch.count > 0) flush(batch);
 }
 
