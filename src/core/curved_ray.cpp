@@ -186,23 +186,14 @@ double CurvedRay::piece_bound(double t0, double t1) const {
   return accel;
 }
 
-bool CurvedRay::piece_meets(const std::vector<TargetBox>& boxes) const {
+bool CurvedRay::piece_meets(const HitTargets& targets) const {
   auto& ball = scratch_.ball;
   if (!ball.known) {
     const Vec3 mid = ray_.at(0.5 * (ball.t0 + ball.t1));
     ball.center = ball.straight ? mid : field_.deflectors()[ball.first].transform(mid);
     ball.known = true;
   }
-  for (const TargetBox& b : boxes) {
-    double d2 = 0;
-    for (int i = 0; i < 3; ++i) {
-      const double below = b.lo[i] - ball.center[i], above = ball.center[i] - b.hi[i];
-      const double gap = std::max({below, above, 0.0});
-      d2 += gap * gap;
-    }
-    if (d2 <= ball.radius * ball.radius) return true;
-  }
-  return false;
+  return targets.may_touch_ball(ball.center, ball.radius);
 }
 
 FlattenStats CurvedRay::flatten(const RayPart& part, const Tolerance& tolerance,
@@ -214,7 +205,7 @@ FlattenStats CurvedRay::flatten(const RayPart& part, const Tolerance& tolerance,
 }
 
 PartFlattener::PartFlattener(const CurvedRay& ray, const RayPart& part, const Tolerance& tolerance,
-                             std::size_t max_pieces, const std::vector<TargetBox>* targets)
+                             std::size_t max_pieces, const HitTargets* targets)
     : ray_(ray),
       part_(part),
       tolerance_(tolerance),
