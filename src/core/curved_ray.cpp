@@ -214,6 +214,7 @@ PartFlattener::PartFlattener(const CurvedRay& ray, const RayPart& part, const To
       step_(part.range.length()) {
   ray_.collect_candidates(part_);
   vertex_ = {part_.range.lo, point(part_.range.lo)};
+
 }
 
 // T_all in index order, each deflector acting if it holds the point as the
@@ -230,10 +231,13 @@ Vec3 PartFlattener::point(double t) const {
 }
 
 // One chord [t, t1], accepted when the bound M over that very range gives
-// (t1 - t)^2 M / 8 <= eps, the interpolation error of a C1, piecewise C2 curve.
-// A failed trial shrinks to the length its own bound allows (or halves), and
-// the next chord starts from the length the last bound allowed, so most chords
-// take one or two bound evaluations and come out near the longest the bound permits.
+// (t1 - t)^2 M / 8 <= eps, the interpolation error of a C1, piecewise C2 curve,
+// or, with targets, when its ball provably misses them. A failed trial that is
+// not clear takes the chord its own bound allows (a bound over [t, t1] holds on
+// any part of it) if that is at least half the trial; otherwise it halves and
+// bounds again, since a bound over a long range picks up the worst curvature
+// anywhere on it. The next chord starts from the length the last bound
+// allowed, so most chords take one or two bound evaluations.
 bool PartFlattener::next() {
   const double t = vertex_.t, hi = part_.range.hi;
   if (!(t < hi)) return false;
@@ -250,7 +254,7 @@ bool PartFlattener::next() {
     ++stats_.bounds;
     fit = m > 0 ? std::sqrt(8.0 * eps / m) : std::numeric_limits<double>::infinity();
     if (h <= fit) break;
-    // The chord joins two points of the curve, so it lies in the ball too.
+    // The chord joins two points of the curve, so it lies in the piece's ball too.
     if (targets_ && !ray_.piece_meets(*targets_)) {
       clear_ = true;
       fit = 4.0 * h;  // room to grow: the next stretch may be clear as well
@@ -260,7 +264,14 @@ bool PartFlattener::next() {
       stats_.truncated = true;
       break;
     }
-    h = fit > 0.5 * h ? 0.999 * fit : 0.5 * h;
+    if (fit > 0.5 * h) {
+      // The vertex's deflectors need no update either: those that can act on
+      // the shorter piece are among the longer one's.
+      h = 0.999 * fit;
+      t1 = t + h;
+      break;
+    }
+    h = 0.5 * h;
     t1 = t + h;
   }
   step_ = std::min(fit, 4.0 * h);

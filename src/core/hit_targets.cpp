@@ -23,7 +23,7 @@ bool boxes_overlap(const Vec3& lo, const Vec3& hi, const TargetBox& b) {
 
 }  // namespace
 
-bool HitTargets::may_touch_box(const Vec3& lo, const Vec3& hi) const {
+bool HitTargets::may_touch_box_in_full(const Vec3& lo, const Vec3& hi) const {
   if (grid.contains(lo, hi)) {
     if (grid.any_marked(lo, hi)) return true;
     return std::any_of(ungridded.begin(), ungridded.end(), [&](const TargetBox& b) { return boxes_overlap(lo, hi, b); });
@@ -33,10 +33,9 @@ bool HitTargets::may_touch_box(const Vec3& lo, const Vec3& hi) const {
   return std::any_of(boxes.begin(), boxes.end(), [&](const TargetBox& b) { return boxes_overlap(lo, hi, b); });
 }
 
-bool HitTargets::may_touch_ball(const Vec3& center, double radius) const {
+bool HitTargets::may_touch_ball_in_full(const Vec3& center, double radius) const {
   const Vec3 r = splat<3>(radius);
   const Vec3 lo = center - r, hi = center + r;
-  // The ball's box holds the ball: a box clear of every marked cell is a clear ball.
   if (grid.contains(lo, hi)) {
     if (grid.any_marked(lo, hi)) return true;
     return std::any_of(ungridded.begin(), ungridded.end(),

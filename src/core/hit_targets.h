@@ -16,15 +16,28 @@ struct TargetBox {
   Vec3 lo, hi;
 };
 
-struct HitTargets {
+class HitTargets {
+ public:
   std::vector<TargetBox> boxes;       // every object's box
   OccupancyGrid grid;                 // inside its region: the cells the gridded objects touch
   std::vector<TargetBox> ungridded;   // the boxes of objects the grid does not hold
 
   // Whether the box [lo, hi] may touch something that can be hit (false only if provably not).
-  bool may_touch_box(const Vec3& lo, const Vec3& hi) const;
+  bool may_touch_box(const Vec3& lo, const Vec3& hi) const {
+    if (ungridded.empty() && grid.contains(lo, hi)) return grid.any_marked(lo, hi);  // the common case, inline
+    return may_touch_box_in_full(lo, hi);
+  }
   // Whether the ball may touch something that can be hit (false only if provably not).
-  bool may_touch_ball(const Vec3& center, double radius) const;
+  // The ball's box holds the ball: a box clear of every marked cell is a clear ball.
+  bool may_touch_ball(const Vec3& center, double radius) const {
+    const Vec3 r = splat<3>(radius);
+    if (ungridded.empty() && grid.contains(center - r, center + r)) return grid.any_marked(center - r, center + r);
+    return may_touch_ball_in_full(center, radius);
+  }
+
+ private:
+  bool may_touch_box_in_full(const Vec3& lo, const Vec3& hi) const;
+  bool may_touch_ball_in_full(const Vec3& center, double radius) const;
 };
 
 // The distance test of a ball against one box.

@@ -17,16 +17,6 @@ OccupancyGrid::OccupancyGrid(const Vec3& lo, const Vec3& hi, double cell, int ma
   marks_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2], 0);
 }
 
-int OccupancyGrid::index(double x, int axis) const {
-  const double f = std::floor((x - lo_[axis]) * inv_size_[axis]);
-  if (!(f > 0)) return 0;
-  return f >= n_[axis] ? n_[axis] - 1 : static_cast<int>(f);
-}
-
-std::size_t OccupancyGrid::flat(int i, int j, int k) const {
-  return (static_cast<std::size_t>(i) * (n_[1] + 1) + j) * (n_[2] + 1) + k;
-}
-
 void OccupancyGrid::mark(const Vec3& lo, const Vec3& hi) {
   int from[3], to[3];
   for (int a = 0; a < 3; ++a) {
@@ -58,22 +48,6 @@ void OccupancyGrid::seal() {
       }
   marks_.clear();
   marks_.shrink_to_fit();
-}
-
-bool OccupancyGrid::contains(const Vec3& lo, const Vec3& hi) const {
-  if (prefix_.empty()) return false;
-  for (int a = 0; a < 3; ++a)
-    if (!(lo[a] >= lo_[a] && hi[a] <= hi_[a])) return false;
-  return true;
-}
-
-bool OccupancyGrid::any_marked(const Vec3& lo, const Vec3& hi) const {
-  const int i0 = index(lo[0], 0), j0 = index(lo[1], 1), k0 = index(lo[2], 2);
-  const int i1 = index(hi[0], 0) + 1, j1 = index(hi[1], 1) + 1, k1 = index(hi[2], 2) + 1;
-  const std::uint32_t count = prefix_[flat(i1, j1, k1)] - prefix_[flat(i0, j1, k1)] - prefix_[flat(i1, j0, k1)] -
-                              prefix_[flat(i1, j1, k0)] + prefix_[flat(i0, j0, k1)] + prefix_[flat(i0, j1, k0)] +
-                              prefix_[flat(i1, j0, k0)] - prefix_[flat(i0, j0, k0)];
-  return count != 0;
 }
 
 }  // namespace deflect
