@@ -182,17 +182,17 @@ TEST(CurvedRay, ClearChordsKeepTheCurveOutsideTheTargets) {
   for (int trial = 0; trial < 60; ++trial) {
     const auto ds = random_field(rng, 6, 1.0, 0.64);
     const DeflectorField field(ds);
-    HitTargets targets;
+    std::vector<TargetBox> targets;
     for (int k = 0; k < 2; ++k) {
       const Vec3 c{{u(rng), u(rng), u(rng)}}, e = splat<3>(size(rng));
-      targets.boxes.push_back({c - e, c + e});
+      targets.push_back({c - e, c + e});
     }
     const Ray ray{random_unit(rng) * -6.0, {}};
     const Ray aimed{ray.origin, normalize(Vec3{{0, 0, 0}} - ray.origin + random_unit(rng) * 0.5)};
     CurvedRayScratch scratch;
     const CurvedRay curved(field, aimed, {0.0, 12.0}, scratch);
     const auto inside = [&](const Vec3& p) {
-      for (const auto& b : targets.boxes)
+      for (const auto& b : targets)
         if (p[0] >= b.lo[0] && p[1] >= b.lo[1] && p[2] >= b.lo[2] && p[0] <= b.hi[0] && p[1] <= b.hi[1] &&
             p[2] <= b.hi[2])
           return true;

@@ -186,14 +186,23 @@ double CurvedRay::piece_bound(double t0, double t1) const {
   return accel;
 }
 
-bool CurvedRay::piece_meets(const HitTargets& targets) const {
+bool CurvedRay::piece_meets(const std::vector<TargetBox>& boxes) const {
   auto& ball = scratch_.ball;
   if (!ball.known) {
     const Vec3 mid = ray_.at(0.5 * (ball.t0 + ball.t1));
     ball.center = ball.straight ? mid : field_.deflectors()[ball.first].transform(mid);
     ball.known = true;
   }
-  return targets.may_touch_ball(ball.center, ball.radius);
+  for (const TargetBox& b : boxes) {
+    double d2 = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double below = b.lo[i] - ball.center[i], above = ball.center[i] - b.hi[i];
+      const double gap = std::max({below, above, 0.0});
+      d2 += gap * gap;
+    }
+    if (d2 <= ball.radius * ball.radius) return true;
+  }
+  return false;
 }
 
 FlattenStats CurvedRay::flatten(const RayPart& part, const Tolerance& tolerance,
@@ -205,7 +214,7 @@ FlattenStats CurvedRay::flatten(const RayPart& part, const Tolerance& tolerance,
 }
 
 PartFlattener::PartFlattener(const CurvedRay& ray, const RayPart& part, const Tolerance& tolerance,
-                             std::size_t max_pieces, const HitTargets* targets)
+                             std::size_t max_pieces, const std::vector<TargetBox>* targets)
     : ray_(ray),
       part_(part),
       tolerance_(tolerance),
@@ -214,7 +223,6 @@ PartFlattener::PartFlattener(const CurvedRay& ray, const RayPart& part, const To
       step_(part.range.length()) {
   ray_.collect_candidates(part_);
   vertex_ = {part_.range.lo, point(part_.range.lo)};
-
 }
 
 // T_all in index order, each deflector acting if it holds the point as the
@@ -231,13 +239,12 @@ Vec3 PartFlattener::point(double t) const {
 }
 
 // One chord [t, t1], accepted when the bound M over that very range gives
-// (t1 - t)^2 M / 8 <= eps, the interpolation error of a C1, piecewise C2 curve,
-// or, with targets, when its ball provably misses them. A failed trial that is
-// not clear takes the chord its own bound allows (a bound over [t, t1] holds on
-// any part of it) if that is at least half the trial; otherwise it halves and
-// bounds again, since a bound over a long range picks up the worst curvature
-// anywhere on it. The next chord starts from the length the last bound
-// allowed, so most chords take one or two bound evaluations.
+// (t1 - t)^2 M / 8 <= eps, the interpolation error of a C1, piecewise C2 curve.
+// A failed trial that is not clear takes the chord its own bound allows if
+// that is at least half the trial; otherwise it halves and bounds again, since
+// a bound over a long range picks up the worst curvature anywhere on it. The
+// next chord starts from the length the last bound allowed, so most chords
+// take one or two bound evaluations and come out near the longest the bound permits.
 bool PartFlattener::next() {
   const double t = vertex_.t, hi = part_.range.hi;
   if (!(t < hi)) return false;
@@ -254,7 +261,7 @@ bool PartFlattener::next() {
     ++stats_.bounds;
     fit = m > 0 ? std::sqrt(8.0 * eps / m) : std::numeric_limits<double>::infinity();
     if (h <= fit) break;
-    // The chord joins two points of the curve, so it lies in the piece's ball too.
+    // The chord joins two points of the curve, so it lies in the ball too.
     if (targets_ && !ray_.piece_meets(*targets_)) {
       clear_ = true;
       fit = 4.0 * h;  // room to grow: the next stretch may be clear as well
@@ -265,8 +272,9 @@ bool PartFlattener::next() {
       break;
     }
     if (fit > 0.5 * h) {
-      // The vertex's deflectors need no update either: those that can act on
-      // the shorter piece are among the longer one's.
+      // The bound over [t, t1] holds on any part of it, so the chord it allows
+      // needs no bound of its own; nor do the vertex's deflectors change: those
+      // that can act on the shorter piece are among the longer one's.
       h = 0.999 * fit;
       t1 = t + h;
       break;

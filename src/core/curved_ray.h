@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "core/deflector_field.h"
-#include "core/hit_targets.h"
 #include "core/tolerance.h"
 
 namespace deflect {
@@ -52,6 +51,12 @@ struct CurvedRayScratch {
   } ball;
   std::vector<std::uint32_t> stamp;   // per deflector: last closure that visited it
   std::uint32_t epoch = 0;
+};
+
+// Where something can be hit, for a flattener that feeds ray queries: a chord
+// whose curve provably stays clear of every box need not meet the tolerance.
+struct TargetBox {
+  Vec3 lo, hi;
 };
 
 struct FlattenStats {
@@ -102,8 +107,8 @@ class CurvedRay {
   // The bound over [t0, t1] for the collected candidates; leaves in
   // scratch.active the deflectors that can act there, in index order.
   double piece_bound(double t0, double t1) const;
-  // Whether the ball holding the last bounded piece's image may meet a target.
-  bool piece_meets(const HitTargets& targets) const;
+  // Whether the ball holding the last bounded piece's image meets one of the boxes.
+  bool piece_meets(const std::vector<TargetBox>& boxes) const;
 
   const DeflectorField& field_;
   Ray ray_;
@@ -115,18 +120,18 @@ class CurvedRay {
 // the bound allows, each one checked against the bound over its own range.
 // One flattener per CurvedRay at a time: they share its scratch buffers.
 //
-// With `targets`, a trial chord whose image provably misses every target is taken
+// With `targets`, a trial chord whose image provably misses every box is taken
 // whatever its curvature, and marked clear: nothing can be hit along it, so the
 // caller need not query it. Such polylines are for hit queries only.
 class PartFlattener {
  public:
   PartFlattener(const CurvedRay& ray, const RayPart& part, const Tolerance& tolerance, std::size_t max_pieces,
-                const HitTargets* targets = nullptr);
+                const std::vector<TargetBox>* targets = nullptr);
 
   const PolylineVertex& vertex() const { return vertex_; }
   // Moves to the next vertex; false once the part's end was reached.
   bool next();
-  // The chord that ends at vertex() misses every target (and so does the curve there).
+  // The chord that ends at vertex() misses every target box (and so does the curve there).
   bool clear() const { return clear_; }
   const FlattenStats& stats() const { return stats_; }
   // q(t), walking only the part's candidates for t inside the part.
@@ -137,7 +142,7 @@ class PartFlattener {
   RayPart part_;
   Tolerance tolerance_;
   std::size_t max_pieces_;
-  const HitTargets* targets_;
+  const std::vector<TargetBox>* targets_;
   double step_;  // the next chord's trial length
   bool clear_ = false;
   PolylineVertex vertex_;

@@ -3,7 +3,6 @@
 // straight ray. The curved-ray code is built on it, so analytic shapes, implicit
 // surfaces, CSG and (later) meshes are traced alike. Shapes form an open set
 // (meshes, volumes and CSG nest), hence a virtual interface rather than a variant.
-#include <functional>
 #include <memory>
 #include <optional>
 
@@ -36,14 +35,6 @@ class Shape {
   // Shapes whose normal depends on the primitive hit (meshes, with interpolated
   // normals) re-derive it from the ray; the rest use normal(p).
   virtual Vec3 normal_at(const Ray& ray, double t) const { return normal(ray.at(t)); }
-  // Boxes that together hold every point where intersect() can report a hit,
-  // at least those that meet `region`: as fine as the shape can say cheaply.
-  // The tracer marks them in an occupancy grid, so that curved rays see the air
-  // inside a bounding box. The default is bounds() itself.
-  virtual void for_each_part_box(const Bounds& region, const std::function<void(const Bounds&)>& visit) const {
-    (void)region;
-    visit(bounds());
-  }
 };
 
 using ShapePtr = std::unique_ptr<Shape>;

@@ -71,8 +71,8 @@ MeshShape::MeshShape(TriangleMesh mesh) : mesh_(std::move(mesh)) {
   const RTCDevice device = embree_device();
   bounds_ = mesh_.bounds();
   // The BVH holds float vertices, a rounding error away from the doubles.
-  pad_ = 1e-6 * (1.0 + length(bounds_.hi - bounds_.lo) + std::max(length(bounds_.lo), length(bounds_.hi)));
-  const Vec3 pad = splat<3>(pad_);
+  const Vec3 pad = splat<3>(1e-6 * (1.0 + length(bounds_.hi - bounds_.lo) +
+                                    std::max(length(bounds_.lo), length(bounds_.hi))));
   bounds_.lo = bounds_.lo - pad;
   bounds_.hi = bounds_.hi + pad;
 
@@ -122,19 +122,6 @@ std::optional<MeshShape::Hit> MeshShape::first_hit(const Ray& ray, Interval rang
   rtcIntersect1(scene_, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   return Hit{std::clamp(static_cast<double>(rh.ray.tfar), range.lo, range.hi), rh.hit.primID, rh.hit.u, rh.hit.v};
-}
-
-void MeshShape::for_each_part_box(const Bounds& region, const std::function<void(const Bounds&)>& visit) const {
-  const Vec3 pad = splat<3>(pad_);
-  for (const auto& tri : mesh_.triangles) {
-    Bounds b;
-    for (int k = 0; k < 3; ++k) b.extend(mesh_.positions[tri[k]]);
-    b.lo = b.lo - pad, b.hi = b.hi + pad;
-    if (b.lo[0] > region.hi[0] || b.lo[1] > region.hi[1] || b.lo[2] > region.hi[2] || b.hi[0] < region.lo[0] ||
-        b.hi[1] < region.lo[1] || b.hi[2] < region.lo[2])
-      continue;
-    visit(b);
-  }
 }
 
 Vec3 MeshShape::interpolated_normal(std::uint32_t triangle, double u, double v) const {

@@ -37,8 +37,6 @@ class MeshShape final : public Shape {
   // Meshes may be open, so the sign is unreliable: the tracer refines curved
   // hits by shrinking chords instead.
   bool has_signed_distance() const override { return false; }
-  // Each triangle's box, padded as bounds() is for the BVH's float vertices.
-  void for_each_part_box(const Bounds& region, const std::function<void(const Bounds&)>& visit) const override;
 
   const TriangleMesh& mesh() const { return mesh_; }
   // The committed Embree scene, for benchmarks that call Embree directly.
@@ -60,7 +58,6 @@ class MeshShape final : public Shape {
 
   TriangleMesh mesh_;
   Bounds bounds_;
-  double pad_ = 0;  // what bounds() and the triangle boxes add for the float vertices
   RTCScene scene_ = nullptr;
 };
 

@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "render/scene_targets.h"
-
 namespace deflect {
 
-Tracer::Tracer(const Scene& scene) : scene_(scene), targets_(scene_hit_targets(scene)) {}
+Tracer::Tracer(const Scene& scene) : scene_(scene) {
+  targets_.reserve(scene_.objects.size());
+  for (const SceneObject& o : scene_.objects) targets_.push_back({o.bounds.lo, o.bounds.hi});
+}
 
 std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_objects(const Ray& ray,
                                                                           Interval range) const {
@@ -66,17 +67,12 @@ bool Tracer::occluded(const Ray& ray, Interval range, const Tolerance& tolerance
   return blocked;
 }
 
-// intersect_objects for a chord from piece.origin to `end`: the box tests are
-// on the chord's own extent (a chord is short, so this rejects about as much as
-// the slab test, without its divisions), first against the occupancy grid.
+// intersect_objects for a chord from piece.origin to `end`: the box test is on
+// the chord's own extent (a chord is short, so this rejects about as much as
+// the slab test, without its divisions).
 std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_chord(const Ray& piece, const Vec3& end,
                                                                         Interval range) const {
   const Vec3 lo = min(piece.origin, end), hi = max(piece.origin, end);
-  // The query the shapes see is this chord in float, its range widened by a
-  // few float steps: well inside a millionth of its length and position.
-  const double slack = 1e-6 * (range.hi + std::max({std::abs(lo[0]), std::abs(lo[1]), std::abs(lo[2]),
-                                                     std::abs(hi[0]), std::abs(hi[1]), std::abs(hi[2])}));
-  if (!targets_.may_touch_box(lo - splat<3>(slack), hi + splat<3>(slack))) return std::nullopt;
   std::optional<std::pair<double, std::uint32_t>> best;
   for (std::uint32_t i = 0; i < scene_.objects.size(); ++i) {
     const SceneObject& o = scene_.objects[i];

@@ -53,7 +53,7 @@ class Tracer {
   double refine_by_chords(const PartFlattener& curve, const Shape& shape, double t, double window) const;
 
   const Scene& scene_;
-  HitTargets targets_;  // where things can be hit: curved stretches clear of them need no chords
+  std::vector<TargetBox> targets_;  // the objects' boxes: curved stretches clear of them need no chords
   mutable std::atomic<std::size_t> truncated_{0};
 };
 
