@@ -240,8 +240,10 @@ Vec3 PartFlattener::point(double t) const {
 
 // One chord [t, t1], accepted when the bound M over that very range gives
 // (t1 - t)^2 M / 8 <= eps, the interpolation error of a C1, piecewise C2 curve.
-// A failed trial shrinks to the length its own bound allows (or halves), and
-// the next chord starts from the length the last bound allowed, so most chords
+// A failed trial that is not clear takes the chord its own bound allows if
+// that is at least half the trial; otherwise it halves and bounds again, since
+// a bound over a long range picks up the worst curvature anywhere on it. The
+// next chord starts from the length the last bound allowed, so most chords
 // take one or two bound evaluations and come out near the longest the bound permits.
 bool PartFlattener::next() {
   const double t = vertex_.t, hi = part_.range.hi;
@@ -269,7 +271,15 @@ bool PartFlattener::next() {
       stats_.truncated = true;
       break;
     }
-    h = fit > 0.5 * h ? 0.999 * fit : 0.5 * h;
+    if (fit > 0.5 * h) {
+      // The bound over [t, t1] holds on any part of it, so the chord it allows
+      // needs no bound of its own; nor do the vertex's deflectors change: those
+      // that can act on the shorter piece are among the longer one's.
+      h = 0.999 * fit;
+      t1 = t + h;
+      break;
+    }
+    h = 0.5 * h;
     t1 = t + h;
   }
   step_ = std::min(fit, 4.0 * h);
