@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "volume/huge_page_allocator.h"
 #include "volume/volume_grid.h"
 
 namespace deflect {
@@ -54,7 +55,7 @@ class ShadingVolume {
   }
 
  private:
-  std::vector<Float4> data_;
+  std::vector<Float4, HugePageAllocator<Float4>> data_;  // huge pages: see huge_page_allocator.h
   std::ptrdiff_t stride_y_ = 0, stride_z_ = 0;
   std::array<int, 3> last_cell_{};
 };
