@@ -72,11 +72,25 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
   };
   const auto flush = [&](const SampleBatch& s) {
     int shown[kSize], entry[kSize];
+    ShadingVolume::Float4 voxel[kSize];  // shaded: value and gradient of the shown samples
     int n = 0;
-    for (int q = 0; q < s.count; ++q) {
-      const int i = table.index(grid.sample(s.x[q], s.y[q], s.z[q]));
-      shown[n] = q, entry[n] = i;
-      n += table.entry(i).alpha > 0 ? 1 : 0;
+    if (shaded) {
+      // The value from the shading volume, which holds it beside the gradient:
+      // one fetch serves the test and the shading, instead of a fetch from the
+      // grid and a second one from here. Bit for bit the grid's trilinear
+      // value (the same operations on the same floats, lane by lane).
+      for (int q = 0; q < s.count; ++q) {
+        const ShadingVolume::Float4 v = shaded->sample(s.x[q], s.y[q], s.z[q]);
+        const int i = table.index(v[0]);
+        shown[n] = q, entry[n] = i, voxel[n] = v;
+        n += table.entry(i).alpha > 0 ? 1 : 0;
+      }
+    } else {
+      for (int q = 0; q < s.count; ++q) {
+        const int i = table.index(grid.sample(s.x[q], s.y[q], s.z[q]));
+        shown[n] = q, entry[n] = i;
+        n += table.entry(i).alpha > 0 ? 1 : 0;
+      }
     }
     for (int c = 0; c < n; ++c) {
       const int q = shown[c], i = entry[c];
@@ -88,13 +102,13 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
                      : e.alpha;
       float cr = e.r, cg = e.g, cb = e.b;
       if (shaded) {
-        const ShadingVolume::Float4 voxel = shaded->sample(s.x[q], s.y[q], s.z[q]);
+        const ShadingVolume::Float4& v = voxel[c];
         if (!lighting) lighting.emplace(scene.lights, volume.settings().shading, volume.specular(), ray.direction);
         if (leg.curved) {
-          const Vec3 normal = jacobian.at(leg, s.t[q]).transposed() * Vec3{{voxel[1], voxel[2], voxel[3]}};  // J^T grad V
+          const Vec3 normal = jacobian.at(leg, s.t[q]).transposed() * Vec3{{v[1], v[2], v[3]}};  // J^T grad V
           lighting->shade(cr, cg, cb, normal, ray, s.t[q], true);
         } else {
-          lighting->shade(cr, cg, cb, voxel[1], voxel[2], voxel[3], ray, s.t[q], true);
+          lighting->shade(cr, cg, cb, v[1], v[2], v[3], ray, s.t[q], true);
         }
       }
       if (a == 0) out.t_first = s.t[q];
