@@ -24,16 +24,7 @@ struct Camera {
   }
 
   // Ray through film position (px, py) = (i + sx, j + sy) on a width x height film.
-  Ray generate(double px, double py, int width, int height_px) const {
-    const Vec3 f = normalize(look_at - position);
-    const Vec3 r = normalize(cross(f, up));
-    const Vec3 u = cross(r, f);
-    const double e = half_extent();
-    const double x = (2.0 * px / width - 1.0) * e * width / height_px;
-    const double y = (1.0 - 2.0 * py / height_px) * e;
-    if (type == Type::Orthographic) return {position + r * x + u * y, f};
-    return {position, normalize(f + r * x + u * y)};
-  }
+  Ray generate(double px, double py, int width, int height_px) const;
 
   // The default flattening tolerance: a quarter of a pixel's footprint at the
   // distance where the curve is (perspective), or everywhere (orthographic).
@@ -43,5 +34,38 @@ struct Camera {
     return {1e-9, 0.25 * pixel};
   }
 };
+
+// A camera's rays for one film: the frame (two normalisations and a tangent)
+// is worked out once instead of for every ray, which a frame of mostly cheap
+// rays (a volume's, most of which miss what can show) felt. The same
+// arithmetic as Camera::generate, which uses it: the rays are bit for bit the same.
+class CameraRays {
+ public:
+  CameraRays(const Camera& camera, int width, int height_px)
+      : camera_(camera),
+        f_(normalize(camera.look_at - camera.position)),
+        r_(normalize(cross(f_, camera.up))),
+        u_(cross(r_, f_)),
+        e_(camera.half_extent()),
+        width_(width),
+        height_(height_px) {}
+
+  Ray at(double px, double py) const {
+    const double x = (2.0 * px / width_ - 1.0) * e_ * width_ / height_;
+    const double y = (1.0 - 2.0 * py / height_) * e_;
+    if (camera_.type == Camera::Type::Orthographic) return {camera_.position + r_ * x + u_ * y, f_};
+    return {camera_.position, normalize(f_ + r_ * x + u_ * y)};
+  }
+
+ private:
+  const Camera& camera_;
+  Vec3 f_, r_, u_;
+  double e_;
+  int width_, height_;
+};
+
+inline Ray Camera::generate(double px, double py, int width, int height_px) const {
+  return CameraRays(*this, width, height_px).at(px, py);
+}
 
 }  // namespace deflect

@@ -53,6 +53,7 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
   Image image{W, H, std::vector<float>(static_cast<std::size_t>(W) * H * 4, 0.0f)};
   const Tracer tracer(scene);
   const Tolerance tolerance = scene.flattening_tolerance();
+  const CameraRays camera(scene.camera, W, H);
   const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
 
   std::atomic<std::size_t> volume_truncated{0};  // volume legs of rays that ran out of pieces
@@ -68,7 +69,7 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
         double covered = 0;
         for (int s = 0; s < spp; ++s) {
           const auto [sx, sy] = sample_offset(i, j, s, spp);
-          const Ray ray = scene.camera.generate(i + sx, j + sy, W, H);
+          const Ray ray = camera.at(i + sx, j + sy);
           const double far = std::numeric_limits<double>::infinity();
           // Without objects no hit is possible: skip flattening rays for nothing.
           const auto hit = scene.objects.empty() ? std::nullopt : tracer.first_hit(ray, {0.0, far}, tolerance, scratch);
