@@ -96,6 +96,21 @@ TEST_F(MemoryBudget, VolumeAgainstTheBudgetUnlessItSetsItsOwn) {
   EXPECT_EQ(error_of(with(R"(, "max_memory_mb": 2)"), 512 << 10), "");  // the volume's own limit wins
 }
 
+TEST_F(MemoryBudget, ShadedVolumeCountsItsBrickPadding) {
+  // Shaded dvr keeps 16 bytes a voxel in bricks of 4^3: a 2 x 2 x 1000 grid
+  // stores 4 x 4 x 1000 of them. 4000 floats + 16000 x 16 bytes = 272,000 bytes,
+  // where 20 bytes for each of the 4000 voxels would say 80,000.
+  std::ofstream(dir_ / "thin.raw", std::ios::binary) << std::string(2 * 2 * 1000, '\1');
+  const auto scene = [](const char* shading) {
+    return std::string(R"({"objects": [{"type": "volume", "file": "thin.raw", "shading": )") + shading +
+           R"(, "raw": {"dimensions": [2, 2, 1000], "type": "uint8"}}]})";
+  };
+  const std::string e = error_of(scene("true"), 271999);
+  EXPECT_NE(e.find("thin.raw: a 2x2x1000 volume (20 bytes a voxel) needs 272000 bytes,"), std::string::npos) << e;
+  EXPECT_EQ(error_of(scene("true"), 272000), "");
+  EXPECT_EQ(error_of(scene("false"), 16000), "");  // unshaded: the floats alone
+}
+
 TEST_F(MemoryBudget, MeshAgainstTheBudgetBeforeSubdividing) {
   std::ofstream(dir_ / "t.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n";
   const std::string mesh = R"({"objects": [{"type": "mesh", "file": "t.obj", "subdivide": 10}]})";

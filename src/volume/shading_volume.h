@@ -23,40 +23,35 @@ class ShadingVolume {
 
   explicit ShadingVolume(const VolumeGrid& grid);
 
-  // Asks the cache for the corners a later sample at (x, y, z) will read: a ray
-  // crosses a new row of voxels almost every sample, in a pattern the hardware
-  // prefetcher does not follow. Any point is allowed (clamped here).
-  void prefetch(float x, float y, float z) const {
-    const int i = std::clamp(static_cast<int>(x), 0, last_cell_[0]);
-    const int j = std::clamp(static_cast<int>(y), 0, last_cell_[1]);
-    const int k = std::clamp(static_cast<int>(z), 0, last_cell_[2]);
-    const Float4* p = data_.data() + (static_cast<std::ptrdiff_t>(i) + stride_y_ * j + stride_z_ * k);
-    __builtin_prefetch(p);
-    __builtin_prefetch(p + stride_y_);
-    __builtin_prefetch(p + stride_z_);
-    __builtin_prefetch(p + stride_y_ + stride_z_);
-  }
-
   // (value, dV/dx, dV/dy, dV/dz) at index-space point (x, y, z) of the extent.
   Float4 sample(float x, float y, float z) const {
     const int i = std::min(static_cast<int>(x), last_cell_[0]);
     const int j = std::min(static_cast<int>(y), last_cell_[1]);
     const int k = std::min(static_cast<int>(z), last_cell_[2]);
     const float fx = x - static_cast<float>(i), fy = y - static_cast<float>(j), fz = z - static_cast<float>(k);
-    const Float4* p = data_.data() + (static_cast<std::ptrdiff_t>(i) + stride_y_ * j + stride_z_ * k);
-    const auto at = [&](std::ptrdiff_t o) { return p[o]; };
-    const std::ptrdiff_t sy = stride_y_, sz = stride_z_;
-    const Float4 c00 = at(0) + fx * (at(1) - at(0));
-    const Float4 c10 = at(sy) + fx * (at(sy + 1) - at(sy));
-    const Float4 c01 = at(sz) + fx * (at(sz + 1) - at(sz));
-    const Float4 c11 = at(sy + sz) + fx * (at(sy + sz + 1) - at(sy + sz));
+    // The corners' places: the sums of one offset per axis (see below).
+    const std::ptrdiff_t x0 = offset_x_[i], x1 = offset_x_[i + 1];
+    const std::ptrdiff_t y0 = offset_y_[j], y1 = offset_y_[j + 1];
+    const std::ptrdiff_t z0 = offset_z_[k], z1 = offset_z_[k + 1];
+    const Float4* d = data_.data();
+    const Float4 c00 = d[x0 + y0 + z0] + fx * (d[x1 + y0 + z0] - d[x0 + y0 + z0]);
+    const Float4 c10 = d[x0 + y1 + z0] + fx * (d[x1 + y1 + z0] - d[x0 + y1 + z0]);
+    const Float4 c01 = d[x0 + y0 + z1] + fx * (d[x1 + y0 + z1] - d[x0 + y0 + z1]);
+    const Float4 c11 = d[x0 + y1 + z1] + fx * (d[x1 + y1 + z1] - d[x0 + y1 + z1]);
     const Float4 c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
     return c0 + fz * (c1 - c0);
   }
 
+  // Voxels are stored in bricks of kBrick^3, x fastest within a brick and
+  // bricks x fastest: a ray's samples and its neighbours' read the same few
+  // kilobytes in any direction, where rows of a linear layout lie hundreds of
+  // kilobytes apart along z. Voxel (i, j, k) is at offset_x[i] + offset_y[j] +
+  // offset_z[k], each offset a brick's start plus the place within it.
+  static constexpr int kBrick = 4;
+
  private:
   std::vector<Float4, HugePageAllocator<Float4>> data_;  // huge pages: see huge_page_allocator.h
-  std::ptrdiff_t stride_y_ = 0, stride_z_ = 0;
+  std::vector<std::ptrdiff_t> offset_x_, offset_y_, offset_z_;
   std::array<int, 3> last_cell_{};
 };
 

@@ -28,9 +28,12 @@ struct VolumeReadOptions {
   // Most memory a volume may take: --max-memory, or the volume's own
   // "max_memory_mb" in the scene.
   std::uint64_t max_bytes = 4ull << 30;
-  // What the volume will hold per voxel: 4 for the float values, 20 when
-  // shaded dvr adds values with gradients (ShadingVolume).
+  // What the volume will hold per voxel: 4 for the float values.
   std::uint64_t bytes_per_voxel = 4;
+  // And per voxel of the grid padded to whole bricks of `brick` voxels a side:
+  // 16 when shaded dvr adds values with gradients (ShadingVolume, bricked).
+  std::uint64_t bricked_bytes_per_voxel = 0;
+  std::int64_t brick = 1;
 };
 
 // Refuses, before allocation, a grid too large for the limit or for size_t.
