@@ -51,8 +51,7 @@ void write_ply(std::ofstream& out, const std::vector<NamedMesh>& meshes, const s
   if (vertices > UINT32_MAX) throw std::runtime_error("too many vertices for a PLY file");
   out << "ply\nformat binary_little_endian 1.0\n";
   for (const std::string& comment : comments) out << "comment " << single_line(comment) << "\n";
-  out
-      << "element vertex " << vertices << "\n"
+  out << "element vertex " << vertices << "\n"
       << "property float x\nproperty float y\nproperty float z\n"
       << "property float nx\nproperty float ny\nproperty float nz\n"
       << "element face " << faces << "\nproperty list uchar uint vertex_indices\nend_header\n";

@@ -8,6 +8,7 @@
 // no packed int16-to-float conversion, and the scalar conversions cost more
 // than the bandwidth saved.)
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -48,6 +49,16 @@ class ShadingVolume {
   // kilobytes apart along z. Voxel (i, j, k) is at offset_x[i] + offset_y[j] +
   // offset_z[k], each offset a brick's start plus the place within it.
   static constexpr int kBrick = 4;
+  static constexpr std::size_t kBytesPerVoxel = sizeof(Float4);
+
+  // What the shading volume of a grid of `size` takes, bricks' padding
+  // included, for the memory check before anything is allocated. In floating
+  // point: the sides come from file headers and may be absurd.
+  static double bytes_for(const GridSize& size) {
+    double voxels = 1;
+    for (int a = 0; a < 3; ++a) voxels *= std::ceil(static_cast<double>(size[a]) / kBrick) * kBrick;
+    return voxels * static_cast<double>(kBytesPerVoxel);
+  }
 
  private:
   std::vector<Float4, HugePageAllocator<Float4>> data_;  // huge pages: see huge_page_allocator.h

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "scene/memory_limit.h"
+#include "volume/shading_volume.h"
 
 namespace deflect {
 
@@ -31,19 +32,15 @@ void check_volume_memory(const std::filesystem::path& file, const GridSize& size
     if (size[a] < 2)
       fail_volume(file, fmt::format("a {} grid is not a volume: every side needs 2 or more voxels", size_text(size)));
   // In floating point first: three 64-bit sides can overflow any integer product.
-  double voxels = 1, padded = 1;
-  for (int a = 0; a < 3; ++a) {
-    voxels *= static_cast<double>(size[a]);
-    padded *= std::ceil(static_cast<double>(size[a]) / static_cast<double>(options.brick)) *
-              static_cast<double>(options.brick);
-  }
-  const double bytes = voxels * static_cast<double>(options.bytes_per_voxel) +
-                       padded * static_cast<double>(options.bricked_bytes_per_voxel);
+  const double bytes = static_cast<double>(size[0]) * static_cast<double>(size[1]) * static_cast<double>(size[2]) *
+                           static_cast<double>(options.bytes_per_voxel) +
+                       (options.shading_volume ? ShadingVolume::bytes_for(size) : 0.0);
   if (bytes > static_cast<double>(options.max_bytes) ||
       bytes > static_cast<double>(std::numeric_limits<std::size_t>::max() / 2))
     fail_volume(file, memory_excess(bytes, options.max_bytes,
                                     fmt::format("a {} volume ({} bytes a voxel)", size_text(size),
-                                                options.bytes_per_voxel + options.bricked_bytes_per_voxel)) +
+                                                options.bytes_per_voxel +
+                                                    (options.shading_volume ? ShadingVolume::kBytesPerVoxel : 0))) +
                           (bytes < std::ldexp(1.0, 60)
                                ? fmt::format(" (or the volume's \"max_memory_mb\" to at least {})",
                                              static_cast<std::uint64_t>(std::ceil(bytes / (1 << 20))))

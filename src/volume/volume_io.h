@@ -30,10 +30,8 @@ struct VolumeReadOptions {
   std::uint64_t max_bytes = 4ull << 30;
   // What the volume will hold per voxel: 4 for the float values.
   std::uint64_t bytes_per_voxel = 4;
-  // And per voxel of the grid padded to whole bricks of `brick` voxels a side:
-  // 16 when shaded dvr adds values with gradients (ShadingVolume, bricked).
-  std::uint64_t bricked_bytes_per_voxel = 0;
-  std::int64_t brick = 1;
+  // Shaded dvr adds values with gradients (ShadingVolume, which says its size).
+  bool shading_volume = false;
 };
 
 // Refuses, before allocation, a grid too large for the limit or for size_t.

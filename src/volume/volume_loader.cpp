@@ -6,7 +6,6 @@
 #include <sstream>
 
 #include "scene/json/input_error.h"
-#include "volume/shading_volume.h"
 #include "volume/volume_readers.h"
 #include "volume/voxelizer.h"
 
@@ -230,10 +229,7 @@ SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, 
   if (!(settings.step > 0)) r.fail("step", "the sample spacing (in voxels) must be positive");
   if (settings.step * 1e6 < 1.0) r.fail("step", "below a millionth of a voxel: too many samples to take");
   settings.shading = read_shading(r, settings.mode);
-  if (settings.mode == VolumeMode::Dvr && settings.shading.enabled) {
-    options.bricked_bytes_per_voxel = sizeof(ShadingVolume::Float4);
-    options.brick = ShadingVolume::kBrick;
-  }
+  options.shading_volume = settings.mode == VolumeMode::Dvr && settings.shading.enabled;
 
   std::shared_ptr<const VolumeGrid> grid;
   if (r.has("file") == r.has("source"))

@@ -22,9 +22,7 @@ namespace deflect {
 struct MarchSample {
   float x, y, z;      // index-space position, inside the grid's extent
   double t;           // sight-ray parameter
-  double dt_ds;       // ray-space length per unit of arc length here (1 outside fields)
   const RayLeg* leg;  // the leg it lies on
-  float dx, dy, dz;   // the step to the next sample on the leg, in index space
 };
 
 inline bool box_holds(const Bounds& b, const Vec3& p) {
@@ -79,9 +77,7 @@ void march_volume(const SceneVolume& volume, const Bounds& region, const std::ve
         const float y = std::clamp(static_cast<float>(p0[1] + dp[1] * u), 0.0f, ey);
         const float z = std::clamp(static_cast<float>(p0[2] + dp[2] * u), 0.0f, ez);
         if (skip(bricks.brick_of(x, y, z))) continue;
-        if (!visit(MarchSample{x, y, z, leg.t0 + u * dt_ds, dt_ds, &leg, static_cast<float>(dp[0] * h),
-                               static_cast<float>(dp[1] * h), static_cast<float>(dp[2] * h)}))
-          return;
+        if (!visit(MarchSample{x, y, z, leg.t0 + u * dt_ds, &leg})) return;
       }
       continue;
     }
@@ -115,7 +111,7 @@ void march_volume(const SceneVolume& volume, const Bounds& region, const std::ve
               z = static_cast<float>(p0[2] + dp[2] * u);
         for (; k <= last; k += 1.0, u += h, x += dx, y += dy, z += dz) {
           const MarchSample sample{std::clamp(x, 0.0f, ex), std::clamp(y, 0.0f, ey), std::clamp(z, 0.0f, ez),
-                                   leg.t0 + u * dt_ds, dt_ds, &leg, dx, dy, dz};
+                                   leg.t0 + u * dt_ds, &leg};
           if (!visit(sample)) return;
         }
       }
