@@ -30,22 +30,36 @@ class CellMask {
     const std::uint64_t* w = words_.data() + b * kWords;
     return (w[0] | w[1] | w[2] | w[3] | w[4] | w[5] | w[6] | w[7]) != 0;
   }
-  // Whether the cell holding index-space point (x, y, z) of the extent can show.
-  bool visible(float x, float y, float z) const {
-    const int i = std::min(static_cast<int>(x), last_cell_[0]);
-    const int j = std::min(static_cast<int>(y), last_cell_[1]);
-    const int k = std::min(static_cast<int>(z), last_cell_[2]);
-    const std::size_t b = static_cast<std::size_t>(i >> BrickMap::kShift) +
-                          bricks_x_ * (static_cast<std::size_t>(j >> BrickMap::kShift) +
-                                       bricks_y_ * static_cast<std::size_t>(k >> BrickMap::kShift));
-    const std::uint64_t word = words_[b * kWords + static_cast<std::size_t>(k & 7)];
-    return (word >> ((i & 7) | ((j & 7) << 3)) & 1) != 0;
+  // The tables below as plain pointers, taken once per ray: the march
+  // stores every sample into its batch, and through those stores the
+  // compiler cannot tell that the tables' vectors did not move, so it
+  // reloads them from the mask for every test.
+  struct View {
+    const std::uint64_t* words;
+    const std::size_t *word_x, *word_y, *word_z;
+    const std::uint8_t *bit_x, *bit_y;
+    // Whether the cell holding index-space point (x, y, z) of the extent can
+    // show: three conversions, five small-table loads and one bit.
+    bool visible(float x, float y, float z) const {
+      const auto i = static_cast<std::size_t>(static_cast<std::int64_t>(x));
+      const auto j = static_cast<std::size_t>(static_cast<std::int64_t>(y));
+      const auto k = static_cast<std::size_t>(static_cast<std::int64_t>(z));
+      const std::uint64_t word = words[word_x[i] + word_y[j] + word_z[k]];
+      return (word >> (bit_x[i] + bit_y[j]) & 1) != 0;
+    }
+  };
+  View view() const {
+    return {words_.data(), word_x_.data(), word_y_.data(), word_z_.data(), bit_x_.data(), bit_y_.data()};
   }
+  bool visible(float x, float y, float z) const { return view().visible(x, y, z); }
 
  private:
   static constexpr std::size_t kWords = 8;  // 512 bits: 8 rows of 8 x 8 cells
   std::vector<std::uint64_t> words_;
-  std::size_t bricks_x_ = 0, bricks_y_ = 0;
+  // Per axis, for each voxel index (the last one standing for the last
+  // cell): its brick's word offset (z: plus the row), its bit in the word.
+  std::vector<std::size_t> word_x_, word_y_, word_z_;
+  std::vector<std::uint8_t> bit_x_, bit_y_;
   std::array<int, 3> last_cell_{};
 };
 

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "volume/float4.h"
 #include "volume/huge_page_allocator.h"
 #include "volume/volume_grid.h"
 
@@ -19,8 +20,7 @@ namespace deflect {
 
 class ShadingVolume {
  public:
-  // GCC/Clang vector extensions: portable SIMD without intrinsics headers.
-  using Float4 = float __attribute__((vector_size(16)));
+  using Float4 = deflect::Float4;
 
   explicit ShadingVolume(const VolumeGrid& grid);
 

@@ -60,7 +60,7 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
   LegJacobian jacobian(scene.field, ray);
   VolumeLayer out;
   float r = 0, g = 0, b = 0, a = 0;
-  const CellMask& mask = volume.cell_mask();
+  const CellMask::View mask = volume.cell_mask().view();
   const bool skip_empty = volume.settings().skip_empty;
   constexpr int kSize = SampleBatch::kSize;
   // Two passes over a batch of samples in cells that can show: (1) their
@@ -92,30 +92,52 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
         n += table.entry(i).alpha > 0 ? 1 : 0;
       }
     }
-    for (int c = 0; c < n; ++c) {
-      const int q = shown[c], i = entry[c];
-      const RayLeg& leg = *s.leg[q];
-      const TransferTable::Entry& e = table.entry(i);
-      // A sample standing for a ray-space length other than one step.
-      const float alpha =
-          leg.curved ? -std::expm1(-table.optical_depth(i) * static_cast<float>((leg.t1 - leg.t0) / leg.length))
-                     : e.alpha;
-      float cr = e.r, cg = e.g, cb = e.b;
-      if (shaded) {
+    // (2) In groups of four: colours and normals gathered into lanes, lit at
+    // once, then composited in ray order up to the opaque point (so at most
+    // three samples past it are lit for nothing).
+    for (int c0 = 0; c0 < n; c0 += 4) {
+      const int m = std::min(4, n - c0);
+      Float4 cr, cg, cb, nx{}, ny{}, nz{};
+      for (int l = 0; l < 4; ++l) {
+        const int c = c0 + std::min(l, m - 1);  // spare lanes repeat the last sample
+        const TransferTable::Entry& e = table.entry(entry[c]);
+        cr[l] = e.r, cg[l] = e.g, cb[l] = e.b;
+        if (!shaded) continue;
         const ShadingVolume::Float4& v = voxel[c];
-        if (!lighting) lighting.emplace(scene.lights, volume.settings().shading, volume.specular(), ray.direction);
-        if (leg.curved) {
-          const Vec3 normal = jacobian.at(leg, s.t[q]).transposed() * Vec3{{v[1], v[2], v[3]}};  // J^T grad V
-          lighting->shade(cr, cg, cb, normal, ray, s.t[q], true);
+        const RayLeg& leg = *s.leg[shown[c]];
+        if (leg.curved && l < m) {
+          const Vec3 normal = jacobian.at(leg, s.t[shown[c]]).transposed() * Vec3{{v[1], v[2], v[3]}};  // J^T grad V
+          nx[l] = static_cast<float>(normal[0]), ny[l] = static_cast<float>(normal[1]),
+          nz[l] = static_cast<float>(normal[2]);
         } else {
-          lighting->shade(cr, cg, cb, v[1], v[2], v[3], ray, s.t[q], true);
+          nx[l] = v[1], ny[l] = v[2], nz[l] = v[3];
         }
       }
-      if (a == 0) out.t_first = s.t[q];
-      const float w = (1.0f - a) * alpha;
-      r += w * cr, g += w * cg, b += w * cb;
-      a += w;
-      if (!(a < kOpaque)) return false;
+      if (shaded) {
+        if (!lighting) lighting.emplace(scene.lights, volume.settings().shading, volume.specular(), ray.direction);
+        if (lighting->four_wide()) {
+          lighting->shade_two_sided4(cr, cg, cb, nx, ny, nz);
+        } else {
+          for (int l = 0; l < m; ++l) {
+            float lr = cr[l], lg = cg[l], lb = cb[l];
+            lighting->shade(lr, lg, lb, nx[l], ny[l], nz[l], ray, s.t[shown[c0 + l]], true);
+            cr[l] = lr, cg[l] = lg, cb[l] = lb;
+          }
+        }
+      }
+      for (int l = 0; l < m; ++l) {
+        const int q = shown[c0 + l], i = entry[c0 + l];
+        const RayLeg& leg = *s.leg[q];
+        // A sample standing for a ray-space length other than one step.
+        const float alpha = leg.curved
+                                ? -std::expm1(-table.optical_depth(i) * static_cast<float>((leg.t1 - leg.t0) / leg.length))
+                                : table.entry(i).alpha;
+        if (a == 0) out.t_first = s.t[q];
+        const float w = (1.0f - a) * alpha;
+        r += w * cr[l], g += w * cg[l], b += w * cb[l];
+        a += w;
+        if (!(a < kOpaque)) return false;
+      }
     }
     return true;
   };

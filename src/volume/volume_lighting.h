@@ -9,6 +9,7 @@
 
 #include "core/ray.h"
 #include "render/light.h"
+#include "volume/float4.h"
 #include "volume/scene_volume.h"
 
 namespace deflect {
@@ -60,6 +61,36 @@ class VolumeLighting {
     r = r * (ambient_ + diffuse_ * dr) + sr;
     g = g * (ambient_ + diffuse_ * dg) + sg;
     b = b * (ambient_ + diffuse_ * db) + sb;
+  }
+
+  // Whether shade_two_sided4 applies: only inline directional lights.
+  bool four_wide() const { return !has_other_lights_; }
+  // Two-sided shade() of four samples at once, lane for lane bit-identical
+  // to it (the same operations in the same order, disabled lanes adding
+  // zero), for four_wide() lightings: dvr frames shade most of their samples.
+  void shade_two_sided4(Float4& r, Float4& g, Float4& b, Float4 nx, Float4 ny, Float4 nz) const {
+    const Float4 len2 = nx * nx + ny * ny + nz * nz;
+    const Float4 inv = 1.0f / sqrt4(len2);
+    Float4 dr{}, dg{}, db{}, sr{}, sg{}, sb{};
+    for (std::size_t k = 0; k < directional_count_; ++k) {
+      const Directional& d = directional_[k];
+      const Float4 dot_l = (nx * d.lx + ny * d.ly + nz * d.lz) * inv;
+      const Float4 cosine = select4(dot_l < 0.0f, -dot_l, dot_l);
+      const Int4 lit = cosine > 0.0f;
+      dr += select4(lit, d.er * cosine, Float4{}), dg += select4(lit, d.eg * cosine, Float4{}),
+          db += select4(lit, d.eb * cosine, Float4{});
+      if (specular_weight_ > 0) {
+        const Float4 h = nx * d.hx + ny * d.hy + nz * d.hz;
+        const Float4 spec = specular_weight_ * specular_(select4(h < 0.0f, -h, h) * inv);
+        sr += select4(lit, d.er * spec, Float4{}), sg += select4(lit, d.eg * spec, Float4{}),
+            sb += select4(lit, d.eb * spec, Float4{});
+      }
+    }
+    const Int4 has_normal = len2 > 0.0f;
+    const Float4 head_on = Float4{} + (ambient_ + diffuse_);
+    r = select4(has_normal, r * (ambient_ + diffuse_ * dr) + sr, r * head_on);
+    g = select4(has_normal, g * (ambient_ + diffuse_ * dg) + sg, g * head_on);
+    b = select4(has_normal, b * (ambient_ + diffuse_ * db) + sb, b * head_on);
   }
 
  private:

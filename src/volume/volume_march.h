@@ -11,6 +11,7 @@
 // checks its brick.
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "geometry/bounds.h"
@@ -24,6 +25,23 @@ struct MarchSample {
   double t;           // sight-ray parameter
   const RayLeg* leg;  // the leg it lies on
 };
+
+// Clamped into [0, hi] with one maxss and one minss, written in the
+// operand order those instructions take (std::clamp and std::max must keep
+// -0 and NaN apart and compile to compare-and-mask sequences); this runs
+// three times for every sample.
+inline float clamp_to_extent(float v, float hi) {
+  const float lo = v > 0.0f ? v : 0.0f;
+  return lo < hi ? lo : hi;
+}
+
+// std::ceil without the library call baseline x86-64 makes for it (no
+// roundsd before SSE4.1); exact for |v| < 2^52, where int64 holds the floor.
+inline double ceil_of(double v) {
+  if (!(std::abs(v) < 4503599627370496.0)) return std::ceil(v);
+  const double t = static_cast<double>(static_cast<std::int64_t>(v));  // towards zero
+  return t < v ? t + 1.0 : t;
+}
 
 inline bool box_holds(const Bounds& b, const Vec3& p) {
   return p[0] >= b.lo[0] && p[1] >= b.lo[1] && p[2] >= b.lo[2] && p[0] <= b.hi[0] && p[1] <= b.hi[1] && p[2] <= b.hi[2];
@@ -73,9 +91,9 @@ void march_volume(const SceneVolume& volume, const Bounds& region, const std::ve
 
     if (leg.curved) {
       for (double u = (k + 0.5) * h - leg.s0; u < u_end; u += h) {
-        const float x = std::clamp(static_cast<float>(p0[0] + dp[0] * u), 0.0f, ex);
-        const float y = std::clamp(static_cast<float>(p0[1] + dp[1] * u), 0.0f, ey);
-        const float z = std::clamp(static_cast<float>(p0[2] + dp[2] * u), 0.0f, ez);
+        const float x = clamp_to_extent(static_cast<float>(p0[0] + dp[0] * u), ex);
+        const float y = clamp_to_extent(static_cast<float>(p0[1] + dp[1] * u), ey);
+        const float z = clamp_to_extent(static_cast<float>(p0[2] + dp[2] * u), ez);
         if (skip(bricks.brick_of(x, y, z))) continue;
         if (!visit(MarchSample{x, y, z, leg.t0 + u * dt_ds, &leg})) return;
       }
@@ -103,14 +121,14 @@ void march_volume(const SceneVolume& volume, const Bounds& region, const std::ve
       const int axis = next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
       const double u_exit = std::min(next[axis], u_end);
       // The lattice samples before u_exit.
-      const double last = std::ceil((leg.s0 + u_exit) / h - 0.5) - 1.0;
+      const double last = ceil_of((leg.s0 + u_exit) / h - 0.5) - 1.0;
       if (k <= last && !skip(bricks.brick_index(cell))) {
         // Float steps within one brick: a run is at most a few dozen samples.
         double u = (k + 0.5) * h - leg.s0;
         float x = static_cast<float>(p0[0] + dp[0] * u), y = static_cast<float>(p0[1] + dp[1] * u),
               z = static_cast<float>(p0[2] + dp[2] * u);
         for (; k <= last; k += 1.0, u += h, x += dx, y += dy, z += dz) {
-          const MarchSample sample{std::clamp(x, 0.0f, ex), std::clamp(y, 0.0f, ey), std::clamp(z, 0.0f, ez),
+          const MarchSample sample{clamp_to_extent(x, ex), clamp_to_extent(y, ey), clamp_to_extent(z, ez),
                                    leg.t0 + u * dt_ds, &leg};
           if (!visit(sample)) return;
         }

@@ -1,0 +1,142 @@
+// The dvr inner loop's building blocks against plain references: the
+// four-wide lighting and highlight table against their scalar forms (bit for
+// bit, which keeps frames identical), the cell mask's per-axis tables against
+// the corner ranges on a grid whose three sides differ, and the march's
+// clamp and ceiling against the standard library.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+
+#include "volume/cell_mask.h"
+#include "volume/specular_table.h"
+#include "volume/volume_lighting.h"
+#include "volume/volume_march.h"
+
+namespace deflect {
+namespace {
+
+std::uint32_t bits(float f) { return std::bit_cast<std::uint32_t>(f); }
+
+TEST(SpecularTable, FourWideMatchesScalarBitForBit) {
+  const SpecularTable table(24.0);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> c(-0.5f, 1.5f);
+  for (int n = 0; n < 20000; ++n) {
+    Float4 v{c(rng), c(rng), c(rng), c(rng)};
+    if (n == 0) v = Float4{0.0f, 1.0f, -0.0f, 0.99999994f};
+    const Float4 four = table(v);
+    for (int l = 0; l < 4; ++l) ASSERT_EQ(bits(four[l]), bits(table(v[l]))) << v[l];
+  }
+}
+
+// Normals of every kind the shading volume holds: unit-ish, tiny, large, zero.
+Float4 random_component(std::mt19937& rng, int n) {
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  const float scale = n % 3 == 0 ? 1e-6f : n % 3 == 1 ? 1.0f : 300.0f;
+  Float4 v{u(rng) * scale, u(rng) * scale, u(rng) * scale, u(rng) * scale};
+  if (n % 7 == 0) v[n % 4] = 0.0f;
+  return v;
+}
+
+TEST(VolumeLighting, FourWideMatchesScalarBitForBit) {
+  std::vector<Light> lights(3);
+  for (Light& l : lights) l.type = Light::Type::Directional;
+  lights[0].direction = {{-0.6, -1, -0.5}}, lights[0].intensity = {{0.8, 0.8, 0.8}};
+  lights[1].direction = {{1, -0.3, 0.2}}, lights[1].intensity = {{0.25, 0.25, 0.3}};
+  lights[2].direction = {{0, 0, 1}}, lights[2].intensity = {{0.1, 0.5, 0.2}};
+  for (const double specular : {0.0, 0.2}) {
+    VolumeShading shading;
+    shading.specular = specular;
+    const SpecularTable table(shading.shininess);
+    const VolumeLighting lighting(lights, shading, table, normalize(Vec3{{0.3, -0.8, 0.1}}));
+    ASSERT_TRUE(lighting.four_wide());
+    const Ray ray{{{0, 0, 0}}, {{0, 0, 1}}};
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> albedo(0.0f, 1.0f);
+    for (int n = 0; n < 5000; ++n) {
+      Float4 nx = random_component(rng, n), ny = random_component(rng, n + 1), nz = random_component(rng, n + 2);
+      Float4 r{}, g{}, b{};
+      for (int l = 0; l < 4; ++l) r[l] = albedo(rng), g[l] = albedo(rng), b[l] = albedo(rng);
+      if (n == 0) nx[1] = ny[1] = nz[1] = 0.0f;  // no gradient: lit head-on
+      Float4 r4 = r, g4 = g, b4 = b;
+      lighting.shade_two_sided4(r4, g4, b4, nx, ny, nz);
+      for (int l = 0; l < 4; ++l) {
+        float r1 = r[l], g1 = g[l], b1 = b[l];
+        lighting.shade(r1, g1, b1, nx[l], ny[l], nz[l], ray, 0.0, true);
+        ASSERT_EQ(bits(r4[l]), bits(r1)) << n << " lane " << l;
+        ASSERT_EQ(bits(g4[l]), bits(g1)) << n << " lane " << l;
+        ASSERT_EQ(bits(b4[l]), bits(b1)) << n << " lane " << l;
+      }
+    }
+  }
+}
+
+TEST(VolumeLighting, PointLightsAreNotFourWide) {
+  std::vector<Light> lights(1);
+  const VolumeShading shading;
+  const SpecularTable table;
+  EXPECT_FALSE(VolumeLighting(lights, shading, table, Vec3{{0, 0, 1}}).four_wide());
+}
+
+TEST(CellMask, MatchesCornerRangesOnAGridOfThreeDifferentSides) {
+  // Integer values and opacity edges at half-integers: a cell's value range
+  // lies either clearly inside or clearly outside the opaque band.
+  const GridSize size{19, 11, 26};
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> value(0, 100);
+  std::vector<float> v(static_cast<std::size_t>(size[0] * size[1] * size[2]));
+  for (float& x : v) x = static_cast<float>(value(rng));
+  const VolumeGrid grid(size, std::move(v), Affine3{});
+  const TransferFunction tf({{0.0, {{1, 1, 1}}}, {100.0, {{1, 1, 1}}}},
+                            {{0.0, 0.0}, {87.5, 0.0}, {87.51, 0.5}, {100.0, 0.5}});
+  const TransferTable table(tf, 0.5);
+  const BrickMap bricks(grid);
+  const CellMask mask(grid, bricks, table);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  int shown = 0, clear = 0;
+  for (int n = 0; n < 40000; ++n) {
+    float p[3];
+    for (int a = 0; a < 3; ++a) {
+      const float hi = static_cast<float>(size[a] - 1);
+      p[a] = n % 5 == 0 ? hi : n % 5 == 1 ? std::floor(unit(rng) * hi) : unit(rng) * hi;  // faces, voxels, anywhere
+    }
+    int c[3];
+    for (int a = 0; a < 3; ++a) c[a] = std::min(static_cast<int>(p[a]), static_cast<int>(size[a]) - 2);
+    float lo = grid.at(c[0], c[1], c[2]), hi = lo;
+    for (int corner = 1; corner < 8; ++corner) {
+      const float x = grid.at(c[0] + (corner & 1), c[1] + ((corner >> 1) & 1), c[2] + (corner >> 2));
+      lo = std::min(lo, x), hi = std::max(hi, x);
+    }
+    const bool expected = table.any_opacity(lo, hi);
+    ASSERT_EQ(mask.visible(p[0], p[1], p[2]), expected) << p[0] << " " << p[1] << " " << p[2];
+    ASSERT_EQ(mask.view().visible(p[0], p[1], p[2]), expected);
+    (expected ? shown : clear) += 1;
+  }
+  EXPECT_GT(shown, 1000);  // both kinds of cell are exercised
+  EXPECT_GT(clear, 1000);
+}
+
+TEST(March, CeilingMatchesTheStandardOne) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> wide(-1e7, 1e7), narrow(-3.0, 3.0);
+  const double special[] = {0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 2.0 - 1e-16, 1e15 + 0.5, 4503599627370495.5,
+                            4503599627370497.0, 1e300, -1e300, std::numeric_limits<double>::infinity()};
+  for (const double v : special) EXPECT_EQ(ceil_of(v), std::ceil(v)) << v;
+  for (int n = 0; n < 100000; ++n) {
+    const double v = n % 2 ? wide(rng) : narrow(rng);
+    ASSERT_EQ(ceil_of(v), std::ceil(v)) << v;  // == also holds for -0 against 0
+  }
+  EXPECT_TRUE(std::isnan(ceil_of(std::numeric_limits<double>::quiet_NaN())));
+}
+
+TEST(March, ClampToExtentMatchesTheStandardOne) {
+  const float values[] = {-1.0f, -0.0f, 0.0f, 1e-30f, 0.5f, 10.0f, 10.5f, 1e30f};
+  for (const float v : values) EXPECT_EQ(clamp_to_extent(v, 10.0f), std::clamp(v, 0.0f, 10.0f)) << v;
+}
+
+}  // namespace
+}  // namespace deflect
