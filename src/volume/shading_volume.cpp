@@ -19,7 +19,8 @@ ShadingVolume::ShadingVolume(const VolumeGrid& grid) {
   for (int a = 0; a < 3; ++a) {
     offsets[a]->resize(static_cast<std::size_t>(n[a]));
     for (std::int64_t i = 0; i < n[a]; ++i)
-      (*offsets[a])[static_cast<std::size_t>(i)] = (i / kBrick) * brick_stride[a] + (i % kBrick) * inner_stride[a];
+      (*offsets[a])[static_cast<std::size_t>(i)] =
+          static_cast<std::ptrdiff_t>(sizeof(Float4)) * ((i / kBrick) * brick_stride[a] + (i % kBrick) * inner_stride[a]);
   }
   // grad_world = A^-T grad_index for x = A i + o.
   const Mat3 to_world = grid.world_to_index().linear.transposed();
@@ -39,7 +40,7 @@ ShadingVolume::ShadingVolume(const VolumeGrid& grid) {
     for (std::int64_t j = 0; j < n[1]; ++j)
       for (std::int64_t i = 0; i < n[0]; ++i) {
         const Vec3 g = gradient(i, j, k);
-        data_[static_cast<std::size_t>(offset_x_[i] + offset_y_[j] + offset_z_[k])] =
+        data_[static_cast<std::size_t>(offset_x_[i] + offset_y_[j] + offset_z_[k]) / sizeof(Float4)] =
             Float4{grid.at(i, j, k), static_cast<float>(g[0]), static_cast<float>(g[1]), static_cast<float>(g[2])};
       }
   });

@@ -30,15 +30,16 @@ class ShadingVolume {
     const int j = std::min(static_cast<int>(y), last_cell_[1]);
     const int k = std::min(static_cast<int>(z), last_cell_[2]);
     const float fx = x - static_cast<float>(i), fy = y - static_cast<float>(j), fz = z - static_cast<float>(k);
-    // The corners' places: the sums of one offset per axis (see below).
+    // The corners' places: the sums of one byte offset per axis (see below).
     const std::ptrdiff_t x0 = offset_x_[i], x1 = offset_x_[i + 1];
     const std::ptrdiff_t y0 = offset_y_[j], y1 = offset_y_[j + 1];
     const std::ptrdiff_t z0 = offset_z_[k], z1 = offset_z_[k + 1];
-    const Float4* d = data_.data();
-    const Float4 c00 = d[x0 + y0 + z0] + fx * (d[x1 + y0 + z0] - d[x0 + y0 + z0]);
-    const Float4 c10 = d[x0 + y1 + z0] + fx * (d[x1 + y1 + z0] - d[x0 + y1 + z0]);
-    const Float4 c01 = d[x0 + y0 + z1] + fx * (d[x1 + y0 + z1] - d[x0 + y0 + z1]);
-    const Float4 c11 = d[x0 + y1 + z1] + fx * (d[x1 + y1 + z1] - d[x0 + y1 + z1]);
+    const char* d = reinterpret_cast<const char*>(data_.data());
+    const auto at = [d](std::ptrdiff_t offset) { return *reinterpret_cast<const Float4*>(d + offset); };
+    const Float4 c00 = at(x0 + y0 + z0) + fx * (at(x1 + y0 + z0) - at(x0 + y0 + z0));
+    const Float4 c10 = at(x0 + y1 + z0) + fx * (at(x1 + y1 + z0) - at(x0 + y1 + z0));
+    const Float4 c01 = at(x0 + y0 + z1) + fx * (at(x1 + y0 + z1) - at(x0 + y0 + z1));
+    const Float4 c11 = at(x0 + y1 + z1) + fx * (at(x1 + y1 + z1) - at(x0 + y1 + z1));
     const Float4 c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
     return c0 + fz * (c1 - c0);
   }
@@ -46,8 +47,9 @@ class ShadingVolume {
   // Voxels are stored in bricks of kBrick^3, x fastest within a brick and
   // bricks x fastest: a ray's samples and its neighbours' read the same few
   // kilobytes in any direction, where rows of a linear layout lie hundreds of
-  // kilobytes apart along z. Voxel (i, j, k) is at offset_x[i] + offset_y[j] +
-  // offset_z[k], each offset a brick's start plus the place within it.
+  // kilobytes apart along z. Voxel (i, j, k) is at byte offset_x[i] +
+  // offset_y[j] + offset_z[k], each offset a brick's start plus the place
+  // within it (in bytes: no scaling per corner).
   static constexpr int kBrick = 4;
   static constexpr std::size_t kBytesPerVoxel = sizeof(Float4);
 
