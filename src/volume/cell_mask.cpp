@@ -14,14 +14,14 @@ CellMask::CellMask(const VolumeGrid& grid, const BrickMap& bricks, const Transfe
   // Brick (bi, bj, bk) starts at word ((bk * count_y + bj) * count_x + bi) * kWords.
   const std::size_t stride[3] = {kWords, kWords * static_cast<std::size_t>(count[0]),
                                  kWords * static_cast<std::size_t>(count[0]) * static_cast<std::size_t>(count[1])};
-  std::vector<std::size_t>* word[3] = {&word_x_, &word_y_, &word_z_};
+  std::vector<std::size_t>* place[3] = {&place_x_, &place_y_, &place_z_};
   for (int a = 0; a < 3; ++a) {
-    word[a]->resize(static_cast<std::size_t>(n[a]));
+    place[a]->resize(static_cast<std::size_t>(n[a]));
     for (std::int64_t v = 0; v < n[a]; ++v) {
       const auto cell = static_cast<std::size_t>(std::max<std::int64_t>(0, std::min<std::int64_t>(v, last_cell_[a])));
-      (*word[a])[static_cast<std::size_t>(v)] = (cell >> BrickMap::kShift) * stride[a] + (a == 2 ? (cell & 7) : 0);
-      if (a == 0) bit_x_.push_back(static_cast<std::uint8_t>(cell & 7));
-      if (a == 1) bit_y_.push_back(static_cast<std::uint8_t>((cell & 7) << 3));
+      const std::size_t word = (cell >> BrickMap::kShift) * stride[a] + (a == 2 ? (cell & 7) : 0);
+      const std::size_t bit = a == 0 ? (cell & 7) : a == 1 ? (cell & 7) << 3 : 0;
+      (*place[a])[static_cast<std::size_t>(v)] = word * 64 + bit;
     }
   }
   words_.assign(bricks.count() * kWords, 0);

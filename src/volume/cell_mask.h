@@ -36,30 +36,27 @@ class CellMask {
   // reloads them from the mask for every test.
   struct View {
     const std::uint64_t* words;
-    const std::size_t *word_x, *word_y, *word_z;
-    const std::uint8_t *bit_x, *bit_y;
+    const std::size_t *place_x, *place_y, *place_z;
     // Whether the cell holding index-space point (x, y, z) of the extent can
-    // show: three conversions, five small-table loads and one bit.
+    // show: three conversions, three small-table loads and one bit.
     bool visible(float x, float y, float z) const {
-      const auto i = static_cast<std::size_t>(static_cast<std::int64_t>(x));
-      const auto j = static_cast<std::size_t>(static_cast<std::int64_t>(y));
-      const auto k = static_cast<std::size_t>(static_cast<std::int64_t>(z));
-      const std::uint64_t word = words[word_x[i] + word_y[j] + word_z[k]];
-      return (word >> (bit_x[i] + bit_y[j]) & 1) != 0;
+      const std::size_t place = place_x[static_cast<std::size_t>(static_cast<std::int64_t>(x))] +
+                                place_y[static_cast<std::size_t>(static_cast<std::int64_t>(y))] +
+                                place_z[static_cast<std::size_t>(static_cast<std::int64_t>(z))];
+      return (words[place >> 6] >> (place & 63) & 1) != 0;
     }
   };
-  View view() const {
-    return {words_.data(), word_x_.data(), word_y_.data(), word_z_.data(), bit_x_.data(), bit_y_.data()};
-  }
+  View view() const { return {words_.data(), place_x_.data(), place_y_.data(), place_z_.data()}; }
   bool visible(float x, float y, float z) const { return view().visible(x, y, z); }
 
  private:
   static constexpr std::size_t kWords = 8;  // 512 bits: 8 rows of 8 x 8 cells
   std::vector<std::uint64_t> words_;
   // Per axis, for each voxel index (the last one standing for the last
-  // cell): its brick's word offset (z: plus the row), its bit in the word.
-  std::vector<std::size_t> word_x_, word_y_, word_z_;
-  std::vector<std::uint8_t> bit_x_, bit_y_;
+  // cell): the bit its cells start at, 64 times a word offset (its brick's;
+  // z: plus the row) plus a bit within the word (x: i & 7, y: 8 (j & 7)).
+  // The three add up to the cell's bit, with no carry between the parts.
+  std::vector<std::size_t> place_x_, place_y_, place_z_;
   std::array<int, 3> last_cell_{};
 };
 

@@ -178,18 +178,20 @@ struct SampleBatch {
 template <typename Skip, typename Keep, typename Flush>
 void march_volume_batched(const SceneVolume& volume, const Bounds& region, const std::vector<RayLeg>& legs,
                           const Ray& ray, SampleBatch& batch, Skip&& skip, Keep&& keep, Flush&& flush) {
-  batch.count = 0;
+  // The count lives in a local until a flush: in the batch (thread-local
+  // memory) it would be stored and reloaded for every sample.
+  int n = 0;
   // Writes the sample into the next slot and keeps it there only if keep() says so.
   march_volume(volume, region, legs, ray, skip, [&](const MarchSample& s) __attribute__((always_inline)) {
-    const int n = batch.count;
     batch.x[n] = s.x, batch.y[n] = s.y, batch.z[n] = s.z, batch.t[n] = s.t, batch.leg[n] = s.leg;
-    batch.count = n + (keep(s.x, s.y, s.z) ? 1 : 0);
-    if (batch.count < SampleBatch::kSize) return true;
-    const bool go_on = flush(batch);
-    batch.count = 0;  // after a stop too: nothing is left to flush below
-    return go_on;
+    n += keep(s.x, s.y, s.z) ? 1 : 0;
+    if (n < SampleBatch::kSize) return true;
+    batch.count = n;
+    n = 0;  // after a stop too: nothing is left to flush below
+    return flush(batch);
   });
-  if (batch.count > 0) flush(batch);
+  batch.count = n;
+  if (n > 0) flush(batch);
 }
 
 }  // namespace deflect
