@@ -172,6 +172,46 @@ TEST(CurvedRay, FlattenerVerticesAndPointsAreTheFieldsTransform) {
   }
 }
 
+// Each candidate's reach, the range of t outside which piece_bound skips it:
+// there the point, as the earlier candidates leave it, is outside its ball.
+// Densely overlapping strong fields, so earlier deflectors do move points
+// towards later balls (a reach from the straight line alone would fail here).
+TEST(CurvedRay, CandidatesCannotActOutsideTheirReach) {
+  std::mt19937_64 rng(26);
+  int outside = 0, moved_in = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const auto ds = random_field(rng, 10, 0.8, 0.64);
+    const DeflectorField field(ds);
+    const Ray ray{random_unit(rng) * -6.0, {}};
+    const Ray aimed{ray.origin, normalize(Vec3{{0, 0, 0}} - ray.origin + random_unit(rng) * 0.5)};
+    CurvedRayScratch scratch;
+    const CurvedRay curved(field, aimed, {0.0, 12.0}, scratch);
+    for (const RayPart& part : curved.parts()) {
+      if (!part.curved) continue;
+      const PartFlattener flat(curved, part, {1e-3, 0.0}, 1u << 20);  // collects the candidates
+      const auto& cands = scratch.candidates;
+      for (int s = 0; s <= 2000; ++s) {
+        const double t = part.range.lo + part.range.length() * s / 2000.0;
+        Vec3 p = aimed.at(t);
+        for (const auto& c : cands) {
+          const Deflector& d = ds[c.deflector];
+          const bool in = length(p - d.center) < d.radius;
+          if (t < c.reach_lo || t > c.reach_hi) {
+            EXPECT_FALSE(in) << "trial " << trial << " t " << t;
+            ++outside;
+          }
+          // Carried into the ball by earlier deflectors from a line point outside it.
+          moved_in += in && length(aimed.at(t) - d.center) > d.radius;
+          p = d.transform(p);
+        }
+        EXPECT_LE(length(p - field.transform(aimed.at(t))), 1e-12);
+      }
+    }
+  }
+  EXPECT_GT(outside, 10000);
+  EXPECT_GT(moved_in, 100);
+}
+
 // With target boxes, a chord is either within the tolerance of the curve or
 // clear: the curve along it stays outside every box.
 TEST(CurvedRay, ClearChordsKeepTheCurveOutsideTheTargets) {

@@ -103,12 +103,20 @@ void CurvedRay::collect_candidates(const RayPart& part) const {
   std::sort(cand.begin(), cand.end());
   auto& out = scratch_.candidates;
   out.clear();
+  double moved = 0;  // how far the candidates so far can move a point
   for (std::uint32_t k : cand) {
     const Deflector& d = field_.deflectors()[k];
     const double tc = dot(d.center - ray_.origin, ray_.direction);
-    const double a2 = d.radius * d.radius - length_squared(ray_.at(tc) - d.center);
+    const double b2 = length_squared(ray_.at(tc) - d.center);
+    const double a2 = d.radius * d.radius - b2;
     const double r2 = d.radius * d.radius;
-    out.push_back({k, tc, a2, a2 > 0 ? std::sqrt(a2) : 0.0, length(d.gravity), 1.0 / (r2 * r2)});
+    const double gravity = length(d.gravity);
+    // The same hair of slack as piece_bound gives the line's own interval.
+    const double reach = d.radius * (1 + 1e-9) + moved;
+    const double reach2 = reach * reach - b2;
+    const double half = reach2 > 0 ? std::sqrt(reach2) : -1.0;
+    out.push_back({k, tc, a2, a2 > 0 ? std::sqrt(a2) : 0.0, gravity, 1.0 / (r2 * r2), tc - half, tc + half});
+    moved += gravity;
   }
 }
 
@@ -162,6 +170,7 @@ double CurvedRay::piece_bound(double t0, double t1) const {
       straight = false;
       continue;
     }
+    if (t1 < c.reach_lo || t0 > c.reach_hi) continue;  // the curve cannot be in this ball here
     if (!center_known) {
       center = field_.deflectors()[first].transform(ray_.at(0.5 * (t0 + t1)));
       center_known = true;
@@ -256,11 +265,17 @@ bool PartFlattener::next() {
   double t1 = h >= rem ? hi : t + h;
   double fit = 0.0;
   clear_ = false;
+  const double allowed = 8.0 * eps;  // h^2 M may reach this
   for (int tries = 0;; ++tries) {
     const double m = ray_.piece_bound(t, t1);
     ++stats_.bounds;
-    fit = m > 0 ? std::sqrt(8.0 * eps / m) : std::numeric_limits<double>::infinity();
-    if (h <= fit) break;
+    // The test itself needs no square root: most trials pass, and their
+    // length for the next trial, min(fit, 4 h), is then off the branch's path.
+    if (!(m > 0) || h * h * m <= allowed) {
+      fit = !(m > 0) || 16.0 * h * h * m <= allowed ? 4.0 * h : std::sqrt(allowed / m);
+      break;
+    }
+    fit = std::sqrt(allowed / m);
     // The chord joins two points of the curve, so it lies in the ball too.
     if (targets_ && !ray_.piece_meets(*targets_)) {
       clear_ = true;

@@ -36,6 +36,10 @@ struct CurvedRayScratch {
     std::uint32_t deflector;
     double tc, a2;
     double a, gravity, inv_r4;  // sqrt(a2) (0 if the line misses), |G|, 1 / R^4
+    // Where the curve can be inside the ball at all: the earlier candidates
+    // move a point by at most the sum of their |G|, so outside this range of t
+    // (the line's approach within R + that sum) the deflector is the identity.
+    double reach_lo, reach_hi;
   };
   std::vector<Candidate> candidates;
   std::vector<std::uint32_t> closure;
