@@ -224,6 +224,41 @@ TEST(MeshIntersect, MeshAndSphereOccludeEachOtherThroughDeflectors) {
   }
 }
 
+// Curved hits on an open mesh are refined onto the true curve to about 1e-6 of
+// their parameter (refine_by_chords stops once a round's move predicts that),
+// far closer than the flattening tolerance: against the root of z(T(L(t))) = 0
+// found by bisection on the true curve.
+TEST(MeshIntersect, CurvedHitsOnAMeshAreRefinedOntoTheCurve) {
+  Scene s;
+  TriangleMesh wall;
+  wall.positions = {{{-3, -3, 0}}, {{3, -3, 0}}, {{3, 3, 0}}, {{-3, 3, 0}}};
+  wall.normals.assign(4, Vec3{{0, 0, 1}});
+  wall.triangles = {{0, 1, 2}, {0, 2, 3}};
+  SceneObject o{std::make_unique<MeshShape>(wall), {}, {}};
+  o.bounds = o.shape->bounds();
+  s.objects.push_back(std::move(o));
+  s.field = DeflectorField({Deflector{{{0.1, 0.2, 0.1}}, {{0.3, -0.2, 0.45}}, 1.2}});
+  const Tracer tracer(s);
+  TraceScratch scratch;
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(-0.8, 0.8);
+  int curved = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Ray ray{{{u(rng), u(rng), 4}}, normalize(Vec3{{0.2 * u(rng), 0.2 * u(rng), -1}})};
+    const auto hit = tracer.first_hit(ray, {}, {2e-3, 0}, scratch);
+    ASSERT_TRUE(hit.has_value());
+    if (!hit->curved) continue;
+    ++curved;
+    const auto z = [&](double t) { return s.field.transform(ray.at(t))[2]; };
+    double lo = hit->t - 0.05, hi = hit->t + 0.05;  // the chord's hit is within 2e-3 of the curve
+    ASSERT_GT(z(lo), 0);
+    ASSERT_LT(z(hi), 0);
+    for (int it = 0; it < 80; ++it) (z(0.5 * (lo + hi)) > 0 ? lo : hi) = 0.5 * (lo + hi);
+    EXPECT_NEAR(hit->t, lo, 2e-6 * (1 + lo)) << "ray " << k;
+  }
+  EXPECT_GT(curved, 100);
+}
+
 // A mesh box and the analytic box it tessellates, rendered through the same
 // deflector, cover the same pixels: curved hits on meshes land where they should.
 TEST(MeshIntersect, DeflectedMeshBoxCoversWhatTheAnalyticBoxCovers) {

@@ -169,9 +169,11 @@ double Tracer::refine_on_curve(const PartFlattener& curve, std::uint32_t object,
 // eightfold per round quickly reaches the curve. The first chord is a quarter of
 // the flattening chord (a sixteenth of its error); only if it misses the shape
 // (a grazing hit, far along the curve from the estimate) is the whole chord's
-// width tried. Each round's error is then about 64 times the next one's, so from
-// the second round on, a move under 1e-6 of the parameter means the estimate is
-// already far below what the shapes' float arithmetic resolves: stop there.
+// width tried. Each round's error is then about 64 times the next one's, and a
+// round moves the estimate by about the previous round's error: so from the
+// second round on, a move under 64e-6 of the parameter leaves an error of about
+// 1e-6 of it, far below what the shapes' float arithmetic resolves: stop there
+// (a further round would only confirm it).
 double Tracer::refine_by_chords(const PartFlattener& curve, const Shape& shape, double t, double window) const {
   const auto along = [&](double at, double w) -> std::optional<double> {
     const Vec3 qa = curve.point(at - w), qb = curve.point(at + w);
@@ -187,7 +189,7 @@ double Tracer::refine_by_chords(const PartFlattener& curve, const Shape& shape, 
     auto moved = along(t, w);
     if (!moved && round == 0) moved = along(t, w = 0.5 * window);
     if (!moved) break;  // the estimate stands: it is within the flattening tolerance
-    const bool settled = round >= 1 && std::abs(*moved - t) < 1e-6 * (1.0 + std::abs(t));
+    const bool settled = round >= 1 && std::abs(*moved - t) < 64e-6 * (1.0 + std::abs(t));
     t = *moved;
     if (settled) break;
     w *= 0.125;
