@@ -106,6 +106,38 @@ TEST(MeshIntersect, MatchesBruteForceRayTriangleTests) {
   EXPECT_GT(hits, 1000);
 }
 
+// Chords go to Embree as segments, direction b - a unnormalised: the fraction
+// agrees with the brute force along the unit ray, and with the default
+// (normalising) Shape::intersect_segment.
+TEST(MeshIntersect, SegmentsMatchBruteForceAndTheNormalisedQuery) {
+  const TriangleMesh reference = test_mesh();
+  const MeshShape shape(reference);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(-1, 1), len(0.002, 3);
+  int hits = 0, compared = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Vec3 a{{1.5 * u(rng), 1.5 * u(rng), 1.5 * u(rng)}};
+    const Vec3 b = a + Vec3{{u(rng), u(rng), u(rng)}} * len(rng);
+    const double l = length(b - a);
+    const Reference ref = brute_force(reference, {a, (b - a) / l}, 0.0, l);
+    if (ref.ambiguous) continue;
+    ++compared;
+    const auto got = shape.intersect_segment(a, b, {0.0, 1.0});
+    const auto normalised = shape.Shape::intersect_segment(a, b, {0.0, 1.0});
+    ASSERT_EQ(got.has_value(), ref.t.has_value()) << "segment " << k;
+    ASSERT_EQ(normalised.has_value(), ref.t.has_value()) << "segment " << k;
+    if (!got) continue;
+    ++hits;
+    EXPECT_NEAR(*got * l, *ref.t, 2e-6 * (1 + *ref.t)) << "segment " << k;
+    EXPECT_NEAR(*got, *normalised, 2e-6 * (1 + 1 / l)) << "segment " << k;
+    EXPECT_GE(*got, 0.0);
+    EXPECT_LE(*got, 1.0);
+  }
+  EXPECT_FALSE(shape.intersect_segment({{0.2, -0.1, 0.3}}, {{0.2, -0.1, 0.3}}, {0.0, 1.0}).has_value());
+  EXPECT_GT(compared, 3500);
+  EXPECT_GT(hits, 500);
+}
+
 TEST(MeshIntersect, NormalIsInterpolatedWithTheHitsBarycentrics) {
   TriangleMesh m;
   m.positions = {{{0, 0, 0}}, {{1, 0, 0}}, {{0, 1, 0}}};

@@ -19,4 +19,13 @@ double Shape::signed_distance(const Vec3& p) const {
   return in ? -inf : inf;
 }
 
+std::optional<double> Shape::intersect_segment(const Vec3& a, const Vec3& b, Interval fraction) const {
+  const Vec3 chord = b - a;
+  const double len = length(chord);
+  if (!(len > 0)) return std::nullopt;
+  const auto t = intersect({a, chord / len}, {fraction.lo * len, fraction.hi * len});
+  if (!t) return std::nullopt;
+  return *t / len;
+}
+
 }  // namespace deflect

@@ -16,6 +16,11 @@ class Shape {
 
   // Smallest t in `range` where the ray meets the surface. `ray.direction` is unit length.
   virtual std::optional<double> intersect(const Ray& ray, Interval range) const = 0;
+  // The same for the segment from a to b, as the fraction s of the way (a + s (b - a)),
+  // s in `fraction`: the chords of curved rays. This default normalises and asks
+  // intersect(); shapes that take any direction (meshes: Embree does) skip the
+  // square root and divisions, which sit on every chord's path. Nothing for a == b.
+  virtual std::optional<double> intersect_segment(const Vec3& a, const Vec3& b, Interval fraction) const;
   // Outward unit normal at a point on (or very near) the surface.
   virtual Vec3 normal(const Vec3& p) const = 0;
   // Whether p lies inside the solid (for CSG and references). Open surfaces

@@ -113,6 +113,15 @@ std::optional<double> MeshShape::intersect(const Ray& ray, Interval range) const
   return std::nullopt;
 }
 
+std::optional<double> MeshShape::intersect_segment(const Vec3& a, const Vec3& b, Interval fraction) const {
+  const Vec3 chord = b - a;
+  if (!(length_squared(chord) > 0)) return std::nullopt;
+  // Ray's direction is meant to be unit length, but fill_ray and Embree take
+  // it as it is: a segment's fraction is then Embree's own t.
+  if (const auto hit = first_hit({a, chord}, fraction)) return hit->t;
+  return std::nullopt;
+}
+
 std::optional<MeshShape::Hit> MeshShape::first_hit(const Ray& ray, Interval range) const {
   if (range.empty()) return std::nullopt;
   RTCRayHit rh;

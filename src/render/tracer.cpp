@@ -67,22 +67,22 @@ bool Tracer::occluded(const Ray& ray, Interval range, const Tolerance& tolerance
   return blocked;
 }
 
-// intersect_objects for a chord from piece.origin to `end`: the box test is on
-// the chord's own extent (a chord is short, so this rejects about as much as
-// the slab test, without its divisions).
-std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_chord(const Ray& piece, const Vec3& end,
-                                                                        Interval range) const {
-  const Vec3 lo = min(piece.origin, end), hi = max(piece.origin, end);
+// intersect_objects for a chord from a to b: the box test is on the chord's
+// own extent (a chord is short, so this rejects about as much as the slab test,
+// without its divisions).
+std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_chord(const Vec3& a, const Vec3& b,
+                                                                        Interval fraction) const {
+  const Vec3 lo = min(a, b), hi = max(a, b);
   std::optional<std::pair<double, std::uint32_t>> best;
   for (std::uint32_t i = 0; i < scene_.objects.size(); ++i) {
     const SceneObject& o = scene_.objects[i];
-    const Bounds& b = o.bounds;
-    if (lo[0] > b.hi[0] || lo[1] > b.hi[1] || lo[2] > b.hi[2] || hi[0] < b.lo[0] || hi[1] < b.lo[1] ||
-        hi[2] < b.lo[2])
+    const Bounds& box = o.bounds;
+    if (lo[0] > box.hi[0] || lo[1] > box.hi[1] || lo[2] > box.hi[2] || hi[0] < box.lo[0] || hi[1] < box.lo[1] ||
+        hi[2] < box.lo[2])
       continue;
-    if (auto t = o.shape->intersect(piece, range)) {
-      best = {*t, i};
-      range.hi = *t;
+    if (auto s = o.shape->intersect_segment(a, b, fraction)) {
+      best = {*s, i};
+      fraction.hi = *s;
     }
   }
   return best;
@@ -98,17 +98,15 @@ std::optional<SurfaceHit> Tracer::hit_on_curved_part(const CurvedRay& curved, co
   for (PolylineVertex a = curve.vertex(); curve.next(); a = curve.vertex()) {
     if (curve.clear()) continue;  // no object's box comes near this stretch of the curve
     const PolylineVertex& b = curve.vertex();
-    const Vec3 chord = b.q - a.q;
-    const double len = length(chord);
-    if (len <= 0) continue;
     // A sliver of overlap so a hit exactly on a shared vertex is not lost.
-    const Ray piece{a.q, chord / len};
-    const auto hit = intersect_chord(piece, b.q, {-1e-12 * len, len * (1 + 1e-12)});
+    const auto hit = intersect_chord(a.q, b.q, {-1e-12, 1 + 1e-12});
     if (!hit) continue;
-    const double s = std::clamp(hit->first / len, 0.0, 1.0);
+    const Vec3 chord = b.q - a.q;
+    const Vec3 direction = normalize(chord);
+    const double s = std::clamp(hit->first, 0.0, 1.0);
     double t = a.t + s * (b.t - a.t);
     if (!refine) {
-      result = SurfaceHit{t, hit->second, curved.ray().at(t), a.q + chord * s, piece.direction, true};
+      result = SurfaceHit{t, hit->second, curved.ray().at(t), a.q + chord * s, direction, true};
       break;
     }
     t = refine_on_curve(curve, hit->second, t, a.t, b.t);
@@ -116,7 +114,7 @@ std::optional<SurfaceHit> Tracer::hit_on_curved_part(const CurvedRay& curved, co
     // The curve's direction at the hit, for shapes that re-derive their normal from a ray.
     const double dt = 1e-7 * (b.t - a.t) + 1e-12;
     Vec3 tangent = normalize(curve.point(t + dt) - curve.point(t - dt));
-    if (!(length(tangent) > 0.5)) tangent = piece.direction;
+    if (!(length(tangent) > 0.5)) tangent = direction;
     result = SurfaceHit{t, hit->second, curved.ray().at(t), curve.point(t), tangent, true};
     break;
   }
@@ -176,13 +174,9 @@ double Tracer::refine_on_curve(const PartFlattener& curve, std::uint32_t object,
 // (a further round would only confirm it).
 double Tracer::refine_by_chords(const PartFlattener& curve, const Shape& shape, double t, double window) const {
   const auto along = [&](double at, double w) -> std::optional<double> {
-    const Vec3 qa = curve.point(at - w), qb = curve.point(at + w);
-    const Vec3 chord = qb - qa;
-    const double len = length(chord);
-    if (!(len > 0)) return std::nullopt;
-    const auto s = shape.intersect({qa, chord / len}, {0.0, len});
+    const auto s = shape.intersect_segment(curve.point(at - w), curve.point(at + w), {0.0, 1.0});
     if (!s) return std::nullopt;
-    return (at - w) + (*s / len) * (2 * w);
+    return (at - w) + *s * (2 * w);
   };
   double w = 0.125 * window;
   for (int round = 0; round < 12 && w > 1e-12 * (1.0 + std::abs(t)); ++round) {

@@ -47,8 +47,9 @@ class Tracer {
   // The first hit on a curved part; with `refine` false, the chord's hit as it stands.
   std::optional<SurfaceHit> hit_on_curved_part(const CurvedRay& curved, const RayPart& part,
                                                const Tolerance& tolerance, bool refine, PieceBudget& budget) const;
-  std::optional<std::pair<double, std::uint32_t>> intersect_chord(const Ray& piece, const Vec3& end,
-                                                                  Interval range) const;
+  // The first hit on the chord from a to b, as the fraction of the way, and its object.
+  std::optional<std::pair<double, std::uint32_t>> intersect_chord(const Vec3& a, const Vec3& b,
+                                                                  Interval fraction) const;
   double refine_on_curve(const PartFlattener& curve, std::uint32_t object, double t, double t0, double t1) const;
   double refine_by_chords(const PartFlattener& curve, const Shape& shape, double t, double window) const;
 
