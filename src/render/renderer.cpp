@@ -12,6 +12,7 @@
 #include "render/interrupt.h"
 #include "render/progress.h"
 #include "render/shading.h"
+#include "render/tile_cull.h"
 #include "volume/volume_integrator.h"
 
 namespace deflect {
@@ -63,6 +64,9 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
     thread_local TraceScratch scratch;
     thread_local VolumeScratch volume_scratch;
     const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+    // A tile whose rays all miss every field traces them as straight rays.
+    const bool straight = !scene.field.empty() && film_rect_misses_fields(scene.field, scene.camera, camera, x0, y0,
+                                                                          std::min(W, x0 + kTile), std::min(H, y0 + kTile));
     for (int j = y0; j < std::min(H, y0 + kTile); ++j)
       for (int i = x0; i < std::min(W, x0 + kTile); ++i) {
         Vec3 sum{};
@@ -72,7 +76,9 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
           const Ray ray = camera.at(i + sx, j + sy);
           const double far = std::numeric_limits<double>::infinity();
           // Without objects no hit is possible: skip flattening rays for nothing.
-          const auto hit = scene.objects.empty() ? std::nullopt : tracer.first_hit(ray, {0.0, far}, tolerance, scratch);
+          const auto hit = scene.objects.empty() ? std::nullopt
+                           : straight            ? tracer.first_hit_straight(ray, {0.0, far})
+                                                 : tracer.first_hit(ray, {0.0, far}, tolerance, scratch);
           const Vec3 behind = hit ? shade(scene, tracer, *hit, ray.direction, scratch) : scene.background;
           if (scene.volumes.empty()) {
             sum += behind;

@@ -26,14 +26,16 @@ std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_objects(const 
   return best;
 }
 
+std::optional<SurfaceHit> Tracer::first_hit_straight(const Ray& ray, Interval range) const {
+  auto hit = intersect_objects(ray, range);
+  if (!hit) return std::nullopt;
+  const Vec3 p = ray.at(hit->first);
+  return SurfaceHit{hit->first, hit->second, p, p, ray.direction, false};
+}
+
 std::optional<SurfaceHit> Tracer::first_hit(const Ray& ray, Interval range, const Tolerance& tolerance,
                                             TraceScratch& scratch) const {
-  if (scene_.field.empty()) {
-    auto hit = intersect_objects(ray, range);
-    if (!hit) return std::nullopt;
-    const Vec3 p = ray.at(hit->first);
-    return SurfaceHit{hit->first, hit->second, p, p, ray.direction, false};
-  }
+  if (scene_.field.empty()) return first_hit_straight(ray, range);
   const CurvedRay curved(scene_.field, ray, range, scratch.curved);
   PieceBudget budget{scene_.max_pieces_per_ray};
   std::optional<SurfaceHit> found;

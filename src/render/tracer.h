@@ -32,6 +32,9 @@ class Tracer {
 
   std::optional<SurfaceHit> first_hit(const Ray& ray, Interval range, const Tolerance& tolerance,
                                       TraceScratch& scratch) const;
+  // first_hit for a ray the caller knows crosses no deflector's ball: straight
+  // from end to end, so the same answer without splitting it into parts.
+  std::optional<SurfaceHit> first_hit_straight(const Ray& ray, Interval range) const;
   // Whether anything lies on the (deflected) ray over `range`: first_hit's
   // answer, without placing the hit onto the curve, which only shading needs.
   bool occluded(const Ray& ray, Interval range, const Tolerance& tolerance, TraceScratch& scratch) const;
