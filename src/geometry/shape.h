@@ -21,6 +21,9 @@ class Shape {
   // intersect(); shapes that take any direction (meshes: Embree does) skip the
   // square root and divisions, which sit on every chord's path. Nothing for a == b.
   virtual std::optional<double> intersect_segment(const Vec3& a, const Vec3& b, Interval fraction) const;
+  // Whether intersect_segment takes the segment as it is. For shapes that do not,
+  // a caller asking several shapes about one chord normalises it once itself.
+  virtual bool takes_segments() const { return false; }
   // Outward unit normal at a point on (or very near) the surface.
   virtual Vec3 normal(const Vec3& p) const = 0;
   // Whether p lies inside the solid (for CSG and references). Open surfaces

@@ -27,6 +27,7 @@ class MeshShape final : public Shape {
   std::optional<double> intersect(const Ray& ray, Interval range) const override;
   // One Embree query with direction b - a as it is: t along it is the fraction.
   std::optional<double> intersect_segment(const Vec3& a, const Vec3& b, Interval fraction) const override;
+  bool takes_segments() const override { return true; }
   // The interpolated normal of the closest triangle (a point query).
   Vec3 normal(const Vec3& p) const override;
   // The hit triangle's vertex normals, interpolated with the hit's barycentrics.

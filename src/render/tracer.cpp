@@ -7,7 +7,10 @@ namespace deflect {
 
 Tracer::Tracer(const Scene& scene) : scene_(scene) {
   targets_.reserve(scene_.objects.size());
-  for (const SceneObject& o : scene_.objects) targets_.push_back({o.bounds.lo, o.bounds.hi});
+  for (const SceneObject& o : scene_.objects) {
+    targets_.push_back({o.bounds.lo, o.bounds.hi});
+    segments_.push_back(o.shape->takes_segments());
+  }
 }
 
 std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_objects(const Ray& ray,
@@ -71,18 +74,32 @@ bool Tracer::occluded(const Ray& ray, Interval range, const Tolerance& tolerance
 
 // intersect_objects for a chord from a to b: the box test is on the chord's
 // own extent (a chord is short, so this rejects about as much as the slab test,
-// without its divisions).
+// without its divisions). Meshes take the chord as a segment; other shapes get
+// its unit direction, worked out once for all of them and only if one needs it.
 std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_chord(const Vec3& a, const Vec3& b,
                                                                         Interval fraction) const {
   const Vec3 lo = min(a, b), hi = max(a, b);
   std::optional<std::pair<double, std::uint32_t>> best;
+  double len = -1;  // not yet worked out
+  Ray unit;
   for (std::uint32_t i = 0; i < scene_.objects.size(); ++i) {
     const SceneObject& o = scene_.objects[i];
     const Bounds& box = o.bounds;
     if (lo[0] > box.hi[0] || lo[1] > box.hi[1] || lo[2] > box.hi[2] || hi[0] < box.lo[0] || hi[1] < box.lo[1] ||
         hi[2] < box.lo[2])
       continue;
-    if (auto s = o.shape->intersect_segment(a, b, fraction)) {
+    std::optional<double> s;
+    if (segments_[i]) {
+      s = o.shape->intersect_segment(a, b, fraction);
+    } else {
+      if (len < 0) {
+        len = length(b - a);
+        if (!(len > 0)) return best;
+        unit = {a, (b - a) / len};
+      }
+      if (const auto t = o.shape->intersect(unit, {fraction.lo * len, fraction.hi * len})) s = *t / len;
+    }
+    if (s) {
       best = {*s, i};
       fraction.hi = *s;
     }

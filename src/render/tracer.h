@@ -58,6 +58,7 @@ class Tracer {
 
   const Scene& scene_;
   std::vector<TargetBox> targets_;  // the objects' boxes: curved stretches clear of them need no chords
+  std::vector<char> segments_;      // per object: its shape takes chords as segments (meshes)
   mutable std::atomic<std::size_t> truncated_{0};
 };
 
