@@ -7,7 +7,10 @@ namespace deflect {
 
 Tracer::Tracer(const Scene& scene) : scene_(scene) {
   targets_.reserve(scene_.objects.size());
-  for (const SceneObject& o : scene_.objects) targets_.push_back({o.bounds.lo, o.bounds.hi});
+  for (const SceneObject& o : scene_.objects) {
+    targets_.push_back({o.bounds.lo, o.bounds.hi});
+    segments_.push_back(o.shape->takes_segments());
+  }
 }
 
 std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_objects(const Ray& ray,
@@ -26,14 +29,16 @@ std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_objects(const 
   return best;
 }
 
+std::optional<SurfaceHit> Tracer::first_hit_straight(const Ray& ray, Interval range) const {
+  auto hit = intersect_objects(ray, range);
+  if (!hit) return std::nullopt;
+  const Vec3 p = ray.at(hit->first);
+  return SurfaceHit{hit->first, hit->second, p, p, ray.direction, false};
+}
+
 std::optional<SurfaceHit> Tracer::first_hit(const Ray& ray, Interval range, const Tolerance& tolerance,
                                             TraceScratch& scratch) const {
-  if (scene_.field.empty()) {
-    auto hit = intersect_objects(ray, range);
-    if (!hit) return std::nullopt;
-    const Vec3 p = ray.at(hit->first);
-    return SurfaceHit{hit->first, hit->second, p, p, ray.direction, false};
-  }
+  if (scene_.field.empty()) return first_hit_straight(ray, range);
   const CurvedRay curved(scene_.field, ray, range, scratch.curved);
   PieceBudget budget{scene_.max_pieces_per_ray};
   std::optional<SurfaceHit> found;
@@ -67,22 +72,36 @@ bool Tracer::occluded(const Ray& ray, Interval range, const Tolerance& tolerance
   return blocked;
 }
 
-// intersect_objects for a chord from piece.origin to `end`: the box test is on
-// the chord's own extent (a chord is short, so this rejects about as much as
-// the slab test, without its divisions).
-std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_chord(const Ray& piece, const Vec3& end,
-                                                                        Interval range) const {
-  const Vec3 lo = min(piece.origin, end), hi = max(piece.origin, end);
+// intersect_objects for a chord from a to b: the box test is on the chord's
+// own extent (a chord is short, so this rejects about as much as the slab test,
+// without its divisions). Meshes take the chord as a segment; other shapes get
+// its unit direction, worked out once for all of them and only if one needs it.
+std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_chord(const Vec3& a, const Vec3& b,
+                                                                        Interval fraction) const {
+  const Vec3 lo = min(a, b), hi = max(a, b);
   std::optional<std::pair<double, std::uint32_t>> best;
+  double len = -1;  // not yet worked out
+  Ray unit;
   for (std::uint32_t i = 0; i < scene_.objects.size(); ++i) {
     const SceneObject& o = scene_.objects[i];
-    const Bounds& b = o.bounds;
-    if (lo[0] > b.hi[0] || lo[1] > b.hi[1] || lo[2] > b.hi[2] || hi[0] < b.lo[0] || hi[1] < b.lo[1] ||
-        hi[2] < b.lo[2])
+    const Bounds& box = o.bounds;
+    if (lo[0] > box.hi[0] || lo[1] > box.hi[1] || lo[2] > box.hi[2] || hi[0] < box.lo[0] || hi[1] < box.lo[1] ||
+        hi[2] < box.lo[2])
       continue;
-    if (auto t = o.shape->intersect(piece, range)) {
-      best = {*t, i};
-      range.hi = *t;
+    std::optional<double> s;
+    if (segments_[i]) {
+      s = o.shape->intersect_segment(a, b, fraction);
+    } else {
+      if (len < 0) {
+        len = length(b - a);
+        if (!(len > 0)) return best;
+        unit = {a, (b - a) / len};
+      }
+      if (const auto t = o.shape->intersect(unit, {fraction.lo * len, fraction.hi * len})) s = *t / len;
+    }
+    if (s) {
+      best = {*s, i};
+      fraction.hi = *s;
     }
   }
   return best;
@@ -98,17 +117,15 @@ std::optional<SurfaceHit> Tracer::hit_on_curved_part(const CurvedRay& curved, co
   for (PolylineVertex a = curve.vertex(); curve.next(); a = curve.vertex()) {
     if (curve.clear()) continue;  // no object's box comes near this stretch of the curve
     const PolylineVertex& b = curve.vertex();
-    const Vec3 chord = b.q - a.q;
-    const double len = length(chord);
-    if (len <= 0) continue;
     // A sliver of overlap so a hit exactly on a shared vertex is not lost.
-    const Ray piece{a.q, chord / len};
-    const auto hit = intersect_chord(piece, b.q, {-1e-12 * len, len * (1 + 1e-12)});
+    const auto hit = intersect_chord(a.q, b.q, {-1e-12, 1 + 1e-12});
     if (!hit) continue;
-    const double s = std::clamp(hit->first / len, 0.0, 1.0);
+    const Vec3 chord = b.q - a.q;
+    const Vec3 direction = normalize(chord);
+    const double s = std::clamp(hit->first, 0.0, 1.0);
     double t = a.t + s * (b.t - a.t);
     if (!refine) {
-      result = SurfaceHit{t, hit->second, curved.ray().at(t), a.q + chord * s, piece.direction, true};
+      result = SurfaceHit{t, hit->second, curved.ray().at(t), a.q + chord * s, direction, true};
       break;
     }
     t = refine_on_curve(curve, hit->second, t, a.t, b.t);
@@ -116,7 +133,7 @@ std::optional<SurfaceHit> Tracer::hit_on_curved_part(const CurvedRay& curved, co
     // The curve's direction at the hit, for shapes that re-derive their normal from a ray.
     const double dt = 1e-7 * (b.t - a.t) + 1e-12;
     Vec3 tangent = normalize(curve.point(t + dt) - curve.point(t - dt));
-    if (!(length(tangent) > 0.5)) tangent = piece.direction;
+    if (!(length(tangent) > 0.5)) tangent = direction;
     result = SurfaceHit{t, hit->second, curved.ray().at(t), curve.point(t), tangent, true};
     break;
   }
@@ -169,25 +186,23 @@ double Tracer::refine_on_curve(const PartFlattener& curve, std::uint32_t object,
 // eightfold per round quickly reaches the curve. The first chord is a quarter of
 // the flattening chord (a sixteenth of its error); only if it misses the shape
 // (a grazing hit, far along the curve from the estimate) is the whole chord's
-// width tried. Each round's error is then about 64 times the next one's, so from
-// the second round on, a move under 1e-6 of the parameter means the estimate is
-// already far below what the shapes' float arithmetic resolves: stop there.
+// width tried. Each round's error is then about 64 times the next one's, and a
+// round moves the estimate by about the previous round's error: so from the
+// second round on, a move under 64e-6 of the parameter leaves an error of about
+// 1e-6 of it, far below what the shapes' float arithmetic resolves: stop there
+// (a further round would only confirm it).
 double Tracer::refine_by_chords(const PartFlattener& curve, const Shape& shape, double t, double window) const {
   const auto along = [&](double at, double w) -> std::optional<double> {
-    const Vec3 qa = curve.point(at - w), qb = curve.point(at + w);
-    const Vec3 chord = qb - qa;
-    const double len = length(chord);
-    if (!(len > 0)) return std::nullopt;
-    const auto s = shape.intersect({qa, chord / len}, {0.0, len});
+    const auto s = shape.intersect_segment(curve.point(at - w), curve.point(at + w), {0.0, 1.0});
     if (!s) return std::nullopt;
-    return (at - w) + (*s / len) * (2 * w);
+    return (at - w) + *s * (2 * w);
   };
   double w = 0.125 * window;
   for (int round = 0; round < 12 && w > 1e-12 * (1.0 + std::abs(t)); ++round) {
     auto moved = along(t, w);
     if (!moved && round == 0) moved = along(t, w = 0.5 * window);
     if (!moved) break;  // the estimate stands: it is within the flattening tolerance
-    const bool settled = round >= 1 && std::abs(*moved - t) < 1e-6 * (1.0 + std::abs(t));
+    const bool settled = round >= 1 && std::abs(*moved - t) < 64e-6 * (1.0 + std::abs(t));
     t = *moved;
     if (settled) break;
     w *= 0.125;

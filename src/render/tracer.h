@@ -32,6 +32,9 @@ class Tracer {
 
   std::optional<SurfaceHit> first_hit(const Ray& ray, Interval range, const Tolerance& tolerance,
                                       TraceScratch& scratch) const;
+  // first_hit for a ray the caller knows crosses no deflector's ball: straight
+  // from end to end, so the same answer without splitting it into parts.
+  std::optional<SurfaceHit> first_hit_straight(const Ray& ray, Interval range) const;
   // Whether anything lies on the (deflected) ray over `range`: first_hit's
   // answer, without placing the hit onto the curve, which only shading needs.
   bool occluded(const Ray& ray, Interval range, const Tolerance& tolerance, TraceScratch& scratch) const;
@@ -47,13 +50,15 @@ class Tracer {
   // The first hit on a curved part; with `refine` false, the chord's hit as it stands.
   std::optional<SurfaceHit> hit_on_curved_part(const CurvedRay& curved, const RayPart& part,
                                                const Tolerance& tolerance, bool refine, PieceBudget& budget) const;
-  std::optional<std::pair<double, std::uint32_t>> intersect_chord(const Ray& piece, const Vec3& end,
-                                                                  Interval range) const;
+  // The first hit on the chord from a to b, as the fraction of the way, and its object.
+  std::optional<std::pair<double, std::uint32_t>> intersect_chord(const Vec3& a, const Vec3& b,
+                                                                  Interval fraction) const;
   double refine_on_curve(const PartFlattener& curve, std::uint32_t object, double t, double t0, double t1) const;
   double refine_by_chords(const PartFlattener& curve, const Shape& shape, double t, double window) const;
 
   const Scene& scene_;
   std::vector<TargetBox> targets_;  // the objects' boxes: curved stretches clear of them need no chords
+  std::vector<char> segments_;      // per object: its shape takes chords as segments (meshes)
   mutable std::atomic<std::size_t> truncated_{0};
 };
 
