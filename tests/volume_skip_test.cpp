@@ -7,9 +7,11 @@
 #include <cmath>
 #include <random>
 
+#include "render/camera.h"
 #include "render/renderer.h"
 #include "volume/cell_mask.h"
 #include "volume/scene_volume.h"
+#include "volume/volume_integrator.h"
 
 namespace deflect {
 namespace {
@@ -128,6 +130,41 @@ INSTANTIATE_TEST_SUITE_P(Cases, SkipEmpty, ::testing::Combine(::testing::Bool(),
                            return std::string(std::get<0>(p.param) ? "Deflected" : "Straight") +
                                   (std::get<1>(p.param) ? "Shaded" : "Unshaded");
                          });
+
+// The renderer hands rays of tiles its cone test cleared to integrate_volumes
+// as straight: for every ray that truly misses every ball (tested here by the
+// line's distance to each centre), that must give the same layer, bit for
+// bit, as the legs built through the CurvedRay.
+TEST(SkipEmpty, StraightRaysNeedNoCurvedRay) {
+  const Scene scene = skip_scene(true, true, true);
+  const CameraRays camera(scene.camera, scene.film.width, scene.film.height);
+  VolumeScratch a, b;
+  int straight = 0, crossing = 0, showing = 0;
+  for (int j = 0; j < scene.film.height; ++j)
+    for (int i = 0; i < scene.film.width; ++i) {
+      const Ray ray = camera.at(i + 0.5, j + 0.5);
+      bool misses = true;
+      for (const Deflector& d : scene.field.deflectors()) {
+        const double t = std::max(0.0, dot(d.center - ray.origin, ray.direction));
+        misses = misses && length(ray.at(t) - d.center) > d.radius;
+      }
+      if (!misses) {
+        ++crossing;
+        continue;
+      }
+      ++straight;
+      const double far = std::numeric_limits<double>::infinity();
+      const VolumeLayer full = integrate_volumes(scene, ray, far, scene.flattening_tolerance(), a, false);
+      const VolumeLayer fast = integrate_volumes(scene, ray, far, scene.flattening_tolerance(), b, true);
+      ASSERT_EQ(full.alpha, fast.alpha) << i << " " << j;
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(full.color[c], fast.color[c]) << i << " " << j;
+      ASSERT_EQ(full.t_first, fast.t_first);
+      showing += full.alpha > 0 ? 1 : 0;
+    }
+  EXPECT_GT(straight, 1000);  // both kinds of ray, and straight ones that meet the volume
+  EXPECT_GT(crossing, 1000);
+  EXPECT_GT(showing, 200);
+}
 
 // A transfer function that shows nothing: no brick is visible, the region is
 // empty, and every ray must come back clear (an empty box clips nothing, so

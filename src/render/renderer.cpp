@@ -87,7 +87,7 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
           }
           // Volumes in front of the surface (or of the background), composited over it:
           // the surface hit ends the integration, alpha is the accumulated opacity.
-          const VolumeLayer v = integrate_volumes(scene, ray, hit ? hit->t : far, tolerance, volume_scratch);
+          const VolumeLayer v = integrate_volumes(scene, ray, hit ? hit->t : far, tolerance, volume_scratch, straight);
           if (v.truncated) volume_truncated.fetch_add(1, std::memory_order_relaxed);
           sum += v.color + behind * (1.0 - v.alpha);
           covered += hit ? 1.0 : v.alpha;
