@@ -26,6 +26,13 @@ std::vector<Deflector> random_field(std::mt19937_64& rng, int n, double spread, 
   return ds;
 }
 
+// A ray from a random point 6 from the origin (moved by `shift`), aimed at the
+// origin give or take `wobble`: through the middle of random_field's cluster.
+Ray ray_at_cluster(std::mt19937_64& rng, double wobble, const Vec3& shift = {}) {
+  const Vec3 origin = random_unit(rng) * -6.0 + shift;
+  return {origin, normalize(Vec3{{0, 0, 0}} - origin + random_unit(rng) * wobble)};
+}
+
 // Distance from point p to the polyline.
 double distance_to_polyline(const Vec3& p, const std::vector<PolylineVertex>& poly) {
   double best = 1e300;
@@ -66,8 +73,7 @@ TEST(CurvedRay, FlatteningStaysWithinToleranceOfDenselySampledCurve) {
     for (int trial = 0; trial < 30; ++trial) {
       const auto ds = random_field(rng, 8, 1.0, 0.64);
       const DeflectorField field(ds);
-      const Ray ray{random_unit(rng) * -6.0 + Vec3{{0.1, 0.2, 0.3}}, {}};
-      const Ray aimed{ray.origin, normalize(Vec3{{0, 0, 0}} - ray.origin + random_unit(rng) * 0.5)};
+      const Ray aimed = ray_at_cluster(rng, 0.5, Vec3{{0.1, 0.2, 0.3}});
       CurvedRayScratch scratch;
       const CurvedRay curved(field, aimed, {0.0, 12.0}, scratch);
       for (const RayPart& part : curved.parts()) {
@@ -99,8 +105,7 @@ TEST(CurvedRay, CurvatureBoundHoldsOnSubintervalsAgainstSampledSecondDerivative)
   for (int trial = 0; trial < 60; ++trial) {
     const auto ds = random_field(rng, trial % 3 == 0 ? 1 : 6, 0.8, 0.64);
     const DeflectorField field(ds);
-    const Ray ray{random_unit(rng) * -6.0, {}};
-    const Ray aimed{ray.origin, normalize(Vec3{{0, 0, 0}} - ray.origin + random_unit(rng) * 0.6)};
+    const Ray aimed = ray_at_cluster(rng, 0.6);
     CurvedRayScratch scratch;
     const CurvedRay curved(field, aimed, {0.0, 12.0}, scratch);
     const auto q = [&](double t) {
@@ -143,8 +148,7 @@ TEST(CurvedRay, FlattenerVerticesAndPointsAreTheFieldsTransform) {
   for (int trial = 0; trial < 30; ++trial) {
     const auto ds = random_field(rng, 10, 1.0, 0.64);
     const DeflectorField field(ds);
-    const Ray ray{random_unit(rng) * -6.0, {}};
-    const Ray aimed{ray.origin, normalize(Vec3{{0, 0, 0}} - ray.origin + random_unit(rng) * 0.5)};
+    const Ray aimed = ray_at_cluster(rng, 0.5);
     CurvedRayScratch scratch;
     const CurvedRay curved(field, aimed, {0.0, 12.0}, scratch);
     for (const RayPart& part : curved.parts()) {
@@ -182,8 +186,7 @@ TEST(CurvedRay, CandidatesCannotActOutsideTheirReach) {
   for (int trial = 0; trial < 60; ++trial) {
     const auto ds = random_field(rng, 10, 0.8, 0.64);
     const DeflectorField field(ds);
-    const Ray ray{random_unit(rng) * -6.0, {}};
-    const Ray aimed{ray.origin, normalize(Vec3{{0, 0, 0}} - ray.origin + random_unit(rng) * 0.5)};
+    const Ray aimed = ray_at_cluster(rng, 0.5);
     CurvedRayScratch scratch;
     const CurvedRay curved(field, aimed, {0.0, 12.0}, scratch);
     for (const RayPart& part : curved.parts()) {
@@ -227,8 +230,7 @@ TEST(CurvedRay, ClearChordsKeepTheCurveOutsideTheTargets) {
       const Vec3 c{{u(rng), u(rng), u(rng)}}, e = splat<3>(size(rng));
       targets.push_back({c - e, c + e});
     }
-    const Ray ray{random_unit(rng) * -6.0, {}};
-    const Ray aimed{ray.origin, normalize(Vec3{{0, 0, 0}} - ray.origin + random_unit(rng) * 0.5)};
+    const Ray aimed = ray_at_cluster(rng, 0.5);
     CurvedRayScratch scratch;
     const CurvedRay curved(field, aimed, {0.0, 12.0}, scratch);
     const auto inside = [&](const Vec3& p) {

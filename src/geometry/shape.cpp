@@ -20,12 +20,22 @@ double Shape::signed_distance(const Vec3& p) const {
 }
 
 std::optional<double> Shape::intersect_segment(const Vec3& a, const Vec3& b, Interval fraction) const {
+  const UnitSegment segment = UnitSegment::of(a, b);
+  if (!(segment.length > 0)) return std::nullopt;
+  return segment.intersect(*this, fraction);
+}
+
+UnitSegment UnitSegment::of(const Vec3& a, const Vec3& b) {
   const Vec3 chord = b - a;
-  const double len = length(chord);
-  if (!(len > 0)) return std::nullopt;
-  const auto t = intersect({a, chord / len}, {fraction.lo * len, fraction.hi * len});
+  const double len = deflect::length(chord);
+  if (!(len > 0)) return {{a, {}}, 0.0};
+  return {{a, chord / len}, len};
+}
+
+std::optional<double> UnitSegment::intersect(const Shape& shape, Interval fraction) const {
+  const auto t = shape.intersect(ray, {fraction.lo * length, fraction.hi * length});
   if (!t) return std::nullopt;
-  return *t / len;
+  return *t / length;
 }
 
 }  // namespace deflect

@@ -45,6 +45,19 @@ class Shape {
   virtual Vec3 normal_at(const Ray& ray, double t) const { return normal(ray.at(t)); }
 };
 
+// The segment from a to b as the unit ray along it and its length, for
+// shapes that take unit rays: the fraction s of the way is t = s * length.
+// Shape::intersect_segment's default uses it; so does a caller that asks
+// several such shapes about one chord, working it out once.
+struct UnitSegment {
+  Ray ray;
+  double length = 0;  // 0 (and no direction) where a == b
+
+  static UnitSegment of(const Vec3& a, const Vec3& b);
+  // shape.intersect() on the segment's `fraction`, as the fraction of the way.
+  std::optional<double> intersect(const Shape& shape, Interval fraction) const;
+};
+
 using ShapePtr = std::unique_ptr<Shape>;
 
 }  // namespace deflect

@@ -80,8 +80,7 @@ std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_chord(const Ve
                                                                         Interval fraction) const {
   const Vec3 lo = min(a, b), hi = max(a, b);
   std::optional<std::pair<double, std::uint32_t>> best;
-  double len = -1;  // not yet worked out
-  Ray unit;
+  std::optional<UnitSegment> unit;  // worked out for the first shape that needs it
   for (std::uint32_t i = 0; i < scene_.objects.size(); ++i) {
     const SceneObject& o = scene_.objects[i];
     const Bounds& box = o.bounds;
@@ -92,12 +91,9 @@ std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_chord(const Ve
     if (segments_[i]) {
       s = o.shape->intersect_segment(a, b, fraction);
     } else {
-      if (len < 0) {
-        len = length(b - a);
-        if (!(len > 0)) return best;
-        unit = {a, (b - a) / len};
-      }
-      if (const auto t = o.shape->intersect(unit, {fraction.lo * len, fraction.hi * len})) s = *t / len;
+      if (!unit) unit = UnitSegment::of(a, b);
+      if (!(unit->length > 0)) return best;
+      s = unit->intersect(*o.shape, fraction);
     }
     if (s) {
       best = {*s, i};

@@ -11,6 +11,8 @@ BrickMap::BrickMap(const VolumeGrid& grid) {
   const GridSize& n = grid.size();
   // Cells are [i, i + 1] for i in 0 .. n - 2.
   for (int a = 0; a < 3; ++a) bricks_[a] = static_cast<int>((n[a] - 2) / kBrick + 1);
+  // Brick c ends at (c + 1) kBrick; the far face is at n - 1.
+  for (int a = 0; a < 3; ++a) interior_hi_[a] = static_cast<int>((n[a] - 2) / kBrick) - 1;
   const std::size_t total = static_cast<std::size_t>(bricks_[0]) * bricks_[1] * bricks_[2];
   min_.assign(total, std::numeric_limits<float>::infinity());
   max_.assign(total, -std::numeric_limits<float>::infinity());

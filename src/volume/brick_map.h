@@ -32,6 +32,13 @@ class BrickMap {
            static_cast<std::size_t>(bricks_[0]) * (static_cast<std::size_t>(c[1]) + static_cast<std::size_t>(bricks_[1]) * c[2]);
   }
   std::size_t brick_of(float x, float y, float z) const { return brick_index(brick_coords(x, y, z)); }
+  // Whether brick c lies a voxel or more inside the grid's faces: samples
+  // marched through it stray from it by float rounding only, so none needs
+  // clamping into the grid.
+  bool interior(const std::array<int, 3>& c) const {
+    return c[0] >= 1 && c[1] >= 1 && c[2] >= 1 && c[0] <= interior_hi_[0] && c[1] <= interior_hi_[1] &&
+           c[2] <= interior_hi_[2];
+  }
   // The index-space corner of brick b (its cells span kBrick voxels from there).
   std::array<int, 3> brick_origin(std::size_t b) const {
     const auto nx = static_cast<std::size_t>(bricks_[0]), ny = static_cast<std::size_t>(bricks_[1]);
@@ -43,6 +50,7 @@ class BrickMap {
 
  private:
   std::array<int, 3> bricks_{};
+  std::array<int, 3> interior_hi_{};  // per axis, the last brick ending a voxel or more before the far face
   std::vector<float> min_, max_;
 };
 

@@ -5,10 +5,11 @@
 namespace deflect {
 
 RayLegStats build_ray_legs(const DeflectorField& field, const Ray& ray, double t_end, const Tolerance& tolerance,
-                           std::size_t max_pieces, RayLegScratch& scratch, std::vector<RayLeg>& out) {
+                           std::size_t max_pieces, RayLegScratch& scratch, std::vector<RayLeg>& out,
+                           bool straight) {
   out.clear();
   RayLegStats stats;
-  if (field.empty()) {
+  if (straight || field.empty()) {
     out.push_back({0.0, t_end, {}, {}, 0.0, t_end, false});
     return stats;
   }

@@ -29,7 +29,10 @@ struct RayLegStats {
 
 // The legs of `ray` (unit direction) over [0, t_end). Curved parts are
 // flattened within `tolerance`, at most `max_pieces` chords for the whole ray.
+// `straight`: the caller knows the ray crosses no deflector's ball (a tile the
+// renderer's cone test cleared), so its one leg is made without a CurvedRay.
 RayLegStats build_ray_legs(const DeflectorField& field, const Ray& ray, double t_end, const Tolerance& tolerance,
-                           std::size_t max_pieces, RayLegScratch& scratch, std::vector<RayLeg>& out);
+                           std::size_t max_pieces, RayLegScratch& scratch, std::vector<RayLeg>& out,
+                           bool straight = false);
 
 }  // namespace deflect

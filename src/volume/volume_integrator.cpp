@@ -248,13 +248,9 @@ VolumeLayer integrate_volume(const Scene& scene, const SceneVolume& volume, cons
 
 VolumeLayer integrate_volumes(const Scene& scene, const Ray& ray, double t_end, const Tolerance& tolerance,
                               VolumeScratch& scratch, bool straight) {
-  bool truncated = false;
-  if (straight)
-    scratch.legs.assign(1, RayLeg{0.0, t_end, {}, {}, 0.0, t_end, false});  // what build_ray_legs makes of it
-  else
-    truncated = build_ray_legs(scene.field, ray, t_end, tolerance, scene.max_pieces_per_ray, scratch.leg_scratch,
-                               scratch.legs)
-                    .truncated;
+  const bool truncated = build_ray_legs(scene.field, ray, t_end, tolerance, scene.max_pieces_per_ray,
+                                        scratch.leg_scratch, scratch.legs, straight)
+                             .truncated;
   if (scene.volumes.size() == 1) {
     VolumeLayer layer = integrate_volume(scene, scene.volumes.front(), scratch.legs, ray);
     layer.truncated = truncated;

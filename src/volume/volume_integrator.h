@@ -36,8 +36,7 @@ VolumeLayer integrate_volume(const Scene& scene, const SceneVolume& volume, cons
 
 // Every volume of the scene over [0, t_end), composited front to back in the
 // order the ray meets them (exact for volumes that do not overlap along it).
-// `straight`: the caller knows that the ray crosses no deflector's ball (a
-// tile the renderer's cone test cleared), so its one leg needs no CurvedRay.
+// `straight`: the ray crosses no deflector's ball (see build_ray_legs).
 VolumeLayer integrate_volumes(const Scene& scene, const Ray& ray, double t_end, const Tolerance& tolerance,
                               VolumeScratch& scratch, bool straight = false);
 

@@ -61,10 +61,6 @@ void march_volume(const SceneVolume& volume, const Bounds& region, const std::ve
   const double h = volume.world_step();
   const float ex = static_cast<float>(extent[0]), ey = static_cast<float>(extent[1]), ez = static_cast<float>(extent[2]);
   const Ray index_ray{to_index.apply(ray.origin), to_index.apply_direction(ray.direction)};
-  // The last brick coordinate per axis whose brick ends a voxel or more
-  // before the extent's far face.
-  int interior_hi[3];
-  for (int a = 0; a < 3; ++a) interior_hi[a] = static_cast<int>((extent[a] - 1.0) / BrickMap::kBrick) - 1;  // extent >= 1
   // The index-space end of the previous chord: the next chord starts there.
   const RayLeg* previous = nullptr;
   Vec3 previous_end;
@@ -131,20 +127,14 @@ void march_volume(const SceneVolume& volume, const Bounds& region, const std::ve
         double u = (k + 0.5) * h - leg.s0;
         float x = static_cast<float>(p0[0] + dp[0] * u), y = static_cast<float>(p0[1] + dp[1] * u),
               z = static_cast<float>(p0[2] + dp[2] * u);
-        // A brick a voxel or more clear of the grid's faces needs no clamps:
-        // its samples stray from it by float rounding only, far less.
-        const bool interior = cell[0] >= 1 && cell[1] >= 1 && cell[2] >= 1 && cell[0] <= interior_hi[0] &&
-                              cell[1] <= interior_hi[1] && cell[2] <= interior_hi[2];
-        if (interior) {
+        // A brick a voxel or more clear of the grid's faces needs no clamps.
+        const auto run = [&](auto clamp) __attribute__((always_inline)) {
           for (; k <= last; k += 1.0, u += h, x += dx, y += dy, z += dz)
-            if (!visit(MarchSample{x, y, z, leg.t0 + u * dt_ds, &leg})) return;
-        } else {
-          for (; k <= last; k += 1.0, u += h, x += dx, y += dy, z += dz) {
-            const MarchSample sample{clamp_to_extent(x, ex), clamp_to_extent(y, ey), clamp_to_extent(z, ez),
-                                     leg.t0 + u * dt_ds, &leg};
-            if (!visit(sample)) return;
-          }
-        }
+            if (!visit(MarchSample{clamp(x, ex), clamp(y, ey), clamp(z, ez), leg.t0 + u * dt_ds, &leg})) return false;
+          return true;
+        };
+        const bool go_on = bricks.interior(cell) ? run([](float v, float) { return v; }) : run([](float v, float hi) { return clamp_to_extent(v, hi); });
+        if (!go_on) return;
       }
       k = std::max(k, last + 1.0);
       if (!(u_exit < u_end)) break;
