@@ -96,6 +96,8 @@ TEST(MeshIntersect, MatchesBruteForceRayTriangleTests) {
     ++compared;
     const auto got = shape.intersect(ray, {lo, hi});
     ASSERT_EQ(got.has_value(), ref.t.has_value()) << "ray " << k;
+    // Shadow rays' any-hit query (rtcOccluded1) on the same ray and range.
+    ASSERT_EQ(shape.occludes(ray, {lo, hi}), ref.t.has_value()) << "ray " << k;
     if (!got) continue;
     ++hits;
     EXPECT_NEAR(*got, *ref.t, 2e-6 * (1 + *ref.t)) << "ray " << k;
@@ -126,6 +128,7 @@ TEST(MeshIntersect, SegmentsMatchBruteForceAndTheNormalisedQuery) {
     const auto normalised = shape.Shape::intersect_segment(a, b, {0.0, 1.0});
     ASSERT_EQ(got.has_value(), ref.t.has_value()) << "segment " << k;
     ASSERT_EQ(normalised.has_value(), ref.t.has_value()) << "segment " << k;
+    ASSERT_EQ(shape.occludes_segment(a, b, {0.0, 1.0}), ref.t.has_value()) << "segment " << k;
     if (!got) continue;
     ++hits;
     EXPECT_NEAR(*got * l, *ref.t, 2e-6 * (1 + *ref.t)) << "segment " << k;
@@ -134,6 +137,8 @@ TEST(MeshIntersect, SegmentsMatchBruteForceAndTheNormalisedQuery) {
     EXPECT_LE(*got, 1.0);
   }
   EXPECT_FALSE(shape.intersect_segment({{0.2, -0.1, 0.3}}, {{0.2, -0.1, 0.3}}, {0.0, 1.0}).has_value());
+  EXPECT_FALSE(shape.occludes_segment({{0.2, -0.1, 0.3}}, {{0.2, -0.1, 0.3}}, {0.0, 1.0}));
+  EXPECT_FALSE(shape.occludes({{{0.2, -0.1, 3}}, {{0, 0, -1}}}, {2.0, 1.0}));  // an empty range meets nothing
   EXPECT_GT(compared, 3500);
   EXPECT_GT(hits, 500);
 }
@@ -215,6 +220,13 @@ TEST(MeshIntersect, MeshAndSphereOccludeEachOtherStraight) {
     ASSERT_TRUE(hit);
     EXPECT_EQ(hit->object, 0u);
     EXPECT_NEAR(hit->t, 5.0, 1e-6);
+    // Shadow rays: blocked by the wall at t = 5, the sphere behind it, or
+    // nothing on a range that stops short of both.
+    const Tracer tracer(s);
+    EXPECT_TRUE(tracer.occluded(ray, {0.0, 5.1}, tol, scratch));
+    EXPECT_FALSE(tracer.occluded(ray, {0.0, 4.9}, tol, scratch));
+    EXPECT_TRUE(tracer.occluded({{{0.6, 0, 5}}, {{0, 0, -1}}}, {0.0, 10.0}, tol, scratch));  // past the wall's edge: the sphere
+    EXPECT_FALSE(tracer.occluded({{{0.6, 0, 5}}, {{0, 0, -1}}}, {0.0, 5.2}, tol, scratch));
   }
 }
 

@@ -21,6 +21,13 @@ class Shape {
   // intersect(); shapes that take any direction (meshes: Embree does) skip the
   // square root and divisions, which sit on every chord's path. Nothing for a == b.
   virtual std::optional<double> intersect_segment(const Vec3& a, const Vec3& b, Interval fraction) const;
+  // Whether the surface meets the ray anywhere in `range`, and the same for a
+  // segment: intersect()'s answer without the nearest hit, which shadow rays
+  // do not need and a shape that may stop at any hit (a mesh) finds sooner.
+  virtual bool occludes(const Ray& ray, Interval range) const { return intersect(ray, range).has_value(); }
+  virtual bool occludes_segment(const Vec3& a, const Vec3& b, Interval fraction) const {
+    return intersect_segment(a, b, fraction).has_value();
+  }
   // Whether intersect_segment takes the segment as it is. For shapes that do not,
   // a caller asking several shapes about one chord normalises it once itself.
   virtual bool takes_segments() const { return false; }
@@ -56,6 +63,10 @@ struct UnitSegment {
   static UnitSegment of(const Vec3& a, const Vec3& b);
   // shape.intersect() on the segment's `fraction`, as the fraction of the way.
   std::optional<double> intersect(const Shape& shape, Interval fraction) const;
+  // shape.occludes() on the segment's `fraction`.
+  bool occludes(const Shape& shape, Interval fraction) const {
+    return shape.occludes(ray, {fraction.lo * length, fraction.hi * length});
+  }
 };
 
 using ShapePtr = std::unique_ptr<Shape>;

@@ -20,21 +20,25 @@ float to_float(double x) { return x >= FLT_MAX ? kInf : static_cast<float>(x); }
 // way: rounding them to float must not open a gap between consecutive pieces
 // of a curved ray; hits are clamped back into the double range afterwards.
 // (A multiply rather than std::nextafter: this runs for every query.)
-void fill_ray(RTCRayHit& rh, const Ray& ray, Interval range) {
+void fill_ray(RTCRay& r, const Ray& ray, Interval range) {
   constexpr float kWiden = 0x1.0p-22f;  // two float steps, relative
   const float lo = to_float(range.lo), hi = to_float(range.hi);
-  rh.ray.org_x = static_cast<float>(ray.origin[0]);
-  rh.ray.org_y = static_cast<float>(ray.origin[1]);
-  rh.ray.org_z = static_cast<float>(ray.origin[2]);
-  rh.ray.dir_x = static_cast<float>(ray.direction[0]);
-  rh.ray.dir_y = static_cast<float>(ray.direction[1]);
-  rh.ray.dir_z = static_cast<float>(ray.direction[2]);
-  rh.ray.tnear = lo > 0.0f ? lo - lo * kWiden : 0.0f;  // Embree wants tnear >= 0
-  rh.ray.tfar = hi + std::abs(hi) * kWiden + FLT_MIN;  // infinity stays infinity
-  rh.ray.time = 0.0f;
-  rh.ray.mask = ~0u;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
+  r.org_x = static_cast<float>(ray.origin[0]);
+  r.org_y = static_cast<float>(ray.origin[1]);
+  r.org_z = static_cast<float>(ray.origin[2]);
+  r.dir_x = static_cast<float>(ray.direction[0]);
+  r.dir_y = static_cast<float>(ray.direction[1]);
+  r.dir_z = static_cast<float>(ray.direction[2]);
+  r.tnear = lo > 0.0f ? lo - lo * kWiden : 0.0f;  // Embree wants tnear >= 0
+  r.tfar = hi + std::abs(hi) * kWiden + FLT_MIN;  // infinity stays infinity
+  r.time = 0.0f;
+  r.mask = ~0u;
+  r.id = 0;
+  r.flags = 0;
+}
+
+void fill_ray(RTCRayHit& rh, const Ray& ray, Interval range) {
+  fill_ray(rh.ray, ray, range);
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
 }
@@ -120,6 +124,25 @@ std::optional<double> MeshShape::intersect_segment(const Vec3& a, const Vec3& b,
   // it as it is: a segment's fraction is then Embree's own t.
   if (const auto hit = first_hit({a, chord}, fraction)) return hit->t;
   return std::nullopt;
+}
+
+bool MeshShape::occludes(const Ray& ray, Interval range) const { return any_hit(ray, range); }
+
+bool MeshShape::occludes_segment(const Vec3& a, const Vec3& b, Interval fraction) const {
+  const Vec3 chord = b - a;
+  if (!(length_squared(chord) > 0)) return false;
+  return any_hit({a, chord}, fraction);  // as intersect_segment: t along b - a is the fraction
+}
+
+// The same ray and range as first_hit, so the same triangles count.
+bool MeshShape::any_hit(const Ray& ray, Interval range) const {
+  if (range.empty()) return false;
+  RTCRay r;
+  fill_ray(r, ray, range);
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  rtcOccluded1(scene_, &context, &r);
+  return r.tfar == -std::numeric_limits<float>::infinity();  // Embree's mark of a hit
 }
 
 std::optional<MeshShape::Hit> MeshShape::first_hit(const Ray& ray, Interval range) const {

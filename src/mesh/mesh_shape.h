@@ -28,6 +28,9 @@ class MeshShape final : public Shape {
   // One Embree query with direction b - a as it is: t along it is the fraction.
   std::optional<double> intersect_segment(const Vec3& a, const Vec3& b, Interval fraction) const override;
   bool takes_segments() const override { return true; }
+  // Embree's occlusion query (rtcOccluded1): it stops at the first triangle found.
+  bool occludes(const Ray& ray, Interval range) const override;
+  bool occludes_segment(const Vec3& a, const Vec3& b, Interval fraction) const override;
   // The interpolated normal of the closest triangle (a point query).
   Vec3 normal(const Vec3& p) const override;
   // The hit triangle's vertex normals, interpolated with the hit's barycentrics.
@@ -56,6 +59,7 @@ class MeshShape final : public Shape {
     double u, v, distance;
   };
   std::optional<Hit> first_hit(const Ray& ray, Interval range) const;
+  bool any_hit(const Ray& ray, Interval range) const;
   Closest closest(const Vec3& p) const;
   Vec3 interpolated_normal(std::uint32_t triangle, double u, double v) const;
 

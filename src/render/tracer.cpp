@@ -4,6 +4,13 @@
 #include <cmath>
 
 namespace deflect {
+namespace {
+
+// The fraction of a chord queried: a sliver of overlap with its neighbours,
+// so a hit exactly on a shared vertex is not lost.
+constexpr Interval kChordFraction{-1e-12, 1 + 1e-12};
+
+}  // namespace
 
 Tracer::Tracer(const Scene& scene) : scene_(scene) {
   targets_.reserve(scene_.objects.size());
@@ -44,7 +51,7 @@ std::optional<SurfaceHit> Tracer::first_hit(const Ray& ray, Interval range, cons
   std::optional<SurfaceHit> found;
   for (const RayPart& part : curved.parts()) {
     if (part.curved) {
-      if ((found = hit_on_curved_part(curved, part, tolerance, true, budget))) break;
+      if ((found = hit_on_curved_part(curved, part, tolerance, budget))) break;
       continue;
     }
     if (auto hit = intersect_objects(ray, part.range)) {
@@ -58,17 +65,57 @@ std::optional<SurfaceHit> Tracer::first_hit(const Ray& ray, Interval range, cons
 }
 
 bool Tracer::occluded(const Ray& ray, Interval range, const Tolerance& tolerance, TraceScratch& scratch) const {
-  if (scene_.field.empty()) return intersect_objects(ray, range).has_value();
+  if (scene_.field.empty()) return straight_blocked(ray, range);
   const CurvedRay curved(scene_.field, ray, range, scratch.curved);
   PieceBudget budget{scene_.max_pieces_per_ray};
   bool blocked = false;
   for (const RayPart& part : curved.parts())
-    if (part.curved ? hit_on_curved_part(curved, part, tolerance, false, budget).has_value()
-                    : intersect_objects(ray, part.range).has_value()) {
+    if (part.curved ? curved_part_blocked(curved, part, tolerance, budget) : straight_blocked(ray, part.range)) {
       blocked = true;
       break;
     }
   if (budget.exhausted) truncated_.fetch_add(1, std::memory_order_relaxed);
+  return blocked;
+}
+
+// intersect_objects(ray, range).has_value(), asking each shape only whether it is hit.
+bool Tracer::straight_blocked(const Ray& ray, Interval range) const {
+  for (const SceneObject& o : scene_.objects)
+    if (!o.bounds.clip(ray, range).empty() && o.shape->occludes(ray, range)) return true;
+  return false;
+}
+
+// intersect_chord(a, b, fraction).has_value(), the same way.
+bool Tracer::chord_blocked(const Vec3& a, const Vec3& b, Interval fraction) const {
+  const Vec3 lo = min(a, b), hi = max(a, b);
+  std::optional<UnitSegment> unit;  // worked out for the first shape that needs it
+  for (std::uint32_t i = 0; i < scene_.objects.size(); ++i) {
+    const SceneObject& o = scene_.objects[i];
+    const Bounds& box = o.bounds;
+    if (lo[0] > box.hi[0] || lo[1] > box.hi[1] || lo[2] > box.hi[2] || hi[0] < box.lo[0] || hi[1] < box.lo[1] ||
+        hi[2] < box.lo[2])
+      continue;
+    if (segments_[i]) {
+      if (o.shape->occludes_segment(a, b, fraction)) return true;
+      continue;
+    }
+    if (!unit) unit = UnitSegment::of(a, b);
+    if (!(unit->length > 0)) return false;
+    if (unit->occludes(*o.shape, fraction)) return true;
+  }
+  return false;
+}
+
+// hit_on_curved_part's chords, up to the first that meets anything.
+bool Tracer::curved_part_blocked(const CurvedRay& curved, const RayPart& part, const Tolerance& tolerance,
+                                 PieceBudget& budget) const {
+  PartFlattener curve(curved, part, tolerance, budget.grant(), &targets_);
+  bool blocked = false;
+  for (PolylineVertex a = curve.vertex(); curve.next(); a = curve.vertex()) {
+    if (curve.clear()) continue;
+    if ((blocked = chord_blocked(a.q, curve.vertex().q, kChordFraction))) break;
+  }
+  budget.spend(curve.stats());
   return blocked;
 }
 
@@ -106,24 +153,18 @@ std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_chord(const Ve
 // Chords are made and queried one at a time, so the part beyond the first hit
 // is never flattened.
 std::optional<SurfaceHit> Tracer::hit_on_curved_part(const CurvedRay& curved, const RayPart& part,
-                                                     const Tolerance& tolerance, bool refine,
-                                                     PieceBudget& budget) const {
+                                                     const Tolerance& tolerance, PieceBudget& budget) const {
   PartFlattener curve(curved, part, tolerance, budget.grant(), &targets_);
   std::optional<SurfaceHit> result;
   for (PolylineVertex a = curve.vertex(); curve.next(); a = curve.vertex()) {
     if (curve.clear()) continue;  // no object's box comes near this stretch of the curve
     const PolylineVertex& b = curve.vertex();
-    // A sliver of overlap so a hit exactly on a shared vertex is not lost.
-    const auto hit = intersect_chord(a.q, b.q, {-1e-12, 1 + 1e-12});
+    const auto hit = intersect_chord(a.q, b.q, kChordFraction);
     if (!hit) continue;
     const Vec3 chord = b.q - a.q;
     const Vec3 direction = normalize(chord);
     const double s = std::clamp(hit->first, 0.0, 1.0);
     double t = a.t + s * (b.t - a.t);
-    if (!refine) {
-      result = SurfaceHit{t, hit->second, curved.ray().at(t), a.q + chord * s, direction, true};
-      break;
-    }
     t = refine_on_curve(curve, hit->second, t, a.t, b.t);
     t = std::clamp(t, part.range.lo, part.range.hi);
     // The curve's direction at the hit, for shapes that re-derive their normal from a ray.

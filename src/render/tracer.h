@@ -35,8 +35,9 @@ class Tracer {
   // first_hit for a ray the caller knows crosses no deflector's ball: straight
   // from end to end, so the same answer without splitting it into parts.
   std::optional<SurfaceHit> first_hit_straight(const Ray& ray, Interval range) const;
-  // Whether anything lies on the (deflected) ray over `range`: first_hit's
-  // answer, without placing the hit onto the curve, which only shading needs.
+  // Whether anything lies on the (deflected) ray over `range`: whether
+  // first_hit would find a hit (its chords, not refined onto the curve,
+  // which only shading needs), asking the shapes for any hit, not the nearest.
   bool occluded(const Ray& ray, Interval range, const Tolerance& tolerance, TraceScratch& scratch) const;
 
   // Nearest hit of a straight ray over all objects.
@@ -47,9 +48,15 @@ class Tracer {
   std::size_t truncated_rays() const { return truncated_.load(std::memory_order_relaxed); }
 
  private:
-  // The first hit on a curved part; with `refine` false, the chord's hit as it stands.
+  // The first hit on a curved part, refined onto the curve.
   std::optional<SurfaceHit> hit_on_curved_part(const CurvedRay& curved, const RayPart& part,
-                                               const Tolerance& tolerance, bool refine, PieceBudget& budget) const;
+                                               const Tolerance& tolerance, PieceBudget& budget) const;
+  // occluded()'s parts: whether any object lies on them (shapes asked with
+  // Shape::occludes, which need not find the nearest hit).
+  bool straight_blocked(const Ray& ray, Interval range) const;
+  bool curved_part_blocked(const CurvedRay& curved, const RayPart& part, const Tolerance& tolerance,
+                           PieceBudget& budget) const;
+  bool chord_blocked(const Vec3& a, const Vec3& b, Interval fraction) const;
   // The first hit on the chord from a to b, as the fraction of the way, and its object.
   std::optional<std::pair<double, std::uint32_t>> intersect_chord(const Vec3& a, const Vec3& b,
                                                                   Interval fraction) const;
