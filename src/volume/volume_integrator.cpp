@@ -16,6 +16,12 @@ namespace {
 // compare the same work.
 constexpr float kOpaque = 1.0f - 1.0f / 128.0f;
 
+// Past this opacity a ray is likely to turn opaque within a few shown
+// samples, and the values a full batch fetches beyond that point are waste
+// (a sixth of all fetches in the MRI head): smaller batches from here.
+constexpr float kNearlyOpaque = 0.5f;
+constexpr int kNearlyOpaqueBatch = 8;
+
 // The apparent normal at sight-ray parameter t: J^T grad V (paper 4.4, exactly).
 Vec3 apparent_gradient(const Scene& scene, const VolumeGrid& grid, const Vec3& index_point, const Ray& ray, double t,
                        bool curved) {
@@ -136,10 +142,10 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
         const float w = (1.0f - a) * alpha;
         r += w * cr[l], g += w * cg[l], b += w * cb[l];
         a += w;
-        if (!(a < kOpaque)) return false;
+        if (!(a < kOpaque)) return 0;
       }
     }
-    return true;
+    return a < kNearlyOpaque ? SampleBatch::kSize : kNearlyOpaqueBatch;
   };
   march_volume_batched(
       volume, volume.region(), legs, ray, batch,

@@ -148,7 +148,7 @@ void march_volume(const SceneVolume& volume, const Bounds& region, const std::ve
 // The same lattice, handed over in batches: the march tests each sample with
 // keep(x, y, z) (for dvr: whether its cell can show at all), gathers the kept
 // ones into `batch`, in ray order, and calls flush(batch) when it is full and
-// at the end; flush returns false to stop the march. Batches let the caller
+// at the end; flush says how large the next batch is, or stops the march. Batches let the caller
 // work in passes (the values of all the batch's samples, then the few that
 // show), so the loads of neighbouring samples overlap instead of each waiting
 // behind the last one's branches; and a sample that is not kept costs its
@@ -163,22 +163,24 @@ struct SampleBatch {
   const RayLeg* leg[kSize];            // the legs they lie on
 };
 
-// skip(brick) -> bool; keep(x, y, z) -> bool; flush(SampleBatch&) -> bool (false stops the march).
+// skip(brick) -> bool; keep(x, y, z) -> bool; flush(SampleBatch&) -> int: how
+// many samples the next batch is to gather (at most SampleBatch::kSize; 0 stops the march).
 // The lattice is march_volume's own, so the samples are the same.
 template <typename Skip, typename Keep, typename Flush>
 void march_volume_batched(const SceneVolume& volume, const Bounds& region, const std::vector<RayLeg>& legs,
                           const Ray& ray, SampleBatch& batch, Skip&& skip, Keep&& keep, Flush&& flush) {
   // The count lives in a local until a flush: in the batch (thread-local
   // memory) it would be stored and reloaded for every sample.
-  int n = 0;
+  int n = 0, size = SampleBatch::kSize;
   // Writes the sample into the next slot and keeps it there only if keep() says so.
   march_volume(volume, region, legs, ray, skip, [&](const MarchSample& s) __attribute__((always_inline)) {
     batch.x[n] = s.x, batch.y[n] = s.y, batch.z[n] = s.z, batch.t[n] = s.t, batch.leg[n] = s.leg;
     n += keep(s.x, s.y, s.z) ? 1 : 0;
-    if (n < SampleBatch::kSize) return true;
+    if (n < size) return true;
     batch.count = n;
     n = 0;  // after a stop too: nothing is left to flush below
-    return flush(batch);
+    size = flush(batch);
+    return size > 0;
   });
   batch.count = n;
   if (n > 0) flush(batch);
