@@ -63,6 +63,13 @@ for a, b in (("deflect Deflected", vtk), ("deflect Undeflected", vtk), ("deflect
         continue
     print(f"{a} / {b}: wall {ratio(a, b, 0):.2f}, cpu {ratio(a, b, 1):.2f}")
 # Per round, side by side: the ratio that matters, taken within each round.
-per = [rows["deflect Deflected"][r][0] / rows[vtk][r][0] for r in range(rounds)]
-print("deflected / VTK per round, wall: " + ", ".join(f"{x:.2f}" for x in per) + f"  (median {statistics.median(per):.2f})")
+def per_round(a, b, label):
+    if a not in rows or b not in rows:
+        return
+    per = [rows[a][r][0] / rows[b][r][0] for r in range(rounds)]
+    print(f"{label} per round, wall: " + ", ".join(f"{x:.2f}" for x in per) + f"  (median {statistics.median(per):.2f})")
+per_round("deflect Deflected", vtk, "deflected / VTK")
+# Before / after under the same load: the medians of the columns above mix rounds.
+per_round("base Deflected", "deflect Deflected", "base / this build, deflected,")
+per_round("base Undeflected", "deflect Undeflected", "base / this build, undeflected,")
 EOF
