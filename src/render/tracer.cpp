@@ -10,6 +10,13 @@ namespace {
 // so a hit exactly on a shared vertex is not lost.
 constexpr Interval kChordFraction{-1e-12, 1 + 1e-12};
 
+// Whether the box [lo, hi] around a chord misses an object's box: a chord is
+// short, so this rejects about as much as the slab test, without its divisions.
+bool boxes_apart(const Vec3& lo, const Vec3& hi, const Bounds& box) {
+  return lo[0] > box.hi[0] || lo[1] > box.hi[1] || lo[2] > box.hi[2] || hi[0] < box.lo[0] || hi[1] < box.lo[1] ||
+         hi[2] < box.lo[2];
+}
+
 }  // namespace
 
 Tracer::Tracer(const Scene& scene) : scene_(scene) {
@@ -91,10 +98,7 @@ bool Tracer::chord_blocked(const Vec3& a, const Vec3& b, Interval fraction) cons
   std::optional<UnitSegment> unit;  // worked out for the first shape that needs it
   for (std::uint32_t i = 0; i < scene_.objects.size(); ++i) {
     const SceneObject& o = scene_.objects[i];
-    const Bounds& box = o.bounds;
-    if (lo[0] > box.hi[0] || lo[1] > box.hi[1] || lo[2] > box.hi[2] || hi[0] < box.lo[0] || hi[1] < box.lo[1] ||
-        hi[2] < box.lo[2])
-      continue;
+    if (boxes_apart(lo, hi, o.bounds)) continue;
     if (segments_[i]) {
       if (o.shape->occludes_segment(a, b, fraction)) return true;
       continue;
@@ -120,8 +124,7 @@ bool Tracer::curved_part_blocked(const CurvedRay& curved, const RayPart& part, c
 }
 
 // intersect_objects for a chord from a to b: the box test is on the chord's
-// own extent (a chord is short, so this rejects about as much as the slab test,
-// without its divisions). Meshes take the chord as a segment; other shapes get
+// own extent (boxes_apart). Meshes take the chord as a segment; other shapes get
 // its unit direction, worked out once for all of them and only if one needs it.
 std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_chord(const Vec3& a, const Vec3& b,
                                                                         Interval fraction) const {
@@ -130,10 +133,7 @@ std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_chord(const Ve
   std::optional<UnitSegment> unit;  // worked out for the first shape that needs it
   for (std::uint32_t i = 0; i < scene_.objects.size(); ++i) {
     const SceneObject& o = scene_.objects[i];
-    const Bounds& box = o.bounds;
-    if (lo[0] > box.hi[0] || lo[1] > box.hi[1] || lo[2] > box.hi[2] || hi[0] < box.lo[0] || hi[1] < box.lo[1] ||
-        hi[2] < box.lo[2])
-      continue;
+    if (boxes_apart(lo, hi, o.bounds)) continue;
     std::optional<double> s;
     if (segments_[i]) {
       s = o.shape->intersect_segment(a, b, fraction);
