@@ -33,6 +33,34 @@ Ray ray_at_cluster(std::mt19937_64& rng, double wobble, const Vec3& shift = {}) 
   return {origin, normalize(Vec3{{0, 0, 0}} - origin + random_unit(rng) * wobble)};
 }
 
+// One curved part of a ray through a random field, for the tests that look at
+// parts one by one.
+struct CurvedPart {
+  int trial;
+  const std::vector<Deflector>& deflectors;
+  const DeflectorField& field;
+  const Ray& aimed;
+  const CurvedRay& curved;
+  const CurvedRayScratch& scratch;
+  const RayPart& part;
+};
+
+// Each curved part of `trials` rays aimed through random fields of 10
+// deflectors (random_field's spread `spread`, strength 0.64), the fields and
+// rays drawn in that order, to visit(const CurvedPart&).
+template <typename Visit>
+void for_each_curved_part(std::mt19937_64& rng, int trials, double spread, Visit&& visit) {
+  for (int trial = 0; trial < trials; ++trial) {
+    const auto ds = random_field(rng, 10, spread, 0.64);
+    const DeflectorField field(ds);
+    const Ray aimed = ray_at_cluster(rng, 0.5);
+    CurvedRayScratch scratch;
+    const CurvedRay curved(field, aimed, {0.0, 12.0}, scratch);
+    for (const RayPart& part : curved.parts())
+      if (part.curved) visit(CurvedPart{trial, ds, field, aimed, curved, scratch, part});
+  }
+}
+
 // Distance from point p to the polyline.
 double distance_to_polyline(const Vec3& p, const std::vector<PolylineVertex>& poly) {
   double best = 1e300;
@@ -145,35 +173,28 @@ TEST(CurvedRay, CurvatureBoundHoldsOnSubintervalsAgainstSampledSecondDerivative)
 
 TEST(CurvedRay, FlattenerVerticesAndPointsAreTheFieldsTransform) {
   std::mt19937_64 rng(24);
-  for (int trial = 0; trial < 30; ++trial) {
-    const auto ds = random_field(rng, 10, 1.0, 0.64);
-    const DeflectorField field(ds);
-    const Ray aimed = ray_at_cluster(rng, 0.5);
-    CurvedRayScratch scratch;
-    const CurvedRay curved(field, aimed, {0.0, 12.0}, scratch);
-    for (const RayPart& part : curved.parts()) {
-      if (!part.curved) continue;
-      std::vector<PolylineVertex> whole;
-      const FlattenStats stats = curved.flatten(part, {1e-3, 0.0}, 1u << 20, whole);
-      PartFlattener lazy(curved, part, {1e-3, 0.0}, 1u << 20);
-      std::size_t k = 0;
-      do {
-        ASSERT_LT(k, whole.size());
-        EXPECT_EQ(lazy.vertex().t, whole[k].t);
-        const Vec3 want = field.transform(aimed.at(whole[k].t));
-        EXPECT_LE(length(whole[k].q - want), 1e-12);
-        EXPECT_LE(length(lazy.point(whole[k].t) - want), 1e-12);
-        ++k;
-      } while (lazy.next());
-      EXPECT_EQ(k, whole.size());
-      EXPECT_EQ(lazy.stats().pieces, stats.pieces);
-      EXPECT_DOUBLE_EQ(whole.front().t, part.range.lo);
-      EXPECT_DOUBLE_EQ(whole.back().t, part.range.hi);
-      // Outside the part the flattener's point is still T_all.
-      const double outside = part.range.hi + 0.37;
-      EXPECT_LE(length(lazy.point(outside) - field.transform(aimed.at(outside))), 1e-12);
-    }
-  }
+  for_each_curved_part(rng, 30, 1.0, [](const CurvedPart& c) {
+    const RayPart& part = c.part;
+    std::vector<PolylineVertex> whole;
+    const FlattenStats stats = c.curved.flatten(part, {1e-3, 0.0}, 1u << 20, whole);
+    PartFlattener lazy(c.curved, part, {1e-3, 0.0}, 1u << 20);
+    std::size_t k = 0;
+    do {
+      ASSERT_LT(k, whole.size());
+      EXPECT_EQ(lazy.vertex().t, whole[k].t);
+      const Vec3 want = c.field.transform(c.aimed.at(whole[k].t));
+      EXPECT_LE(length(whole[k].q - want), 1e-12);
+      EXPECT_LE(length(lazy.point(whole[k].t) - want), 1e-12);
+      ++k;
+    } while (lazy.next());
+    EXPECT_EQ(k, whole.size());
+    EXPECT_EQ(lazy.stats().pieces, stats.pieces);
+    EXPECT_DOUBLE_EQ(whole.front().t, part.range.lo);
+    EXPECT_DOUBLE_EQ(whole.back().t, part.range.hi);
+    // Outside the part the flattener's point is still T_all.
+    const double outside = part.range.hi + 0.37;
+    EXPECT_LE(length(lazy.point(outside) - c.field.transform(c.aimed.at(outside))), 1e-12);
+  });
 }
 
 // Each candidate's reach, the range of t outside which piece_bound skips it:
@@ -183,34 +204,27 @@ TEST(CurvedRay, FlattenerVerticesAndPointsAreTheFieldsTransform) {
 TEST(CurvedRay, CandidatesCannotActOutsideTheirReach) {
   std::mt19937_64 rng(26);
   int outside = 0, moved_in = 0;
-  for (int trial = 0; trial < 60; ++trial) {
-    const auto ds = random_field(rng, 10, 0.8, 0.64);
-    const DeflectorField field(ds);
-    const Ray aimed = ray_at_cluster(rng, 0.5);
-    CurvedRayScratch scratch;
-    const CurvedRay curved(field, aimed, {0.0, 12.0}, scratch);
-    for (const RayPart& part : curved.parts()) {
-      if (!part.curved) continue;
-      const PartFlattener flat(curved, part, {1e-3, 0.0}, 1u << 20);  // collects the candidates
-      const auto& cands = scratch.candidates;
-      for (int s = 0; s <= 2000; ++s) {
-        const double t = part.range.lo + part.range.length() * s / 2000.0;
-        Vec3 p = aimed.at(t);
-        for (const auto& c : cands) {
-          const Deflector& d = ds[c.deflector];
-          const bool in = length(p - d.center) < d.radius;
-          if (t < c.reach_lo || t > c.reach_hi) {
-            EXPECT_FALSE(in) << "trial " << trial << " t " << t;
-            ++outside;
-          }
-          // Carried into the ball by earlier deflectors from a line point outside it.
-          moved_in += in && length(aimed.at(t) - d.center) > d.radius;
-          p = d.transform(p);
+  for_each_curved_part(rng, 60, 0.8, [&](const CurvedPart& c) {
+    const RayPart& part = c.part;
+    const PartFlattener flat(c.curved, part, {1e-3, 0.0}, 1u << 20);  // collects the candidates
+    const auto& cands = c.scratch.candidates;
+    for (int s = 0; s <= 2000; ++s) {
+      const double t = part.range.lo + part.range.length() * s / 2000.0;
+      Vec3 p = c.aimed.at(t);
+      for (const auto& cand : cands) {
+        const Deflector& d = c.deflectors[cand.deflector];
+        const bool in = length(p - d.center) < d.radius;
+        if (t < cand.reach_lo || t > cand.reach_hi) {
+          EXPECT_FALSE(in) << "trial " << c.trial << " t " << t;
+          ++outside;
         }
-        EXPECT_LE(length(p - field.transform(aimed.at(t))), 1e-12);
+        // Carried into the ball by earlier deflectors from a line point outside it.
+        moved_in += in && length(c.aimed.at(t) - d.center) > d.radius;
+        p = d.transform(p);
       }
+      EXPECT_LE(length(p - c.field.transform(c.aimed.at(t))), 1e-12);
     }
-  }
+  });
   EXPECT_GT(outside, 10000);
   EXPECT_GT(moved_in, 100);
 }

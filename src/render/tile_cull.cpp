@@ -15,16 +15,16 @@ constexpr std::size_t kMaxBalls = 16;
 bool film_rect_misses_fields(const DeflectorField& field, const Camera& camera, const CameraRays& rays, double x0,
                              double y0, double x1, double y1) {
   if (camera.type != Camera::Type::Perspective || field.size() > kMaxBalls) return false;
-  const Vec3 corners[4] = {rays.at(x0, y0).direction, rays.at(x1, y0).direction, rays.at(x0, y1).direction,
-                           rays.at(x1, y1).direction};
-  const Vec3 axis = normalize(corners[0] + corners[1] + corners[2] + corners[3]);
+  const Ray corners[4] = {rays.at(x0, y0), rays.at(x1, y0), rays.at(x0, y1), rays.at(x1, y1)};
+  const Vec3 axis =
+      normalize(corners[0].direction + corners[1].direction + corners[2].direction + corners[3].direction);
   double cos_half = 1.0;
-  for (const Vec3& c : corners) cos_half = std::min(cos_half, dot(axis, c));
+  for (const Ray& c : corners) cos_half = std::min(cos_half, dot(axis, c.direction));
   // A hair of slack in every angle below, for the rounding of the rays themselves.
   constexpr double kSlack = 1e-9;
   const double half = std::acos(std::clamp(cos_half, -1.0, 1.0)) + kSlack;
   if (!(half < 0.5)) return false;  // radians; tiles are a few pixels wide
-  const Vec3 apex = rays.at(x0, y0).origin;
+  const Vec3 apex = corners[0].origin;
   for (const Deflector& d : field.deflectors()) {
     if (d.gravity == Vec3{}) continue;  // bends nothing; CurvedRay leaves it out too
     const Vec3 v = d.center - apex;

@@ -133,7 +133,8 @@ void march_volume(const SceneVolume& volume, const Bounds& region, const std::ve
             if (!visit(MarchSample{clamp(x, ex), clamp(y, ey), clamp(z, ez), leg.t0 + u * dt_ds, &leg})) return false;
           return true;
         };
-        const bool go_on = bricks.interior(cell) ? run([](float v, float) { return v; }) : run([](float v, float hi) { return clamp_to_extent(v, hi); });
+        const bool go_on = bricks.interior(cell) ? run([](float v, float) { return v; })
+                                                 : run([](float v, float hi) { return clamp_to_extent(v, hi); });
         if (!go_on) return;
       }
       k = std::max(k, last + 1.0);
@@ -148,11 +149,11 @@ void march_volume(const SceneVolume& volume, const Bounds& region, const std::ve
 // The same lattice, handed over in batches: the march tests each sample with
 // keep(x, y, z) (for dvr: whether its cell can show at all), gathers the kept
 // ones into `batch`, in ray order, and calls flush(batch) when it is full and
-// at the end; flush says how large the next batch is, or stops the march. Batches let the caller
-// work in passes (the values of all the batch's samples, then the few that
-// show), so the loads of neighbouring samples overlap instead of each waiting
-// behind the last one's branches; and a sample that is not kept costs its
-// position and one bit test, written without a branch.
+// at the end; flush says how large the next batch is, or stops the march.
+// Batches let the caller work in passes (the values of all the batch's
+// samples, then the few that show), so the loads of neighbouring samples
+// overlap instead of each waiting behind the last one's branches; and a sample
+// that is not kept costs its position and one bit test, written without a branch.
 struct SampleBatch {
   // Small: the values of a batch are fetched before its first sample is
   // composited, and those past the point where the ray turns opaque are waste.
