@@ -220,6 +220,30 @@ TEST(NrrdReader, AttachedGzipAndDetachedHeaders) {
   EXPECT_FLOAT_EQ(d.at(0, 0, 1), 50.0f);
 }
 
+// The NRRD format's type table lists these spellings too; "long long int" and
+// "unsigned long long int" are the names teem itself writes for 64-bit data.
+TEST(NrrdReader, LongLongTypeSpellings) {
+  std::vector<std::int64_t> signed_data;
+  std::vector<std::uint64_t> unsigned_data;
+  for (std::int16_t v : ramp()) {
+    signed_data.push_back(-3 * std::int64_t{v});
+    unsigned_data.push_back(5 * std::uint64_t(v));
+  }
+  int n = 0;
+  for (const char* name : {"long long int", "signed long long", "signed long long int"}) {
+    const auto file = write_file("ll" + std::to_string(n++) + ".nrrd",
+                                 concat(text(nrrd_header(name, "raw", "endian: big\n\n")), pack(signed_data, true)));
+    const VolumeGrid g = read_volume_file(file, {});
+    EXPECT_FLOAT_EQ(g.at(2, 3, 4), -1296.0f) << name;
+    EXPECT_FLOAT_EQ(g.at(1, 0, 0), -3.0f) << name;
+  }
+  const std::string header = nrrd_header("unsigned long long int", "raw", "endian: little\n\n");
+  const auto file = write_file("ull.nrrd", concat(text(header), pack(unsigned_data)));
+  const VolumeGrid g = read_volume_file(file, {});
+  EXPECT_FLOAT_EQ(g.at(2, 3, 4), 2160.0f);
+  EXPECT_FLOAT_EQ(g.at(0, 1, 0), 50.0f);
+}
+
 TEST(NrrdReader, RefusesBadHeadersAndData) {
   const auto bad = [&](const std::string& name, const std::string& header, const Bytes& data, const std::string& what) {
     const auto file = write_file(name, concat(text(header), data));

@@ -29,9 +29,12 @@ constexpr TypeName kTypeNames[] = {
     {"int", ScalarType::Int32},            {"signed int", ScalarType::Int32},      {"int32", ScalarType::Int32},
     {"int32_t", ScalarType::Int32},        {"uint", ScalarType::UInt32},           {"unsigned int", ScalarType::UInt32},
     {"uint32", ScalarType::UInt32},        {"uint32_t", ScalarType::UInt32},       {"longlong", ScalarType::Int64},
-    {"long long", ScalarType::Int64},      {"int64", ScalarType::Int64},           {"int64_t", ScalarType::Int64},
-    {"ulonglong", ScalarType::UInt64},     {"unsigned long long", ScalarType::UInt64}, {"uint64", ScalarType::UInt64},
-    {"uint64_t", ScalarType::UInt64},      {"float", ScalarType::Float32},         {"double", ScalarType::Float64},
+    {"long long", ScalarType::Int64},      {"long long int", ScalarType::Int64},
+    {"signed long long", ScalarType::Int64}, {"signed long long int", ScalarType::Int64},
+    {"int64", ScalarType::Int64},          {"int64_t", ScalarType::Int64},
+    {"ulonglong", ScalarType::UInt64},     {"unsigned long long", ScalarType::UInt64},
+    {"unsigned long long int", ScalarType::UInt64}, {"uint64", ScalarType::UInt64}, {"uint64_t", ScalarType::UInt64},
+    {"float", ScalarType::Float32},        {"double", ScalarType::Float64},
 };
 
 std::string trim(const std::string& s) {
