@@ -244,6 +244,20 @@ TEST(NrrdReader, LongLongTypeSpellings) {
   EXPECT_FLOAT_EQ(g.at(0, 1, 0), 50.0f);
 }
 
+// A detached header often ends without a newline after its last field.
+TEST(NrrdReader, DetachedHeaderWithoutFinalNewline) {
+  write_file("plain.raw", pack(ramp()));
+  const VolumeGrid g = read_volume_file(
+      write_file("nonl.nhdr", text(nrrd_header("short", "raw", "data file: plain.raw\nendian: little"))), {});
+  EXPECT_EQ(g.size(), (GridSize{3, 4, 5}));
+  EXPECT_FLOAT_EQ(g.at(2, 3, 4), 432);
+  EXPECT_FLOAT_EQ(g.at(0, 2, 1), 120);
+  // A header that never ends is still refused.
+  expect_nifti_refusal(write_file("long.nrrd", concat(text(nrrd_header("short", "raw", "endian: little\n")),
+                                                      text(std::string(1 << 21, '#')))),
+                       "first MiB");
+}
+
 TEST(NrrdReader, RefusesBadHeadersAndData) {
   const auto bad = [&](const std::string& name, const std::string& header, const Bytes& data, const std::string& what) {
     const auto file = write_file(name, concat(text(header), data));

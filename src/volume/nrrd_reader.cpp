@@ -64,9 +64,12 @@ ParsedHeader parse_header(const std::filesystem::path& file) {
   if (line.size() != 8 || line.compare(0, 7, "NRRD000") != 0 || line[7] < '1' || line[7] > '5')
     fail_volume(file, "not a NRRD file: the first line is not \"NRRD0001\"..\"NRRD0005\"");
   constexpr std::size_t kMaxHeader = 1 << 20;  // a header this long is binary data read as text
+  // Counted rather than asked of tellg(), which says -1 once a last line
+  // without its newline (common at the end of a detached header) reaches EOF.
+  std::size_t consumed = 0;
   for (int number = 2; std::getline(in, line); ++number) {
-    if (static_cast<std::size_t>(in.tellg()) > kMaxHeader)
-      fail_volume(file, "inconsistent: no blank line ends the header within its first MiB");
+    consumed += line.size() + 1;
+    if (consumed > kMaxHeader) fail_volume(file, "inconsistent: no blank line ends the header within its first MiB");
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) {
       out.ended_by_blank_line = true;
