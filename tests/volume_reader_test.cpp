@@ -258,6 +258,21 @@ TEST(NrrdReader, DetachedHeaderWithoutFinalNewline) {
                        "first MiB");
 }
 
+// "data file" names several files only as "LIST" or a "%d" template; a single
+// name may contain spaces.
+TEST(NrrdReader, DataFileNameWithSpaces) {
+  write_file("my scan.raw", pack(ramp(), true));
+  const VolumeGrid g = read_volume_file(
+      write_file("spaced.nhdr", text(nrrd_header("short", "raw", "endian: big\ndata file: my scan.raw\n"))), {});
+  EXPECT_FLOAT_EQ(g.at(2, 3, 4), 432);
+  EXPECT_FLOAT_EQ(g.at(1, 2, 0), 21);
+  expect_nifti_refusal(write_file("list2.nhdr", text(nrrd_header("short", "raw", "endian: big\ndata file: LIST 2\n"))),
+                       "several files");
+  expect_nifti_refusal(
+      write_file("template.nhdr", text(nrrd_header("short", "raw", "endian: big\ndata file: slice%03d.raw 1 5 1\n"))),
+      "several files");
+}
+
 TEST(NrrdReader, RefusesBadHeadersAndData) {
   const auto bad = [&](const std::string& name, const std::string& header, const Bytes& data, const std::string& what) {
     const auto file = write_file(name, concat(text(header), data));

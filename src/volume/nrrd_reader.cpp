@@ -235,8 +235,10 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
   std::filesystem::path data = file;
   std::uint64_t start = parsed.data_start;
   if (const Field* data_file = r.find("data file")) {
-    if (data_file->value == "LIST" || data_file->value.find('%') != std::string::npos ||
-        data_file->value.find(' ') != std::string::npos)
+    // Several files are "LIST [<dim>]" or a "%d" name template with "<min> <max> <step>";
+    // anything else is one file name, which may hold spaces (as teem reads it).
+    const std::string& name = data_file->value;
+    if (name == "LIST" || name.rfind("LIST ", 0) == 0 || name.find('%') != std::string::npos)
       r.fail(*data_file, "unsupported: data split over several files; use a single data file");
     data = std::filesystem::path(data_file->value).is_absolute() ? std::filesystem::path(data_file->value)
                                                                   : file.parent_path() / data_file->value;
