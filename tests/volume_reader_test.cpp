@@ -292,6 +292,10 @@ TEST(NrrdReader, RefusesBadHeadersAndData) {
   bad("dirs.nrrd", nrrd_header("short", "raw", "endian: little\nspace directions: (1,0,0) (0,1,0)\n\n"), data,
       "expected 3 vectors");
   bad("magic.nrrd", "NRRD9\n\n", data, "not a NRRD file");
+  bad("nanorigin.nrrd", nrrd_header("short", "raw", "endian: little\nspace: RAS\nspace origin: (1,nan,3)\n\n"), data,
+      "space origin: nan is not a position");
+  bad("inforigin.nrrd", nrrd_header("short", "raw", "endian: little\nspace: RAS\nspace origin: (1,2,-inf)\n\n"), data,
+      "space origin: -inf is not a position");
   bad("space.nrrd", nrrd_header("short", "raw", "endian: little\nspace: right-anterior-superior-time\n\n"), data,
       "unsupported space");
   bad("list.nhdr", nrrd_header("short", "raw", "endian: little\ndata file: LIST\n"), {}, "several files");

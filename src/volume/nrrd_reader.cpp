@@ -223,7 +223,12 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
     const std::vector<double> s = r.numbers(*spacings, 3, "spacings");
     for (int a = 0; a < 3; ++a) affine.linear(a, a) = std::isnan(s[a]) ? 1.0 : s[a];
   }
-  if (const Field* origin = r.find("space origin")) affine.offset = r.vectors(*origin, 1, "space origin")[0];
+  if (const Field* origin = r.find("space origin")) {
+    affine.offset = r.vectors(*origin, 1, "space origin")[0];
+    for (int a = 0; a < 3; ++a)
+      if (!std::isfinite(affine.offset[a]))
+        r.fail(*origin, fmt::format("space origin: {} is not a position (it must be finite)", affine.offset[a]));
+  }
   const Vec3 flip = to_ras(file, space, r);
   for (int row = 0; row < 3; ++row) {
     for (int c = 0; c < 3; ++c) affine.linear(row, c) *= flip[row];
