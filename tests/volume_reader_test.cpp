@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "volume/volume_readers.h"
@@ -59,6 +60,19 @@ TEST(NiftiReader, SformWinsOverQformAndSlopeInterceptApply) {
   EXPECT_FLOAT_EQ(g.at(2, 3, 4), 2.0f * 432 - 3);
   EXPECT_FLOAT_EQ(g.at(1, 0, 2), 2.0f * 201 - 3);
   EXPECT_FLOAT_EQ(g.min_value(), -3.0f);
+}
+
+// niftilib reads a non-finite intercept as 0 and keeps the slope; a
+// non-finite or zero slope means no scaling at all.
+TEST(NiftiReader, NonFiniteInterceptKeepsTheSlope) {
+  NiftiFields f;
+  f.slope = 2, f.intercept = std::numeric_limits<float>::quiet_NaN();
+  const VolumeGrid g = read_volume_file(write_file("nanint.nii", concat(nifti1_header(f), pack(ramp()))), {});
+  EXPECT_FLOAT_EQ(g.at(2, 3, 4), 864.0f);
+  EXPECT_FLOAT_EQ(g.at(1, 0, 0), 2.0f);
+  f.slope = std::numeric_limits<float>::infinity(), f.intercept = 5;
+  const VolumeGrid h = read_volume_file(write_file("infslope.nii", concat(nifti1_header(f), pack(ramp()))), {});
+  EXPECT_FLOAT_EQ(h.at(2, 3, 4), 432.0f);
 }
 
 TEST(NiftiReader, QformQuaternionWithLeftHandedQfac) {
@@ -242,6 +256,20 @@ TEST(NrrdReader, LongLongTypeSpellings) {
   const VolumeGrid g = read_volume_file(file, {});
   EXPECT_FLOAT_EQ(g.at(2, 3, 4), 2160.0f);
   EXPECT_FLOAT_EQ(g.at(0, 1, 0), 50.0f);
+}
+
+// Teem reads the names of types, encodings and endians without regard to case.
+TEST(NrrdReader, ValueNamesIgnoreCase) {
+  const std::string h = nrrd_header("Short", "RAW", "Endian: Big\nspace: Left-Posterior-Superior\n\n");
+  const VolumeGrid g = read_volume_file(write_file("cases.nrrd", concat(text(h), pack(ramp(), true))), {});
+  EXPECT_FLOAT_EQ(g.at(2, 3, 4), 432);
+  EXPECT_FLOAT_EQ(g.at(1, 2, 0), 21);
+  EXPECT_NEAR(g.index_to_world().linear(0, 0), -1.0, 1e-12);
+  const std::vector<float> data(60, 1.5f);
+  write_gzip("cases.raw.gz", pack(data));
+  const VolumeGrid z = read_volume_file(
+      write_file("cases.nhdr", text(nrrd_header("FLOAT", "GZip", "endian: LITTLE\ndata file: cases.raw.gz\n"))), {});
+  EXPECT_FLOAT_EQ(z.at(2, 3, 4), 1.5f);
 }
 
 // A detached header often ends without a newline after its last field.

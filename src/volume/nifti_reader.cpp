@@ -236,9 +236,10 @@ VolumeGrid read_nifti(const std::filesystem::path& file, const VolumeReadOptions
   layout.type = *type->type;
   layout.endian = h.endian;
   // scl_slope = 0 (or not finite) means "no scaling" (nifti1.h).
-  if (h.slope != 0 && std::isfinite(h.slope) && std::isfinite(h.intercept)) {
+  // A non-finite intercept counts as 0 (niftilib's reading), leaving the slope.
+  if (h.slope != 0 && std::isfinite(h.slope)) {
     layout.slope = h.slope;
-    layout.intercept = h.intercept;
+    layout.intercept = std::isfinite(h.intercept) ? h.intercept : 0.0;
   }
   layout.compression = compression;
   layout.offset = static_cast<std::uint64_t>(h.vox_offset);

@@ -43,6 +43,12 @@ std::string trim(const std::string& s) {
   return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
 }
 
+// Teem compares the names of types, encodings, endians and spaces without case.
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
 struct Field {
   std::string value;
   int line = 0;
@@ -81,8 +87,7 @@ ParsedHeader parse_header(const std::filesystem::path& file) {
     const auto colon = line.find(": ");
     if (colon == std::string::npos)
       fail_volume(file, fmt::format("line {}: expected \"field: value\", got \"{}\"", number, line));
-    std::string key = line.substr(0, colon);
-    for (char& c : key) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    std::string key = lower(line.substr(0, colon));
     // Old spellings are the same fields.
     if (key == "datafile") key = "data file";
     if (key == "lineskip") key = "line skip";
@@ -157,8 +162,7 @@ class HeaderReader {
 // Sign flips that take a NRRD space to RAS (x right, y anterior, z superior).
 Vec3 to_ras(const std::filesystem::path& file, const Field* space, const HeaderReader& r) {
   if (!space) return splat<3>(1.0);
-  std::string s = space->value;
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string s = lower(space->value);
   if (s == "right-anterior-superior" || s == "ras" || s == "scanner-xyz" || s == "3d-right-handed" ||
       s == "3d-left-handed")
     return splat<3>(1.0);
@@ -181,8 +185,9 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
     r.fail(dimension, fmt::format("dimension {}: only 3-D scalar volumes are supported", dimension.value));
   const Field& type_field = r.required("type");
   const TypeName* type = nullptr;
+  const std::string type_name = lower(type_field.value);
   for (const TypeName& t : kTypeNames)
-    if (type_field.value == t.name) type = &t;
+    if (type_name == t.name) type = &t;
   if (!type) r.fail(type_field, fmt::format("unsupported type \"{}\" (scalar integer and float types only)",
                                             type_field.value));
   VoxelLayout layout;
@@ -196,16 +201,18 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
   }
 
   const Field& encoding = r.required("encoding");
-  if (encoding.value == "raw") {
+  const std::string encoding_name = lower(encoding.value);
+  if (encoding_name == "raw") {
     layout.compression = Compression::None;
-  } else if (encoding.value == "gzip" || encoding.value == "gz") {
+  } else if (encoding_name == "gzip" || encoding_name == "gz") {
     layout.compression = Compression::Gzip;
   } else {
     r.fail(encoding, fmt::format("unsupported encoding \"{}\" (use raw or gzip)", encoding.value));
   }
   if (const Field* endian = r.find("endian")) {
-    if (endian->value == "little") layout.endian = Endian::Little;
-    else if (endian->value == "big") layout.endian = Endian::Big;
+    const std::string endian_name = lower(endian->value);
+    if (endian_name == "little") layout.endian = Endian::Little;
+    else if (endian_name == "big") layout.endian = Endian::Big;
     else r.fail(*endian, fmt::format("endian \"{}\" must be little or big", endian->value));
   } else if (scalar_size(layout.type) > 1) {
     fail_volume(file, "inconsistent: the header lacks the field \"endian\", which multi-byte types need");
