@@ -227,6 +227,51 @@ TEST_F(MeshLoader, BrokenAndEmptyFilesAreRefusedByName) {
   EXPECT_NE(error_of(R"({"type": "mesh", "file": "huge.ply"})").find("353535235358 vertex elements"), std::string::npos);
 }
 
+// Files without triangles are refused as empty meshes in deflect's words, saying
+// what they hold instead, not with assimp's post-processing messages
+// ("No meshes remaining", "Validation failed: ...", an incomplete scene).
+TEST_F(MeshLoader, FilesWithoutTrianglesSayWhatTheyHold) {
+  // Written here: what each holds is known from its text.
+  write("vertices.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+  write("lines.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\nl 2 3\n");
+  write("cloud.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                     "end_header\n0 0 0\n1 0 0\n0 1 0\n");
+  std::vector<std::pair<fs::path, std::string>> cases = {
+      {dir_ / "vertices.obj", "only points"}, {dir_ / "lines.obj", "only lines"}, {dir_ / "cloud.ply", "only points"}};
+  // Shipped with assimp-testmodels. lights.dae places 5 <instance_light> and cameras.dae 3 <instance_camera>
+  // and neither has a <geometry>; testline.obj draws only "l" elements, testpoints.obj only
+  // "p" elements; Mesh_PrimitiveMode_00 has mode 0 (POINTS); points.ply has no face element.
+  const std::pair<const char*, const char*> shipped[] = {
+      {"Collada/lights.dae", "no meshes, only 5 lights"},
+      {"Collada/cameras.dae", "no meshes, only 3 cameras"},
+      {"OBJ/testline.obj", "only lines"},
+      {"OBJ/testpoints.obj", "only points"},
+      {"glTF2/glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_00.gltf", "only points"},
+      {"PLY/points.ply", "only points"},
+  };
+  for (const auto& [file, hint] : shipped)
+    if (fs::exists(kModels / file)) cases.emplace_back(kModels / file, hint);
+  for (const auto& [file, hint] : cases) {
+    SCOPED_TRACE(file.string());
+    const std::string e = error_of(R"({"type": "mesh", "file": ")" + file.string() + "\"}");
+    EXPECT_NE(e.find("/objects/0/file: mesh file '" + file.string() + "' holds no triangles (an empty mesh: " + hint +
+                     ")"),
+              std::string::npos)
+        << e;
+    for (const char* assimp : {"No meshes remaining", "Validation failed", "incomplete", "cannot read"})
+      EXPECT_EQ(e.find(assimp), std::string::npos) << e;
+  }
+  // A real parse failure keeps assimp's own message.
+  if (fs::exists(kModels / "invalid/malformed.obj")) {
+    const std::string e = error_of(R"({"type": "mesh", "file": ")" + (kModels / "invalid/malformed.obj").string() + "\"}");
+    EXPECT_NE(e.find("cannot read mesh file"), std::string::npos) << e;
+    EXPECT_NE(e.find("OBJ: Invalid face index"), std::string::npos) << e;
+  }
+  // Lines mixed with a triangle: the triangle loads, the lines are dropped.
+  write("mixed.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nl 1 2\n");
+  EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "mixed.obj"})")).mesh().triangle_count(), 1u);
+}
+
 TEST_F(MeshLoader, SchemaErrorsAreNamed) {
   write("sq.obj", kSquareObj);
   EXPECT_NE(error_of(R"({"type": "mesh", "file": "sq.obj", "tranform": {}})").find("did you mean \"transform\""),

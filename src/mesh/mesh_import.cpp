@@ -10,7 +10,10 @@
 #include <cctype>
 #include <cmath>
 #include <map>
+#include <optional>
+#include <string>
 #include <system_error>
+#include <vector>
 
 #include "mesh/mesh_file_guard.h"
 #include "mesh/mesh_normals.h"
@@ -42,6 +45,57 @@ std::optional<Vec3> file_color(const aiMaterial& material, const std::string& ex
   return color;
 }
 
+// Why a file that gave no triangles has none, told from what its reader
+// found before any post-processing (which drops points and lines, and fails
+// on what it leaves empty with messages like "No meshes remaining"):
+// "no meshes, only 5 lights", "only lines", ... Nothing when the reader
+// itself fails or found polygons: then the failure is something else.
+std::optional<std::string> why_no_triangles(const std::string& name) {
+  Assimp::Importer importer;
+  // Collada and others make a stand-in mesh of the skeleton for files without
+  // meshes (and flag the scene incomplete); without it the count is the file's.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
+  const aiScene* scene = nullptr;
+  try {
+    scene = importer.ReadFile(name, 0);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (!scene) return std::nullopt;
+  if (scene->mNumMeshes == 0) {
+    std::vector<std::string> parts;
+    const auto count = [&](unsigned n, const char* one, const char* many) {
+      if (n > 0) parts.push_back(fmt::format("{} {}", n, n == 1 ? one : many));
+    };
+    count(scene->mNumCameras, "camera", "cameras");
+    count(scene->mNumLights, "light", "lights");
+    count(scene->mNumAnimations, "animation", "animations");
+    if (parts.empty()) return "assimp found no meshes in it";
+    std::string list = parts[0];
+    for (std::size_t k = 1; k < parts.size(); ++k) list += (k + 1 == parts.size() ? " and " : ", ") + parts[k];
+    return "no meshes, only " + list;
+  }
+  bool points = false, lines = false;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh& mesh = *scene->mMeshes[m];
+    if (mesh.mNumFaces == 0 && mesh.mNumVertices > 0) points = true;  // vertices without faces: a point cloud
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const unsigned n = mesh.mFaces[f].mNumIndices;
+      if (n >= 3) return std::nullopt;  // it has polygons
+      (n == 2 ? lines : points) = true;
+    }
+  }
+  if (points && lines) return "only points and lines";
+  if (lines) return "only lines";
+  if (points) return "only points";
+  return std::nullopt;
+}
+
+std::string empty_mesh_message(const std::string& name, const std::optional<std::string>& why) {
+  return why ? fmt::format("mesh file '{}' holds no triangles (an empty mesh: {})", name, *why)
+             : fmt::format("mesh file '{}' holds no triangles (an empty mesh)", name);
+}
+
 }  // namespace
 
 TriangleMesh import_mesh(const std::filesystem::path& file) {
@@ -67,9 +121,18 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
   } catch (const std::exception& e) {  // assimp normally catches its own, but not always bad_alloc
     throw MeshImportError(fmt::format("cannot read mesh file '{}': {}", name, e.what()));
   }
-  if (!scene) throw MeshImportError(fmt::format("cannot read mesh file '{}': {}", name, importer.GetErrorString()));
-  if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)
-    throw MeshImportError(fmt::format("cannot read mesh file '{}': the file is incomplete", name));
+  // A file without triangles fails in post-processing with assimp's words
+  // ("No meshes remaining", "Validation failed: Mesh contains no faces"), or
+  // comes back flagged incomplete (no meshes); say what it holds instead.
+  if (!scene) {
+    const std::string error = importer.GetErrorString();
+    if (const auto why = why_no_triangles(name)) throw MeshImportError(empty_mesh_message(name, why));
+    throw MeshImportError(fmt::format("cannot read mesh file '{}': {}", name, error));
+  }
+  if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) {
+    if (const auto why = why_no_triangles(name)) throw MeshImportError(empty_mesh_message(name, why));
+    throw MeshImportError(fmt::format("cannot read mesh file '{}': assimp read only part of it (an incomplete scene)", name));
+  }
 
   const bool trust_normals = ext != ".stl";  // STL stores one normal per facet, not per vertex
   TriangleMesh mesh;
@@ -97,7 +160,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
     triangles_per_material[in.mMaterialIndex] += count;
   }
   if (mesh.triangles.empty())
-    throw MeshImportError(fmt::format("mesh file '{}' holds no triangles (an empty mesh)", name));
+    throw MeshImportError(empty_mesh_message(name, why_no_triangles(name)));
 
   if (!(trust_normals && all_normals && normalize_normals(mesh))) {
     mesh.normals.clear();
