@@ -272,6 +272,21 @@ TEST_F(MeshLoader, FilesWithoutTrianglesSayWhatTheyHold) {
   EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "mixed.obj"})")).mesh().triangle_count(), 1u);
 }
 
+// Small is not degenerate: a triangle with 1 mm legs in a file in metres (area
+// 5e-7) loads, as does a 1e-5 one; assimp's FindDegenerates would drop triangles
+// under an area of 1e-6 unless told not to. A collapsed one (two corners at one
+// position) still goes.
+TEST_F(MeshLoader, SmallTrianglesAreKept) {
+  write("mm.obj", "v 0 0 0\nv 0.001 0 0\nv 0 0.001 0\nf 1 2 3\n");
+  write("tiny.obj", "v 0 0 0\nv 1e-5 0 0\nv 0 1e-5 0\nv 1 1 1\nf 1 2 3\nf 1 2 2\n");
+  EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "mm.obj"})")).mesh().triangle_count(), 1u);
+  const LoadedScene s = load(R"({"type": "mesh", "file": "tiny.obj", "transform": {"scale": 1e5}})");
+  ASSERT_EQ(mesh_of(s).mesh().triangle_count(), 1u);
+  // Scaled up to legs of 1, it is hit where the unit right triangle is.
+  EXPECT_TRUE(mesh_of(s).intersect({{{0.25, 0.25, 1}}, {{0, 0, -1}}}, {}).has_value());
+  EXPECT_FALSE(mesh_of(s).intersect({{{0.75, 0.75, 1}}, {{0, 0, -1}}}, {}).has_value());
+}
+
 TEST_F(MeshLoader, SchemaErrorsAreNamed) {
   write("sq.obj", kSquareObj);
   EXPECT_NE(error_of(R"({"type": "mesh", "file": "sq.obj", "tranform": {}})").find("did you mean \"transform\""),

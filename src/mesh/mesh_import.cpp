@@ -112,6 +112,10 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
   // Points and lines are not surfaces; degenerate triangles collapse to them and go too.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   importer.SetPropertyBool(AI_CONFIG_PP_FD_REMOVE, true);
+  // Degenerate means collapsed (corners sharing a position), not small: left
+  // unset, assimp 5 also drops every triangle with an area under 1e-6, which
+  // in a file in metres is any triangle with sides of a millimetre or two.
+  importer.SetPropertyBool(AI_CONFIG_PP_FD_CHECKAREA, false);
   constexpr unsigned kSteps = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                               aiProcess_PreTransformVertices | aiProcess_SortByPType |
                               aiProcess_FindDegenerates | aiProcess_ValidateDataStructure;
