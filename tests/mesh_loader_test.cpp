@@ -272,6 +272,27 @@ TEST_F(MeshLoader, FilesWithoutTrianglesSayWhatTheyHold) {
   EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "mixed.obj"})")).mesh().triangle_count(), 1u);
 }
 
+// Embree skips, silently, triangles with a coordinate at or beyond its FLT_LARGE
+// (1.844e18): a triangle spanning +-1e19 rendered as nothing. Such meshes are refused,
+// by the coordinates after the transform; one spanning +-1e18 loads and is hit.
+TEST_F(MeshLoader, CoordinatesEmbreeCannotTraceAreRefused) {
+  write("e17.obj", "v -1e17 -1e17 0\nv 1e17 -1e17 0\nv 0 1e17 0\nf 1 2 3\n");
+  write("e19.obj", "v -1e19 -1e19 0\nv 1e19 -1e19 0\nv 0 1e19 0\nf 1 2 3\n");
+  for (const char* object : {R"({"type": "mesh", "file": "e19.obj"})",
+                             R"({"type": "mesh", "file": "e17.obj", "transform": {"scale": 100}})",
+                             R"({"type": "mesh", "file": "e17.obj", "transform": {"translate": [0, 0, 1e300]}})"}) {
+    SCOPED_TRACE(object);
+    const std::string e = error_of(object);
+    EXPECT_NE(e.find("/objects/0/file: mesh file '"), std::string::npos) << e;
+    EXPECT_NE(e.find("1.8e18"), std::string::npos) << e;
+  }
+  // Ten times e17.obj: +-1e18, within reach. A ray down the z axis meets it at t = 5.
+  const LoadedScene s = load(R"({"type": "mesh", "file": "e17.obj", "transform": {"scale": 10}})");
+  const auto t = mesh_of(s).intersect({{{0, 0, 5}}, {{0, 0, -1}}}, {});
+  ASSERT_TRUE(t.has_value());
+  EXPECT_NEAR(*t, 5.0, 1e-9);
+}
+
 // Small is not degenerate: a triangle with 1 mm legs in a file in metres (area
 // 5e-7) loads, as does a 1e-5 one; assimp's FindDegenerates would drop triangles
 // under an area of 1e-6 unless told not to. A collapsed one (two corners at one

@@ -1,5 +1,7 @@
 #include "mesh/mesh_shape.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
@@ -69,6 +71,16 @@ MeshShape::MeshShape(TriangleMesh mesh) : mesh_(std::move(mesh)) {
   if (mesh_.triangles.empty()) throw std::invalid_argument("a mesh needs at least one triangle");
   if (mesh_.normals.size() != mesh_.positions.size())
     throw std::invalid_argument("a mesh needs one normal per vertex");
+  // Embree skips, without a word, every triangle with a coordinate at or
+  // beyond its FLT_LARGE (1.844e18): such a mesh would load and never be hit.
+  // Beyond float range the conversion below would be undefined, too.
+  constexpr double kLargest = 1.8e18;
+  for (const Vec3& p : mesh_.positions)
+    for (int k = 0; k < 3; ++k)
+      if (!(std::abs(p[k]) < kLargest))
+        throw std::invalid_argument(fmt::format("a vertex lies at ({}, {}, {}), after the transform: a coordinate of "
+                                                "1.8e18 or more in magnitude, which Embree cannot trace",
+                                                p[0], p[1], p[2]));
   for (const auto& t : mesh_.triangles)  // Embree would read out of bounds
     if (std::max({t[0], t[1], t[2]}) >= mesh_.positions.size())
       throw std::invalid_argument("a mesh triangle names a vertex the mesh does not have");

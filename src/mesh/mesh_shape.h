@@ -17,7 +17,8 @@ namespace deflect {
 class MeshShape final : public Shape {
  public:
   // Builds and commits the BVH once. Throws std::runtime_error if Embree fails
-  // and std::invalid_argument for a mesh without triangles.
+  // and std::invalid_argument for a mesh without triangles or with a
+  // coordinate of 1.8e18 or more in magnitude (Embree would skip its triangles).
   explicit MeshShape(TriangleMesh mesh);
   ~MeshShape() override;
   MeshShape(const MeshShape&) = delete;
