@@ -4,6 +4,7 @@
 // within the tolerance of the true deformed surface; and the budget holds.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <map>
 #include <random>
 
@@ -164,6 +165,22 @@ TEST(MeshBake, BudgetIsHonouredAndTheResultStaysCrackFree) {
   EXPECT_LE(baked.triangle_count(), 3000u);
   EXPECT_GT(baked.triangle_count(), sphere.triangle_count());
   expect_closed(baked);
+}
+
+// A budget of SIZE_MAX (--max-triangles 18446744073709551615) is no budget: the
+// result is the one a budget far above the need gives, not the unrefined mesh.
+TEST(MeshBake, LargestBudgetRefinesAsAnAmpleOne) {
+  Scene ample = sphere_scene(icosphere({}, 1.0, 2), bumps(), 64);
+  Scene largest = sphere_scene(icosphere({}, 1.0, 2), bumps(), 64);
+  SceneBakeStats a, b;
+  const std::vector<NamedMesh> want = bake_scene(ample, 4'000'000, &a);
+  const std::vector<NamedMesh> got = bake_scene(largest, SIZE_MAX, &b);
+  ASSERT_FALSE(a.budget_reached);
+  EXPECT_FALSE(b.budget_reached);
+  EXPECT_GT(a.output_triangles, a.input_triangles);
+  EXPECT_EQ(b.output_triangles, a.output_triangles);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].mesh.positions, want[0].mesh.positions);
 }
 
 }  // namespace

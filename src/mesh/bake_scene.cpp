@@ -23,8 +23,13 @@ std::vector<NamedMesh> bake_scene(const Scene& scene, std::size_t max_triangles,
     BakeSettings settings;
     settings.tolerance = scene.flattening_tolerance();
     settings.eye = scene.camera.position;
+    // In double, where a budget near SIZE_MAX rounds up to 2^64: converting
+    // that back would be undefined (it gave 0, so no refinement at all).
     const double share = static_cast<double>(mesh.triangle_count()) / static_cast<double>(total);
-    settings.max_triangles = std::max(mesh.triangle_count(), static_cast<std::size_t>(share * max_triangles));
+    const double budget = share * static_cast<double>(max_triangles);
+    const std::size_t shared =
+        budget >= static_cast<double>(max_triangles) ? max_triangles : static_cast<std::size_t>(budget);
+    settings.max_triangles = std::max(mesh.triangle_count(), shared);
     BakeStats s;
     out.push_back({fmt::format("object_{}", index), bake_mesh(mesh, scene.field, settings, &s)});
     ++local.meshes;
