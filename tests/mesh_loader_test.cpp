@@ -263,7 +263,8 @@ TEST_F(MeshLoader, FilesWithoutTrianglesSayWhatTheyHold) {
   }
   // A real parse failure keeps assimp's own message.
   if (fs::exists(kModels / "invalid/malformed.obj")) {
-    const std::string e = error_of(R"({"type": "mesh", "file": ")" + (kModels / "invalid/malformed.obj").string() + "\"}");
+    const fs::path file = kModels / "invalid/malformed.obj";
+    const std::string e = error_of(R"({"type": "mesh", "file": ")" + file.string() + "\"}");
     EXPECT_NE(e.find("cannot read mesh file"), std::string::npos) << e;
     EXPECT_NE(e.find("OBJ: Invalid face index"), std::string::npos) << e;
   }

@@ -135,7 +135,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
   }
   if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) {
     if (const auto why = why_no_triangles(name)) throw MeshImportError(empty_mesh_message(name, why));
-    throw MeshImportError(fmt::format("cannot read mesh file '{}': assimp read only part of it (an incomplete scene)", name));
+    throw MeshImportError(fmt::format("cannot read mesh file '{}': the file is incomplete", name));
   }
 
   const bool trust_normals = ext != ".stl";  // STL stores one normal per facet, not per vertex
