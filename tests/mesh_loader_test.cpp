@@ -309,6 +309,17 @@ TEST_F(MeshLoader, SmallTrianglesAreKept) {
   EXPECT_FALSE(mesh_of(s).intersect({{{0.75, 0.75, 1}}, {{0, 0, -1}}}, {}).has_value());
 }
 
+// Corners on one line make no surface: such triangles are dropped, and a
+// file of nothing else is an empty mesh, said so.
+TEST_F(MeshLoader, TrianglesWithoutAreaAreDropped) {
+  write("line.obj", "v 0 0 0\nv 1 2 3\nv -1 -2 -3\nv 2 4 6\nf 1 2 3\nf 2 3 4\n");
+  const std::string error = error_of(R"({"type": "mesh", "file": "line.obj"})");
+  EXPECT_NE(error.find("holds no triangles (an empty mesh: all its triangles have no area"), std::string::npos)
+      << error;
+  write("mixed.obj", "v 0 0 0\nv 1 2 3\nv -1 -2 -3\nv 1 0 0\nf 1 2 3\nf 1 4 2\n");
+  EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "mixed.obj"})")).mesh().triangle_count(), 1u);
+}
+
 TEST_F(MeshLoader, SchemaErrorsAreNamed) {
   write("sq.obj", kSquareObj);
   EXPECT_NE(error_of(R"({"type": "mesh", "file": "sq.obj", "tranform": {}})").find("did you mean \"transform\""),

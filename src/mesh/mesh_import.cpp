@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <assimp/Importer.hpp>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <map>
@@ -142,6 +143,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
   TriangleMesh mesh;
   bool all_normals = true;
   std::map<unsigned, std::size_t> triangles_per_material;
+  std::size_t flat = 0;  // triangles dropped for having no area
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh& in = *scene->mMeshes[m];
     if (!(in.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
@@ -158,13 +160,24 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
     for (unsigned f = 0; f < in.mNumFaces; ++f) {
       const aiFace& face = in.mFaces[f];
       if (face.mNumIndices != 3) continue;
-      mesh.triangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
+      const std::array<std::uint32_t, 3> t{base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]};
+      // A triangle of no area at all (corners on one line) is no surface:
+      // nothing can hit it. Small ones stay (see AI_CONFIG_PP_FD_CHECKAREA).
+      const Vec3& a = mesh.positions[t[0]];
+      if (cross(mesh.positions[t[1]] - a, mesh.positions[t[2]] - a) == Vec3{}) {
+        ++flat;
+        continue;
+      }
+      mesh.triangles.push_back(t);
       ++count;
     }
     triangles_per_material[in.mMaterialIndex] += count;
   }
   if (mesh.triangles.empty())
-    throw MeshImportError(empty_mesh_message(name, why_no_triangles(name)));
+    throw MeshImportError(empty_mesh_message(
+        name, flat > 0 ? std::optional<std::string>(flat == 1 ? "its one triangle has no area (its corners lie on one line)"
+                                                           : "all its triangles have no area (their corners lie on one line)")
+                       : why_no_triangles(name)));
 
   if (!(trust_normals && all_normals && normalize_normals(mesh))) {
     mesh.normals.clear();
