@@ -129,7 +129,12 @@ TEST_F(Cli, BadUsageExitsTwoAndWritesNothing) {
   EXPECT_EQ(run("render " + scene.string()).code, 2);
   EXPECT_EQ(run("render " + scene.string() + " -o x.png --bogus").code, 2);
   EXPECT_EQ(run("frobnicate").code, 2);
-  EXPECT_EQ(run("render " + scene.string() + " -o x.png --width -3").code, 2);
+  const Result width = run("render " + scene.string() + " -o x.png --width -3");
+  EXPECT_EQ(width.code, 2);
+  EXPECT_NE(width.err.find("--width: must be greater than 0, got -3"), std::string::npos) << width.err;
+  const Result threads = run("render " + scene.string() + " -o x.png --threads many");
+  EXPECT_EQ(threads.code, 2);
+  EXPECT_NE(threads.err.find("--threads: 'many' is not a number"), std::string::npos) << threads.err;
   EXPECT_EQ(run("--help").code, 0);
   EXPECT_EQ(files(), (std::vector<std::string>{"s.json", "stderr.txt", "stdin.txt", "stdout.txt"}));
 }
@@ -144,6 +149,20 @@ TEST_F(Cli, FailedRenderLeavesEarlierOutputUntouched) {
   EXPECT_EQ(run("render " + (dir_ / "missing.json").string() + " -o " + out.string()).code, 1);
   EXPECT_EQ(slurp(out), "previous image");
   EXPECT_EQ(files(), (std::vector<std::string>{"bad.json", "keep.png", "stderr.txt", "stdin.txt", "stdout.txt"}));
+}
+
+// An output that cannot be written is named once, in the located form, and
+// what was in the way (here a folder) is left as it was.
+TEST_F(Cli, UnwritableOutputIsNamedOnce) {
+  const auto scene = write("good.json", kGood);
+  fs::create_directory(dir_ / "taken.png");
+  const Result r = run("render " + scene.string() + " -o " + (dir_ / "taken.png").string() + " -q");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err.rfind((dir_ / "taken.png").string() + ": error: cannot replace the file", 0), 0u) << r.err;
+  EXPECT_EQ(r.err.find("error:", r.err.find("error:") + 1), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_directory(dir_ / "taken.png"));
+  EXPECT_TRUE(fs::is_empty(dir_ / "taken.png"));
+  EXPECT_EQ(files(), (std::vector<std::string>{"good.json", "stderr.txt", "stdin.txt", "stdout.txt", "taken.png"}));
 }
 
 TEST_F(Cli, MaxMemoryRefusesWhatDoesNotFitAndBadSizesAreUsageErrors) {

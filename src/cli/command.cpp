@@ -1,5 +1,6 @@
 #include "cli/command.h"
 
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 
@@ -66,6 +67,33 @@ int check_output_path(const std::string& output,
   return kExitOk;
 }
 
+namespace {
+
+// A validator from a test on the option's value as a number.
+CLI::Validator number_check(bool (*holds)(double), const char* wanted, const char* name) {
+  return CLI::Validator(
+      [holds, wanted](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || end != text.c_str() + text.size()) return "'" + text + "' is not a number";
+        if (!holds(v)) return std::string("must be ") + wanted + ", got " + text;
+        return {};
+      },
+      name);
+}
+
+}  // namespace
+
+const CLI::Validator& positive_number() {
+  static const CLI::Validator check = number_check([](double v) { return v > 0; }, "greater than 0", "POSITIVE");
+  return check;
+}
+
+const CLI::Validator& non_negative_number() {
+  static const CLI::Validator check = number_check([](double v) { return v >= 0; }, "0 or more", "NONNEGATIVE");
+  return check;
+}
+
 int report_errors(const std::function<int()>& body) {
   try {
     return body();
@@ -75,7 +103,10 @@ int report_errors(const std::function<int()>& body) {
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
   } catch (const std::exception& e) {
-    std::cerr << "deflect: error: " << e.what() << "\n";
+    // Messages that already say where ("out.png: error: cannot write ...")
+    // stand as they are; the others are the program's.
+    const std::string what = e.what();
+    std::cerr << (what.find(": error: ") == std::string::npos ? "deflect: error: " : "") << what << "\n";
   }
   return kExitBadInput;
 }

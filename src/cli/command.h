@@ -39,6 +39,11 @@ Subcommand add_bake_command(CLI::App& parent, int argc, char** argv);  // bake_c
 Subcommand add_warp_command(CLI::App& parent, int argc, char** argv);  // warp_command.cpp (2-D images)
 Subcommand add_voxelize_command(CLI::App& parent);                     // voxelize_command.cpp (volumes)
 
+// Checks for numeric options that say what is wrong in plain words (CLI11's
+// own print their range with 300 digits): "--width: must be greater than 0, got 0".
+const CLI::Validator& positive_number();
+const CLI::Validator& non_negative_number();
+
 // Options every scene-reading command shares.
 struct SceneArgs {
   std::string scene;

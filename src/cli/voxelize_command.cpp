@@ -75,7 +75,7 @@ Subcommand add_voxelize_command(CLI::App& parent) {
   app->add_option("--resolution", args->resolution, "Voxels along the longest side (default 64)")
       ->check(CLI::Range(2, 2048));
   app->add_option("--softness", args->softness, "Width of the soft edge in voxels (default 1.5)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   app->add_flag("-q,--quiet", args->quiet, "No summary line");
   return {app, [args] { return run_voxelize(*args); }};
 }
