@@ -2,8 +2,10 @@
 // here for the box-bump silhouette, bit-identity for zero gravity, thread independence.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "core/curved_ray.h"
 #include "render/renderer.h"
@@ -100,6 +102,37 @@ TEST(Render, SameBytesForAnyThreadCount) {
   const Image many = render(loaded.scene, {7, false});
   EXPECT_EQ(0, std::memcmp(one.rgba.data(), two.rgba.data(), one.rgba.size() * sizeof(float)));
   EXPECT_EQ(0, std::memcmp(one.rgba.data(), many.rgba.data(), one.rgba.size() * sizeof(float)));
+}
+
+// A pixel's samples: inside the pixel, one in each of spp equal columns once
+// the pixel's shift is undone (the first coordinate of a Hammersley set), and
+// the same whether the shift is worked out per sample or once per pixel.
+TEST(Render, SampleOffsetsAreStratifiedWithinThePixel) {
+  for (int spp : {2, 4, 9, 16}) {
+    for (int i : {0, 7, 639}) {
+      for (int j : {0, 3, 479}) {
+        const PixelShift shift = pixel_shift(i, j);
+        const double x0 = sample_offset(i, j, 0, spp).first;
+        std::vector<int> columns;
+        for (int s = 0; s < spp; ++s) {
+          const auto [x, y] = sample_offset(i, j, s, spp);
+          EXPECT_GE(x, 0.0);
+          EXPECT_LT(x, 1.0);
+          EXPECT_GE(y, 0.0);
+          EXPECT_LT(y, 1.0);
+          EXPECT_EQ(sample_offset(shift, s, spp), std::make_pair(x, y));
+          double d = x - x0;
+          if (d < 0) d += 1.0;
+          const double k = d * spp;
+          EXPECT_NEAR(k, std::round(k), 1e-9) << spp << " " << s;
+          columns.push_back(static_cast<int>(std::lround(k)) % spp);
+        }
+        std::sort(columns.begin(), columns.end());
+        for (int s = 0; s < spp; ++s) EXPECT_EQ(columns[s], s) << spp;
+      }
+    }
+  }
+  EXPECT_EQ(sample_offset(5, 5, 0, 1), std::make_pair(0.5, 0.5));
 }
 
 TEST(Camera, FollowsTheDocumentedConvention) {

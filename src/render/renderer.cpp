@@ -31,10 +31,15 @@ double unit(std::uint64_t x) { return static_cast<double>(x >> 11) * 0x1.0p-53; 
 
 }  // namespace
 
-std::pair<double, double> sample_offset(int i, int j, int s, int spp) {
+PixelShift pixel_shift(int i, int j) {
+  const std::uint64_t h = mix((static_cast<std::uint64_t>(j) << 32) ^ static_cast<std::uint64_t>(i));
+  return {unit(h), unit(mix(h))};
+}
+
+std::pair<double, double> sample_offset(const PixelShift& shift, int s, int spp) {
   if (spp <= 1) return {0.5, 0.5};
   // Hammersley points ((s + 1/2) / spp, radical inverse of s) are stratified for
-  // any count; a per-pixel toroidal shift from a hash decorrelates neighbours.
+  // any count; the per-pixel toroidal shift decorrelates neighbours.
   std::uint32_t bits = static_cast<std::uint32_t>(s);
   bits = (bits << 16) | (bits >> 16);
   bits = ((bits & 0x55555555u) << 1) | ((bits & 0xAAAAAAAAu) >> 1);
@@ -42,11 +47,17 @@ std::pair<double, double> sample_offset(int i, int j, int s, int spp) {
   bits = ((bits & 0x0F0F0F0Fu) << 4) | ((bits & 0xF0F0F0F0u) >> 4);
   bits = ((bits & 0x00FF00FFu) << 8) | ((bits & 0xFF00FF00u) >> 8);
   const double radical = static_cast<double>(bits) * 0x1.0p-32;
-  const std::uint64_t h = mix((static_cast<std::uint64_t>(j) << 32) ^ static_cast<std::uint64_t>(i));
-  double x = (s + 0.5) / spp + unit(h), y = radical + unit(mix(h));
-  x -= std::floor(x);
-  y -= std::floor(y);
+  // Both sums lie in [0, 2), so wrapping is one exact subtraction (x - floor(x)
+  // without the library call baseline x86-64 makes for floor).
+  double x = (s + 0.5) / spp + shift.x, y = radical + shift.y;
+  if (x >= 1.0) x -= 1.0;
+  if (y >= 1.0) y -= 1.0;
   return {x, y};
+}
+
+std::pair<double, double> sample_offset(int i, int j, int s, int spp) {
+  if (spp <= 1) return {0.5, 0.5};
+  return sample_offset(pixel_shift(i, j), s, spp);
 }
 
 Image render(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
@@ -71,8 +82,9 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
       for (int i = x0; i < std::min(W, x0 + kTile); ++i) {
         Vec3 sum{};
         double covered = 0;
+        const PixelShift shift = spp > 1 ? pixel_shift(i, j) : PixelShift{};
         for (int s = 0; s < spp; ++s) {
-          const auto [sx, sy] = sample_offset(i, j, s, spp);
+          const auto [sx, sy] = sample_offset(shift, s, spp);
           const Ray ray = camera.at(i + sx, j + sy);
           const double far = std::numeric_limits<double>::infinity();
           // Without objects no hit is possible: skip flattening rays for nothing.

@@ -27,4 +27,12 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
 // single sample, else stratified jitter from a hash (deterministic, thread-free).
 std::pair<double, double> sample_offset(int i, int j, int s, int spp);
 
+// The same in two steps, for a loop over a pixel's samples: the pixel's shift
+// of the pattern (a hash of i and j) once, then each sample.
+struct PixelShift {
+  double x = 0, y = 0;
+};
+PixelShift pixel_shift(int i, int j);
+std::pair<double, double> sample_offset(const PixelShift& shift, int s, int spp);
+
 }  // namespace deflect
