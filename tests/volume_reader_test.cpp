@@ -280,6 +280,11 @@ TEST(NrrdReader, DetachedHeaderWithoutFinalNewline) {
   EXPECT_EQ(g.size(), (GridSize{3, 4, 5}));
   EXPECT_FLOAT_EQ(g.at(2, 3, 4), 432);
   EXPECT_FLOAT_EQ(g.at(0, 2, 1), 120);
+  // Line skip over a data file without newlines: refused, not read as one line.
+  const auto no_newline = write_file("nonewline.raw", text(std::string(1 << 16, 'x')));
+  const auto skip = write_file(
+      "skip.nhdr", text(nrrd_header("short", "raw", "endian: little\nline skip: 1\ndata file: nonewline.raw\n")));
+  expect_refusal(no_newline, "ends within the lines", [&] { (void)read_volume_file(skip, {}); });
   // A header that never ends is still refused.
   expect_nifti_refusal(write_file("long.nrrd", concat(text(nrrd_header("short", "raw", "endian: little\n")),
                                                       text(std::string(1 << 21, '#')))),

@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -60,12 +61,24 @@ struct ParsedHeader {
   bool ended_by_blank_line = false;
 };
 
+// std::getline that stops after `limit` characters: binary data after a
+// NRRD magic line may hold no newline for gigabytes.
+bool read_line(std::istream& in, std::string& line, std::size_t limit) {
+  line.clear();
+  for (int c; (c = in.get()) != std::char_traits<char>::eof();) {
+    if (c == '\n') return true;
+    line.push_back(static_cast<char>(c));
+    if (line.size() >= limit) return true;
+  }
+  return !line.empty();
+}
+
 ParsedHeader parse_header(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) fail_volume(file, "cannot open the file");
   ParsedHeader out;
   std::string line;
-  if (!std::getline(in, line)) fail_volume(file, "truncated: the file is empty");
+  if (!read_line(in, line, 64)) fail_volume(file, "truncated: the file is empty");
   line = trim(line);
   if (line.size() != 8 || line.compare(0, 7, "NRRD000") != 0 || line[7] < '1' || line[7] > '5')
     fail_volume(file, "not a NRRD file: the first line is not \"NRRD0001\"..\"NRRD0005\"");
@@ -73,7 +86,7 @@ ParsedHeader parse_header(const std::filesystem::path& file) {
   // Counted rather than asked of tellg(), which says -1 once a last line
   // without its newline (common at the end of a detached header) reaches EOF.
   std::size_t consumed = 0;
-  for (int number = 2; std::getline(in, line); ++number) {
+  for (int number = 2; read_line(in, line, kMaxHeader - consumed + 1); ++number) {
     consumed += line.size() + 1;
     if (consumed > kMaxHeader) fail_volume(file, "inconsistent: no blank line ends the header within its first MiB");
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -263,11 +276,12 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
     if (!(n >= 0) || n != std::floor(n)) r.fail(*line_skip, "line skip must be a whole number >= 0");
     std::ifstream in(data, std::ios::binary);
     in.seekg(static_cast<std::streamoff>(start));
-    std::string skipped;
-    for (double k = 0; k < n; ++k)
-      if (!std::getline(in, skipped)) fail_volume(data, "truncated: fewer lines than \"line skip\" asks for");
-    // A last skipped line without its newline leaves the stream at its end,
-    // where tellg() says -1 rather than the file's size.
+    // Skipped without keeping them: a data file without newlines is one
+    // gigabyte-long "line". Running into the end means no data are left.
+    for (double k = 0; k < n; ++k) {
+      in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+      if (!in || in.eof()) fail_volume(data, "truncated: the data ends within the lines \"line skip\" skips");
+    }
     const std::streamoff at = in.tellg();
     if (at < 0) fail_volume(data, "truncated: the data ends within the lines \"line skip\" skips");
     start = static_cast<std::uint64_t>(at);
