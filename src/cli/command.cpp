@@ -100,13 +100,10 @@ int report_errors(const std::function<int()>& body) {
   } catch (const Interrupted& e) {
     std::cerr << "deflect: interrupted; no output written\n";
     return 128 + e.signal();
-  } catch (const InputError& e) {
+  } catch (const LocatedError& e) {  // bad input, unwritable outputs: they say where
     std::cerr << e.what() << "\n";
   } catch (const std::exception& e) {
-    // Messages that already say where ("out.png: error: cannot write ...")
-    // stand as they are; the others are the program's.
-    const std::string what = e.what();
-    std::cerr << (what.find(": error: ") == std::string::npos ? "deflect: error: " : "") << what << "\n";
+    std::cerr << "deflect: error: " << e.what() << "\n";
   }
   return kExitBadInput;
 }

@@ -10,6 +10,8 @@
 #include <exception>
 #include <stdexcept>
 
+#include "core/located_error.h"
+
 namespace deflect {
 namespace {
 
@@ -17,7 +19,7 @@ constexpr const char* kChannels[4] = {"R", "G", "B", "A"};
 constexpr std::size_t kPixelStride = 4 * sizeof(float);
 
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& what) {
-  throw std::runtime_error(path.string() + ": error: " + what);
+  throw LocatedError(path.string() + ": error: " + what);
 }
 
 }  // namespace

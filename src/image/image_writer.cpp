@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/located_error.h"
 #include "image/exr_io.h"
 #include "image/png_io.h"
 #include "image/temporary_file.h"
@@ -12,7 +13,7 @@ namespace deflect {
 namespace {
 
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& what) {
-  throw std::runtime_error(path.string() + ": error: " + what);
+  throw LocatedError(path.string() + ": error: " + what);
 }
 
 void check_shape(const Image& image, const std::filesystem::path& out) {
@@ -62,13 +63,13 @@ void write_image_atomically(const Image& image, const std::filesystem::path& out
     } else {
       write_exr(image, temp.path(), metadata);
     }
-  } catch (const std::runtime_error& e) {
+  } catch (const LocatedError& e) {
     // The writers name the file they wrote, the hidden temporary one; the
     // user knows the file by the name they asked for.
     const std::string prefix = temp.path().string() + ": ";
     std::string message = e.what();
     if (message.rfind(prefix, 0) == 0) message.replace(0, prefix.size(), out.string() + ": ");
-    throw std::runtime_error(message);
+    throw LocatedError(message);
   }
   temp.commit();
 }

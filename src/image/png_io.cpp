@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/located_error.h"
 #include "image/srgb.h"
 
 namespace deflect {
@@ -32,7 +33,7 @@ void on_png_error(png_structp png, png_const_charp message) {
 void on_png_warning(png_structp, png_const_charp) {}  // warnings are not failures
 
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& what) {
-  throw std::runtime_error(path.string() + ": error: " + what);
+  throw LocatedError(path.string() + ": error: " + what);
 }
 
 struct FileCloser {

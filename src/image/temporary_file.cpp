@@ -12,6 +12,8 @@
 
 #include <fmt/format.h>
 
+#include "core/located_error.h"
+
 namespace deflect {
 
 std::filesystem::path temporary_sibling(const std::filesystem::path& target) {
@@ -41,7 +43,7 @@ void TemporaryFile::commit() {
   if (fd < 0) {
     const int err = errno;
     discard();
-    throw std::runtime_error(target_.string() + ": error: cannot finish writing (temporary file " +
+    throw LocatedError(target_.string() + ": error: cannot finish writing (temporary file " +
                              temp_.string() + ": " + std::strerror(err) + ")");
   }
   const bool synced = ::fsync(fd) == 0;
@@ -49,7 +51,7 @@ void TemporaryFile::commit() {
   ::close(fd);
   if (!synced && sync_err != EINVAL) {  // EINVAL: this file system cannot sync
     discard();
-    throw std::runtime_error(target_.string() + ": error: cannot flush to disk (" +
+    throw LocatedError(target_.string() + ": error: cannot flush to disk (" +
                              std::strerror(sync_err) + ")");
   }
 
@@ -57,7 +59,7 @@ void TemporaryFile::commit() {
   std::filesystem::rename(temp_, target_, ec);
   if (ec) {
     discard();
-    throw std::runtime_error(target_.string() + ": error: cannot replace the file (" +
+    throw LocatedError(target_.string() + ": error: cannot replace the file (" +
                              ec.message() + ")");
   }
   committed_ = true;

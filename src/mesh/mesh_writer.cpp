@@ -8,6 +8,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "core/located_error.h"
 #include "image/temporary_file.h"
 #include "scene/json/input_error.h"
 
@@ -89,17 +90,17 @@ void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::fi
   const std::filesystem::path folder = out.parent_path().empty() ? "." : out.parent_path();
   std::error_code ec;
   if (!std::filesystem::is_directory(folder, ec))
-    throw std::runtime_error(fmt::format("{}: error: cannot write mesh: folder '{}' {}", out.string(),
+    throw LocatedError(fmt::format("{}: error: cannot write mesh: folder '{}' {}", out.string(),
                                          folder.string(),
                                          std::filesystem::exists(folder, ec) ? "is not a folder" : "does not exist"));
   TemporaryFile temp(out);
   {
     std::ofstream file(temp.path(), std::ios::binary | std::ios::trunc);
-    if (!file) throw std::runtime_error(fmt::format("{}: error: cannot create '{}'", out.string(), temp.path().string()));
+    if (!file) throw LocatedError(fmt::format("{}: error: cannot create '{}'", out.string(), temp.path().string()));
     if (format == MeshFormat::Obj) write_obj(file, meshes, comments);
     else write_ply(file, meshes, comments);
     file.flush();
-    if (!file) throw std::runtime_error(fmt::format("{}: error: writing the mesh failed (disk full?)", out.string()));
+    if (!file) throw LocatedError(fmt::format("{}: error: writing the mesh failed (disk full?)", out.string()));
   }
   temp.commit();
 }

@@ -13,6 +13,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "core/located_error.h"
+
 namespace deflect::warp {
 namespace {
 
@@ -53,7 +55,7 @@ class File {
 
  private:
   [[noreturn]] void fail() {
-    throw std::runtime_error(path_.string() + ": error: cannot write (" + std::strerror(errno) + ")");
+    throw LocatedError(path_.string() + ": error: cannot write (" + std::strerror(errno) + ")");
   }
   std::filesystem::path path_;
   std::FILE* f_;
@@ -202,7 +204,7 @@ void write_png_parallel(const PixelBuffer& image, const std::filesystem::path& p
     // A batch of chunks: those already finished, at least one, at most `batch`.
     const int first_end = std::min(h, y + rows_per_chunk);
     if (progress && !progress->wait_for(first_end))
-      throw std::runtime_error(path.string() + ": error: the warp stopped");
+      throw LocatedError(path.string() + ": error: the warp stopped");
     const int ready = progress ? std::min(h, progress->rows()) : h;
     std::size_t n = 0;
     for (int y0 = y; y0 < h && n < chunks.size(); y0 += rows_per_chunk) {

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "core/located_error.h"
 #include "scene/json/input_error.h"
 #include "scene/memory_limit.h"
 #include "warp/image_codec_loader.h"
@@ -187,12 +188,12 @@ void FrameWriter::write(const PixelBuffer& image, RowProgress* progress) {
   if (!sink_) {
     try {
       write_png_parallel(image, temp_->path(), png_level_, png_, progress);
-    } catch (const std::runtime_error& e) {
+    } catch (const LocatedError& e) {
       // Name the target, not the hidden temporary file.
       std::string what = e.what();
       const std::string temp = temp_->path().string();
       if (what.rfind(temp, 0) == 0) what = where + what.substr(temp.size());
-      throw std::runtime_error(what);
+      throw LocatedError(what);
     }
     return;
   }
@@ -201,17 +202,17 @@ void FrameWriter::write(const PixelBuffer& image, RowProgress* progress) {
   while (written < image.height()) {
     // Encode whatever is finished; wait for at least a few rows at a time.
     const int want = std::min(image.height(), written + 16);
-    if (progress && !progress->wait_for(want)) throw std::runtime_error(where + ": error: the warp stopped");
+    if (progress && !progress->wait_for(want)) throw LocatedError(where + ": error: the warp stopped");
     const int ready = progress ? std::min(image.height(), progress->rows()) : image.height();
     // Opened only once there is something to write: a warp that fails before
     // its first rows leaves not even a temporary file.
     if (written == 0 && !sink_->open(temp_->path().string(), error))
-      throw std::runtime_error(where + ": error: cannot write (" + error + ")");
+      throw LocatedError(where + ": error: cannot write (" + error + ")");
     if (!sink_->write_rows(written, ready, image.layout().type, image.row(written), image.row_bytes(), error))
-      throw std::runtime_error(where + ": error: cannot write (" + error + ")");
+      throw LocatedError(where + ": error: cannot write (" + error + ")");
     written = ready;
   }
-  if (!sink_->close(error)) throw std::runtime_error(where + ": error: cannot write (" + error + ")");
+  if (!sink_->close(error)) throw LocatedError(where + ": error: cannot write (" + error + ")");
 }
 
 }  // namespace deflect::warp

@@ -2,17 +2,17 @@
 // Errors in what the user gave us (scene files, --set overrides, paths). The
 // message is complete ("file:line:col: error: ...") so the command line can
 // print it as is and tell these apart from internal failures.
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
+#include "core/located_error.h"
 #include "scene/json/source_loc.h"
 
 namespace deflect {
 
-class InputError : public std::runtime_error {
+class InputError : public LocatedError {
  public:
-  using std::runtime_error::runtime_error;
+  using LocatedError::LocatedError;
 };
 
 [[noreturn]] inline void fail_at(const SourceLoc& loc, std::string_view message) {
