@@ -110,16 +110,14 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
   check_declared_counts(file);
 
   Assimp::Importer importer;
-  // Points and lines are not surfaces; degenerate triangles collapse to them and go too.
+  // Points and lines are not surfaces. Degenerate triangles are dropped below,
+  // by area alone: assimp's FindDegenerates would also drop every triangle
+  // under 1e-6 in area unless told otherwise, which in a file in metres is any
+  // triangle with sides of a millimetre or two.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  importer.SetPropertyBool(AI_CONFIG_PP_FD_REMOVE, true);
-  // Degenerate means collapsed (corners sharing a position), not small: left
-  // unset, assimp 5 also drops every triangle with an area under 1e-6, which
-  // in a file in metres is any triangle with sides of a millimetre or two.
-  importer.SetPropertyBool(AI_CONFIG_PP_FD_CHECKAREA, false);
   constexpr unsigned kSteps = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                               aiProcess_PreTransformVertices | aiProcess_SortByPType |
-                              aiProcess_FindDegenerates | aiProcess_ValidateDataStructure;
+                              aiProcess_ValidateDataStructure;
   const aiScene* scene = nullptr;
   try {
     scene = importer.ReadFile(name, kSteps);
@@ -161,8 +159,8 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
       const aiFace& face = in.mFaces[f];
       if (face.mNumIndices != 3) continue;
       const std::array<std::uint32_t, 3> t{base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]};
-      // A triangle of no area at all (corners on one line) is no surface:
-      // nothing can hit it. Small ones stay (see AI_CONFIG_PP_FD_CHECKAREA).
+      // A triangle of no area at all (corners at one position or on one line)
+      // is no surface: nothing can hit it. Small ones stay, however small.
       const Vec3& a = mesh.positions[t[0]];
       if (cross(mesh.positions[t[1]] - a, mesh.positions[t[2]] - a) == Vec3{}) {
         ++flat;
@@ -173,11 +171,11 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
     }
     triangles_per_material[in.mMaterialIndex] += count;
   }
-  if (mesh.triangles.empty())
-    throw MeshImportError(empty_mesh_message(
-        name, flat > 0 ? std::optional<std::string>(flat == 1 ? "its one triangle has no area (its corners lie on one line)"
-                                                           : "all its triangles have no area (their corners lie on one line)")
-                       : why_no_triangles(name)));
+  if (mesh.triangles.empty()) {
+    if (flat == 0) throw MeshImportError(empty_mesh_message(name, why_no_triangles(name)));
+    throw MeshImportError(empty_mesh_message(name, flat == 1 ? "its one triangle has no area (its corners lie on one line)"
+                                                             : "all its triangles have no area (their corners lie on one line)"));
+  }
 
   if (!(trust_normals && all_normals && normalize_normals(mesh))) {
     mesh.normals.clear();
