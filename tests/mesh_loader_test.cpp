@@ -295,8 +295,8 @@ TEST_F(MeshLoader, CoordinatesEmbreeCannotTraceAreRefused) {
 }
 
 // Small is not degenerate: a triangle with 1 mm legs in a file in metres (area
-// 5e-7) loads, as does a 1e-5 one; assimp's FindDegenerates would drop triangles
-// under an area of 1e-6 unless told not to. A collapsed one (two corners at one
+// 5e-7) loads, as does a 1e-5 one (assimp's FindDegenerates, no longer used,
+// dropped triangles under an area of 1e-6). A collapsed one (two corners at one
 // position) still goes.
 TEST_F(MeshLoader, SmallTrianglesAreKept) {
   write("mm.obj", "v 0 0 0\nv 0.001 0 0\nv 0 0.001 0\nf 1 2 3\n");

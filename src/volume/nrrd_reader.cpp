@@ -282,9 +282,7 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
       in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
       if (!in || in.eof()) fail_volume(data, "truncated: the data ends within the lines \"line skip\" skips");
     }
-    const std::streamoff at = in.tellg();
-    if (at < 0) fail_volume(data, "truncated: the data ends within the lines \"line skip\" skips");
-    start = static_cast<std::uint64_t>(at);
+    start = static_cast<std::uint64_t>(in.tellg());  // the stream is good here, so this is the position
   }
   layout.file_offset = start;
   if (const Field* byte_skip = r.find("byte skip")) {
