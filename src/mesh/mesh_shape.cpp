@@ -138,16 +138,14 @@ std::optional<double> MeshShape::intersect_segment(const Vec3& a, const Vec3& b,
   return std::nullopt;
 }
 
-bool MeshShape::occludes(const Ray& ray, Interval range) const { return any_hit(ray, range); }
-
 bool MeshShape::occludes_segment(const Vec3& a, const Vec3& b, Interval fraction) const {
   const Vec3 chord = b - a;
   if (!(length_squared(chord) > 0)) return false;
-  return any_hit({a, chord}, fraction);  // as intersect_segment: t along b - a is the fraction
+  return occludes({a, chord}, fraction);  // as intersect_segment: t along b - a is the fraction
 }
 
 // The same ray and range as first_hit, so the same triangles count.
-bool MeshShape::any_hit(const Ray& ray, Interval range) const {
+bool MeshShape::occludes(const Ray& ray, Interval range) const {
   if (range.empty()) return false;
   RTCRay r;
   fill_ray(r, ray, range);

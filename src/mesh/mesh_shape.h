@@ -60,7 +60,6 @@ class MeshShape final : public Shape {
     double u, v, distance;
   };
   std::optional<Hit> first_hit(const Ray& ray, Interval range) const;
-  bool any_hit(const Ray& ray, Interval range) const;
   Closest closest(const Vec3& p) const;
   Vec3 interpolated_normal(std::uint32_t triangle, double u, double v) const;
 
