@@ -282,6 +282,47 @@ TEST(CurvedRay, ClearChordsKeepTheCurveOutsideTheTargets) {
   EXPECT_GT(tight, 200);
 }
 
+// The stretch where the curve can reach a target allows for the push of the
+// deflectors: a line that passes under a box, bent up into it, is flattened
+// (not cleared) where the curve is inside; a part far from the box is one
+// clear chord.
+TEST(CurvedRay, ClearStretchesAllowForTheDeflectorsPush) {
+  const DeflectorField field(std::vector<Deflector>{{{{0, 0, 0}}, {{0, 0.4, 0}}, 1.0}});
+  const std::vector<TargetBox> box{{{{-0.2, 0.3, -0.2}}, {{0.2, 0.5, 0.2}}}};
+  const auto inside = [&](const Vec3& p) {
+    return p[0] >= box[0].lo[0] && p[1] >= box[0].lo[1] && p[2] >= box[0].lo[2] && p[0] <= box[0].hi[0] &&
+           p[1] <= box[0].hi[1] && p[2] <= box[0].hi[2];
+  };
+  // y = 0.1 along x: the line stays under the box; the curve rises to 0.1 + 0.4 (1 - 0.01)^2.
+  const Ray under{{{-3, 0.1, 0}}, {{1, 0, 0}}};
+  CurvedRayScratch scratch;
+  const CurvedRay curved(field, under, {0.0, 10.0}, scratch);
+  ASSERT_EQ(curved.parts().size(), 3u);
+  PartFlattener flat(curved, curved.parts()[1], {1e-4, 0.0}, 1u << 20, &box);
+  int entering = 0, clear = 0;
+  for (PolylineVertex a = flat.vertex(); flat.next(); a = flat.vertex()) {
+    bool entered = false;
+    for (int s = 0; s <= 200; ++s) entered = entered || inside(field.transform(under.at(a.t + (flat.vertex().t - a.t) * s / 200.0)));
+    if (entered) {
+      EXPECT_FALSE(flat.clear()) << "chord [" << a.t << ", " << flat.vertex().t << "]";
+      ++entering;
+    }
+    clear += flat.clear();
+  }
+  EXPECT_GT(entering, 3);
+  EXPECT_EQ(clear, 2);  // before and after the box
+
+  // The same field seen from far off the box's side: one clear chord.
+  const Ray aside{{{-3, 0.1, 0.8}}, {{1, 0, 0}}};
+  const CurvedRay away(field, aside, {0.0, 10.0}, scratch);
+  ASSERT_EQ(away.parts().size(), 3u);
+  PartFlattener far(away, away.parts()[1], {1e-4, 0.0}, 1u << 20, &box);
+  ASSERT_TRUE(far.next());
+  EXPECT_TRUE(far.clear());
+  EXPECT_DOUBLE_EQ(far.vertex().t, away.parts()[1].range.hi);
+  EXPECT_FALSE(far.next());
+}
+
 TEST(CurvedRay, PiecesAdaptToCurvature) {
   // Weaker gravity needs fewer pieces for the same tolerance.
   const Ray ray{{{-3, 0.2, 0}}, {{1, 0, 0}}};

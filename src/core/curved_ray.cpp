@@ -136,7 +136,7 @@ double CurvedRay::piece_bound(double t0, double t1) const {
   active.clear();
   double speed = 1.0, accel = 0.0;  // bounds on |c'| and |c''|
   // The ball holding the image of the segment so far; its centre is computed
-  // only once a second deflector (or piece_meets) needs it: most pieces meet just one.
+  // only once a second deflector needs it: most pieces meet just one.
   Vec3 center;
   double radius = 0.5 * (t1 - t0);
   bool straight = true, center_known = false;
@@ -192,29 +192,7 @@ double CurvedRay::piece_bound(double t0, double t1) const {
     center = d.transform(center);
     radius *= jac;
   }
-  auto& ball = scratch_.ball;
-  ball.t0 = t0, ball.t1 = t1, ball.first = first, ball.straight = straight, ball.known = center_known;
-  ball.center = center, ball.radius = radius;
   return accel;
-}
-
-bool CurvedRay::piece_meets(const std::vector<TargetBox>& boxes) const {
-  auto& ball = scratch_.ball;
-  if (!ball.known) {
-    const Vec3 mid = ray_.at(0.5 * (ball.t0 + ball.t1));
-    ball.center = ball.straight ? mid : field_.deflectors()[ball.first].transform(mid);
-    ball.known = true;
-  }
-  for (const TargetBox& b : boxes) {
-    double d2 = 0;
-    for (int i = 0; i < 3; ++i) {
-      const double below = b.lo[i] - ball.center[i], above = ball.center[i] - b.hi[i];
-      const double gap = std::max({below, above, 0.0});
-      d2 += gap * gap;
-    }
-    if (d2 <= ball.radius * ball.radius) return true;
-  }
-  return false;
 }
 
 FlattenStats CurvedRay::flatten(const RayPart& part, const Tolerance& tolerance,
@@ -232,9 +210,51 @@ PartFlattener::PartFlattener(const CurvedRay& ray, const RayPart& part, const To
       tolerance_(tolerance),
       max_pieces_(max_pieces),
       targets_(targets),
-      step_(part.range.length()) {
+      step_(part.range.length()),
+      near_(part.range) {
   ray_.collect_candidates(part_);
   vertex_ = {part_.range.lo, point(part_.range.lo)};
+  if (targets_) {
+    near_ = near_targets();
+    step_ = near_.length();
+  }
+}
+
+// Each candidate moves a point by G S with S in [0, 1], so over the part the
+// curve lies within L(t) + D, D the box of all sums of [0, 1] G over the
+// candidates. The curve can meet a target box B only where the line meets
+// B - D; elsewhere the convex hull of line + D misses B, and so do its chords.
+Interval PartFlattener::near_targets() const {
+  Vec3 push_lo{}, push_hi{};
+  for (const auto& c : ray_.scratch_.candidates) {
+    const Vec3& g = ray_.field().deflectors()[c.deflector].gravity;
+    push_lo = push_lo + min(g, Vec3{});
+    push_hi = push_hi + max(g, Vec3{});
+  }
+  const Ray& line = ray_.ray();
+  const Vec3 inv{{1.0 / line.direction[0], 1.0 / line.direction[1], 1.0 / line.direction[2]}};
+  Interval near{part_.range.hi, part_.range.lo};  // empty, grown by each box the line meets
+  for (const TargetBox& b : *targets_) {
+    Interval in = part_.range;
+    for (int i = 0; i < 3; ++i) {
+      double lo = b.lo[i] - push_hi[i], hi = b.hi[i] - push_lo[i];
+      // A hair of slack against the rounding of the slab test.
+      const double hair = 1e-9 * (std::abs(lo) + std::abs(hi) + 1.0);
+      lo -= hair, hi += hair;
+      const double o = line.origin[i];
+      if (line.direction[i] == 0) {
+        if (o < lo || o > hi) in = {in.hi, in.lo};
+        continue;
+      }
+      double a = (lo - o) * inv[i], z = (hi - o) * inv[i];
+      if (a > z) std::swap(a, z);
+      in = {std::max(in.lo, a), std::min(in.hi, z)};
+    }
+    if (in.lo <= in.hi) near = {std::min(near.lo, in.lo), std::max(near.hi, in.hi)};
+  }
+  // No box near: the part is one clear chord.
+  if (near.lo > near.hi) return {part_.range.hi, part_.range.hi};
+  return near;
 }
 
 // T_all in index order, each deflector acting if it holds the point as the
@@ -252,17 +272,26 @@ Vec3 PartFlattener::point(double t) const {
 
 // One chord [t, t1], accepted when the bound M over that very range gives
 // (t1 - t)^2 M / 8 <= eps, the interpolation error of a C1, piecewise C2 curve.
-// A failed trial that is not clear takes the chord its own bound allows if
+// A failed trial takes the chord its own bound allows if
 // that is at least half the trial; otherwise it halves and bounds again, since
 // a bound over a long range picks up the worst curvature anywhere on it. The
 // next chord starts from the length the last bound allowed, so most chords
 // take one or two bound evaluations and come out near the longest the bound permits.
 bool PartFlattener::next() {
-  const double t = vertex_.t, hi = part_.range.hi;
-  if (!(t < hi)) return false;
+  const double t = vertex_.t;
+  if (!(t < part_.range.hi)) return false;
+  const bool last = stats_.pieces + 1 >= max_pieces_;
+  if (!last && (t < near_.lo || t >= near_.hi)) {
+    // A stretch before or after every target: one clear chord, whatever its curvature.
+    const double t1 = t < near_.lo ? near_.lo : part_.range.hi;
+    clear_ = true;
+    vertex_ = {t1, point(t1)};
+    ++stats_.pieces;
+    return true;
+  }
+  const double hi = last ? part_.range.hi : near_.hi;
   const double rem = hi - t;
   const double eps = tolerance_.at(t);
-  const bool last = stats_.pieces + 1 >= max_pieces_;
   // Near the end, two equal chords rather than a long one and a sliver.
   double h = last || step_ >= rem ? rem : 2.0 * step_ >= rem ? 0.5 * rem : step_;
   double t1 = h >= rem ? hi : t + h;
@@ -279,12 +308,6 @@ bool PartFlattener::next() {
       break;
     }
     fit = std::sqrt(allowed / m);
-    // The chord joins two points of the curve, so it lies in the ball too.
-    if (targets_ && !ray_.piece_meets(*targets_)) {
-      clear_ = true;
-      fit = 4.0 * h;  // room to grow: the next stretch may be clear as well
-      break;
-    }
     if (last || tries == kMaxTries) {
       stats_.truncated = true;
       break;

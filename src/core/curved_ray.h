@@ -44,15 +44,6 @@ struct CurvedRayScratch {
   std::vector<Candidate> candidates;
   std::vector<std::uint32_t> closure;
   std::vector<std::uint32_t> active;  // the deflectors that can act on the current piece
-  // The ball holding the current piece's image, as far as piece_bound worked it
-  // out: first acting deflector (or none) and, once known, the ball itself.
-  struct PieceBall {
-    double t0 = 0, t1 = 0;
-    std::uint32_t first = 0;
-    bool straight = true, known = false;
-    Vec3 center;
-    double radius = 0;
-  } ball;
   std::vector<std::uint32_t> stamp;   // per deflector: last closure that visited it
   std::uint32_t epoch = 0;
 };
@@ -111,8 +102,6 @@ class CurvedRay {
   // The bound over [t0, t1] for the collected candidates; leaves in
   // scratch.active the deflectors that can act there, in index order.
   double piece_bound(double t0, double t1) const;
-  // Whether the ball holding the last bounded piece's image meets one of the boxes.
-  bool piece_meets(const std::vector<TargetBox>& boxes) const;
 
   const DeflectorField& field_;
   Ray ray_;
@@ -124,9 +113,10 @@ class CurvedRay {
 // the bound allows, each one checked against the bound over its own range.
 // One flattener per CurvedRay at a time: they share its scratch buffers.
 //
-// With `targets`, a trial chord whose image provably misses every box is taken
-// whatever its curvature, and marked clear: nothing can be hit along it, so the
-// caller need not query it. Such polylines are for hit queries only.
+// With `targets`, the stretches of the part before and after every box (the
+// curve's reach allowing for how far the deflectors can move it) are one chord
+// each, marked clear: nothing can be hit along them, so the caller need not
+// query them. Such polylines are for hit queries only.
 class PartFlattener {
  public:
   PartFlattener(const CurvedRay& ray, const RayPart& part, const Tolerance& tolerance, std::size_t max_pieces,
@@ -142,12 +132,17 @@ class PartFlattener {
   Vec3 point(double t) const;
 
  private:
+  Interval near_targets() const;
+
   const CurvedRay& ray_;
   RayPart part_;
   Tolerance tolerance_;
   std::size_t max_pieces_;
   const std::vector<TargetBox>* targets_;
   double step_;  // the next chord's trial length
+  // Where the curve can come near a target at all (the whole part without
+  // targets): outside it, one clear chord each side stands for the stretch.
+  Interval near_;
   bool clear_ = false;
   PolylineVertex vertex_;
   FlattenStats stats_;
