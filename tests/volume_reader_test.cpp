@@ -184,6 +184,15 @@ TEST(NiftiReader, RefusesTooLargeBeforeAllocating) {
   g.vox_offset = 544;
   g.dim[1] = g.dim[2] = g.dim[3] = std::int64_t{1} << 40;  // NIfTI-2: products overflow 64 bits
   expect_nifti_refusal(write_file("huge2.nii", nifti2_header(g)), "more than any machine has");
+  // A side too long to index, in a volume the memory budget would allow.
+  NiftiFields thin;
+  thin.vox_offset = 544;
+  thin.dim[1] = std::int64_t{1} << 31, thin.dim[2] = thin.dim[3] = 2;
+  VolumeReadOptions roomy;
+  roomy.max_bytes = std::size_t{1} << 50;
+  const auto long_side = write_file("long_side.nii", nifti2_header(thin));
+  expect_refusal(long_side, "a side may have at most 2147483647 voxels",
+                 [&] { (void)read_volume_file(long_side, roomy); });
   VolumeReadOptions small;
   small.max_bytes = 100;  // 3x4x5 float32 voxels need 240 bytes
   const auto ok = write_file("small.nii", concat(nifti1_header({}), pack(ramp())));

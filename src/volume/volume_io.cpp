@@ -45,6 +45,11 @@ void check_volume_memory(const std::filesystem::path& file, const GridSize& size
                                ? fmt::format(" (or the volume's \"max_memory_mb\" to at least {})",
                                              static_cast<std::uint64_t>(std::ceil(bytes / (1 << 20))))
                                : ""));
+  // Within the budget, but voxel indices along an axis are ints (VolumeGrid's cells, the march).
+  for (int a = 0; a < 3; ++a)
+    if (size[a] > std::numeric_limits<int>::max())
+      fail_volume(file, fmt::format("unsupported: a {} grid; a side may have at most {} voxels", size_text(size),
+                                    std::numeric_limits<int>::max()));
 }
 
 // zlib's inflate over the FILE*, accepting gzip streams only (windowBits 16 + 15);
