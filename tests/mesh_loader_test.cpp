@@ -309,6 +309,22 @@ TEST_F(MeshLoader, SmallTrianglesAreKept) {
   EXPECT_FALSE(mesh_of(s).intersect({{{0.75, 0.75, 1}}, {{0, 0, -1}}}, {}).has_value());
 }
 
+// A scale that shrinks a mesh below what the ray offsets and Embree's floats
+// resolve is refused where it is given, instead of rendering nothing.
+TEST_F(MeshLoader, MeshesScaledBelowTraceableSizeAreRefused) {
+  write("mm.obj", "v 0 0 0\nv 0.001 0 0\nv 0 0.001 0\nf 1 2 3\n");  // spans 1.41e-3
+  for (const char* scale : {"1e-300", "1e-7"}) {
+    SCOPED_TRACE(scale);
+    const std::string e =
+        error_of(std::string(R"({"type": "mesh", "file": "mm.obj", "transform": {"scale": )") + scale + "}}");
+    EXPECT_NE(e.find("/objects/0/transform: after the transform the mesh spans only"), std::string::npos) << e;
+    EXPECT_NE(e.find("scale it up"), std::string::npos) << e;
+  }
+  // 1.41e-9 across: still traced, and hit where the scaled triangle is.
+  const LoadedScene s = load(R"({"type": "mesh", "file": "mm.obj", "transform": {"scale": 1e-6}})");
+  EXPECT_TRUE(mesh_of(s).intersect({{{2.5e-10, 2.5e-10, 1}}, {{0, 0, -1}}}, {}).has_value());
+}
+
 // Corners on one line make no surface: such triangles are dropped, and a
 // file of nothing else is an empty mesh, said so.
 TEST_F(MeshLoader, TrianglesWithoutAreaAreDropped) {

@@ -68,6 +68,16 @@ MeshObject read_mesh_object(ObjectReader& r, const std::filesystem::path& base_d
     r.fail(subdivide == 0 ? "file" : "subdivide", excess);
   subdivide_midpoint(mesh, subdivide);
   apply_transform(mesh, transform);
+  // The ray offsets have absolute parts (1e-9 to 1e-5 world units) and Embree
+  // holds the vertices as floats: a mesh scaled far below unit size would
+  // render wrongly, and below about 1e-17 not at all, without a word.
+  constexpr double kSmallest = 1e-9;
+  const Bounds box = mesh.bounds();
+  if (const double span = length(box.hi - box.lo); span < kSmallest)
+    r.fail(r.has("transform") ? "transform" : "file",
+           fmt::format("after the transform the mesh spans only {:g} world units; deflect traces meshes of {:g} "
+                       "units or more: scale it up",
+                       span, kSmallest));
   MeshObject out;
   out.file_color = mesh.base_color;
   try {
