@@ -160,6 +160,64 @@ TEST(MeshIntersect, NormalIsInterpolatedWithTheHitsBarycentrics) {
   // normal(p), by the closest triangle, agrees on the surface.
   const Vec3 np = shape.normal(ray.at(*t));
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(np[i], expected[i], 1e-6);
+  // The hit's detail holds the triangle and barycentrics, and gives the same normal without a query.
+  const auto hit = shape.intersect_hit(ray, {});
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(hit->detail.primitive, 0u);
+  EXPECT_NEAR(hit->detail.u, 0.2, 1e-6);
+  EXPECT_NEAR(hit->detail.v, 0.5, 1e-6);
+  const Vec3 nd = shape.normal_for(hit->detail, ray, *t);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(nd[i], expected[i], 1e-6);
+  const auto seg = shape.intersect_segment_hit(ray.origin, ray.at(4.0), {0.0, 1.0});
+  ASSERT_TRUE(seg);
+  EXPECT_NEAR(seg->t, 0.5, 1e-6);
+  EXPECT_EQ(seg->detail.primitive, 0u);
+  EXPECT_NEAR(seg->detail.u, 0.2, 1e-6);
+}
+
+// The tracer's hits on a mesh, straight and curved, carry the triangle and
+// barycentrics of the point they report: the normal read off them is the one
+// interpolated here at hit.object_point.
+TEST(MeshIntersect, TracerHitsCarryTheirTriangleForTheNormal) {
+  TriangleMesh m;
+  m.positions = {{{-3, -3, 0}}, {{3, -3, 0}}, {{3, 3, 0}}, {{-3, 3, 0}}};
+  m.normals = {normalize(Vec3{{-1, -1, 2}}), normalize(Vec3{{1, -0.5, 2}}), normalize(Vec3{{0.7, 1, 2}}),
+               normalize(Vec3{{-0.4, 0.8, 2}})};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  Scene s;
+  SceneObject o{std::make_unique<MeshShape>(m), {}, {}};
+  o.bounds = o.shape->bounds();
+  s.objects.push_back(std::move(o));
+  s.field = DeflectorField({Deflector{{{0.1, 0.2, 0.1}}, {{0.3, -0.2, 0.45}}, 1.2}});
+  const Tracer tracer(s);
+  TraceScratch scratch;
+  // Barycentric interpolation on whichever triangle holds p (z = 0), in double.
+  const auto expected_normal = [&](const Vec3& p) {
+    for (const auto& tri : m.triangles) {
+      const Vec3 a = m.positions[tri[0]], e1 = m.positions[tri[1]] - a, e2 = m.positions[tri[2]] - a;
+      const double det = e1[0] * e2[1] - e1[1] * e2[0];
+      const double u = ((p[0] - a[0]) * e2[1] - (p[1] - a[1]) * e2[0]) / det;
+      const double v = (e1[0] * (p[1] - a[1]) - e1[1] * (p[0] - a[0])) / det;
+      if (u >= -1e-9 && v >= -1e-9 && u + v <= 1 + 1e-9)
+        return normalize(m.normals[tri[0]] * (1 - u - v) + m.normals[tri[1]] * u + m.normals[tri[2]] * v);
+    }
+    return Vec3{};
+  };
+  std::mt19937_64 rng(32);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  int curved = 0, straight = 0;
+  for (int k = 0; k < 300; ++k) {
+    const Ray ray{{{u(rng), u(rng), 4}}, normalize(Vec3{{0.2 * u(rng), 0.2 * u(rng), -1}})};
+    const auto hit = tracer.first_hit(ray, {}, {2e-3, 0}, scratch);
+    ASSERT_TRUE(hit.has_value());
+    (hit->curved ? curved : straight) += 1;
+    ASSERT_NE(hit->detail.primitive, HitDetail::kNone) << "ray " << k;
+    const Vec3 n = s.objects[0].shape->normal_for(hit->detail, ray, hit->t);
+    const Vec3 want = expected_normal(hit->object_point);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(n[i], want[i], 1e-5) << "ray " << k << (hit->curved ? " (curved)" : "");
+  }
+  EXPECT_GT(curved, 50);
+  EXPECT_GT(straight, 50);
 }
 
 TEST(MeshIntersect, InsideAndSignedDistanceOfAClosedMesh) {

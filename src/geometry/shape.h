@@ -3,12 +3,27 @@
 // straight ray. The curved-ray code is built on it, so analytic shapes, implicit
 // surfaces, CSG and (later) meshes are traced alike. Shapes form an open set
 // (meshes, volumes and CSG nest), hence a virtual interface rather than a variant.
+#include <cstdint>
 #include <memory>
 #include <optional>
 
 #include "geometry/bounds.h"
 
 namespace deflect {
+
+// Where on a shape a hit lies, beyond its t: the primitive and the place on it,
+// for shapes whose normal depends on them (a mesh's triangle and barycentrics),
+// so shading need not find them again. Other shapes leave it unset.
+struct HitDetail {
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+  std::uint32_t primitive = kNone;
+  double u = 0, v = 0;
+};
+
+struct ShapeHit {
+  double t;  // as intersect() (or the fraction, as intersect_segment())
+  HitDetail detail;
+};
 
 class Shape {
  public:
@@ -21,6 +36,15 @@ class Shape {
   // intersect(); shapes that take any direction (meshes: Embree does) skip the
   // square root and divisions, which sit on every chord's path. Nothing for a == b.
   virtual std::optional<double> intersect_segment(const Vec3& a, const Vec3& b, Interval fraction) const;
+  // intersect() and intersect_segment() with the hit's detail, for normal_for().
+  virtual std::optional<ShapeHit> intersect_hit(const Ray& ray, Interval range) const {
+    if (const auto t = intersect(ray, range)) return ShapeHit{*t, {}};
+    return std::nullopt;
+  }
+  virtual std::optional<ShapeHit> intersect_segment_hit(const Vec3& a, const Vec3& b, Interval fraction) const {
+    if (const auto s = intersect_segment(a, b, fraction)) return ShapeHit{*s, {}};
+    return std::nullopt;
+  }
   // Whether the surface meets the ray anywhere in `range`, and the same for a
   // segment: intersect()'s answer without the nearest hit, which shadow rays
   // do not need and a shape that may stop at any hit (a mesh) finds sooner.
@@ -50,6 +74,9 @@ class Shape {
   // Shapes whose normal depends on the primitive hit (meshes, with interpolated
   // normals) re-derive it from the ray; the rest use normal(p).
   virtual Vec3 normal_at(const Ray& ray, double t) const { return normal(ray.at(t)); }
+  // normal_at() for a hit whose detail an intersect_*hit() call gave (or left
+  // unset): a shape that reads its normal off the detail need not query again.
+  virtual Vec3 normal_for(const HitDetail& /*detail*/, const Ray& ray, double t) const { return normal_at(ray, t); }
 };
 
 // The segment from a to b as the unit ray along it and its length, for

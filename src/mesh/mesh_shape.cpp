@@ -129,12 +129,22 @@ std::optional<double> MeshShape::intersect(const Ray& ray, Interval range) const
   return std::nullopt;
 }
 
+std::optional<ShapeHit> MeshShape::intersect_hit(const Ray& ray, Interval range) const {
+  if (const auto hit = first_hit(ray, range)) return ShapeHit{hit->t, {hit->triangle, hit->u, hit->v}};
+  return std::nullopt;
+}
+
 std::optional<double> MeshShape::intersect_segment(const Vec3& a, const Vec3& b, Interval fraction) const {
+  if (const auto hit = intersect_segment_hit(a, b, fraction)) return hit->t;
+  return std::nullopt;
+}
+
+std::optional<ShapeHit> MeshShape::intersect_segment_hit(const Vec3& a, const Vec3& b, Interval fraction) const {
   const Vec3 chord = b - a;
   if (!(length_squared(chord) > 0)) return std::nullopt;
   // Ray's direction is meant to be unit length, but fill_ray and Embree take
   // it as it is: a segment's fraction is then Embree's own t.
-  if (const auto hit = first_hit({a, chord}, fraction)) return hit->t;
+  if (const auto hit = first_hit({a, chord}, fraction)) return ShapeHit{hit->t, {hit->triangle, hit->u, hit->v}};
   return std::nullopt;
 }
 
@@ -200,6 +210,11 @@ Vec3 MeshShape::normal_at(const Ray& ray, double t) const {
   const double w = 1e-5 * (1.0 + std::abs(t) + length(ray.origin));
   if (auto hit = first_hit(ray, {std::max(0.0, t - w), t + w})) return interpolated_normal(hit->triangle, hit->u, hit->v);
   return normal(ray.at(t));  // grazing: the closest triangle says it instead
+}
+
+Vec3 MeshShape::normal_for(const HitDetail& detail, const Ray& ray, double t) const {
+  if (detail.primitive < mesh_.triangles.size()) return interpolated_normal(detail.primitive, detail.u, detail.v);
+  return normal_at(ray, t);
 }
 
 bool MeshShape::inside(const Vec3& p) const {

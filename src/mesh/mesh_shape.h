@@ -28,6 +28,9 @@ class MeshShape final : public Shape {
   std::optional<double> intersect(const Ray& ray, Interval range) const override;
   // One Embree query with direction b - a as it is: t along it is the fraction.
   std::optional<double> intersect_segment(const Vec3& a, const Vec3& b, Interval fraction) const override;
+  // The same, with the triangle hit and its barycentrics (u, v) as the detail.
+  std::optional<ShapeHit> intersect_hit(const Ray& ray, Interval range) const override;
+  std::optional<ShapeHit> intersect_segment_hit(const Vec3& a, const Vec3& b, Interval fraction) const override;
   bool takes_segments() const override { return true; }
   // Embree's occlusion query (rtcOccluded1): it stops at the first triangle found.
   bool occludes(const Ray& ray, Interval range) const override;
@@ -36,6 +39,8 @@ class MeshShape final : public Shape {
   Vec3 normal(const Vec3& p) const override;
   // The hit triangle's vertex normals, interpolated with the hit's barycentrics.
   Vec3 normal_at(const Ray& ray, double t) const override;
+  // The detail's triangle and barycentrics, interpolated: no second query.
+  Vec3 normal_for(const HitDetail& detail, const Ray& ray, double t) const override;
   // Ray-crossing parity (majority of three directions); meaningful for closed meshes.
   bool inside(const Vec3& p) const override;
   Bounds bounds() const override { return bounds_; }

@@ -9,7 +9,7 @@ namespace deflect {
 Vec3 object_normal(const Scene& scene, const SurfaceHit& hit) {
   const Shape& shape = *scene.objects[hit.object].shape;
   const double probe = 1e-6 * (1.0 + length(hit.object_point));
-  return shape.normal_at({hit.object_point - hit.object_direction * probe, hit.object_direction}, probe);
+  return shape.normal_for(hit.detail, {hit.object_point - hit.object_direction * probe, hit.object_direction}, probe);
 }
 
 Vec3 apparent_normal(const Scene& scene, const SurfaceHit& hit, const Vec3& object_normal,

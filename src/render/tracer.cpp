@@ -64,27 +64,34 @@ Tracer::Tracer(const Scene& scene) : scene_(scene) {
   }
 }
 
-std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_objects(const Ray& ray,
-                                                                          Interval range) const {
-  std::optional<std::pair<double, std::uint32_t>> best;
+std::optional<ObjectHit> Tracer::intersect_objects(const Ray& ray, Interval range) const {
+  std::optional<ObjectHit> best;
   for (std::uint32_t i = 0; i < scene_.objects.size(); ++i) {
     const SceneObject& o = scene_.objects[i];
     // The box only rejects; the shape gets the full range, since its own
     // arithmetic may place a hit a rounding error outside the clipped one.
     if (o.bounds.clip(ray, range).empty()) continue;
-    if (auto t = o.shape->intersect(ray, range)) {
-      best = {*t, i};
-      range.hi = *t;
+    if (auto hit = o.shape->intersect_hit(ray, range)) {
+      best = ObjectHit{hit->t, i, hit->detail};
+      range.hi = hit->t;
     }
   }
   return best;
 }
 
+namespace {
+
+SurfaceHit straight_surface_hit(const Ray& ray, const ObjectHit& hit) {
+  const Vec3 p = ray.at(hit.t);
+  return SurfaceHit{hit.t, hit.object, p, p, ray.direction, false, hit.detail};
+}
+
+}  // namespace
+
 std::optional<SurfaceHit> Tracer::first_hit_straight(const Ray& ray, Interval range) const {
   auto hit = intersect_objects(ray, range);
   if (!hit) return std::nullopt;
-  const Vec3 p = ray.at(hit->first);
-  return SurfaceHit{hit->first, hit->second, p, p, ray.direction, false};
+  return straight_surface_hit(ray, *hit);
 }
 
 std::optional<SurfaceHit> Tracer::first_hit(const Ray& ray, Interval range, const Tolerance& tolerance,
@@ -99,8 +106,7 @@ std::optional<SurfaceHit> Tracer::first_hit(const Ray& ray, Interval range, cons
       continue;
     }
     if (auto hit = intersect_objects(ray, part.range)) {
-      const Vec3 p = ray.at(hit->first);
-      found = SurfaceHit{hit->first, hit->second, p, p, ray.direction, false};
+      found = straight_surface_hit(ray, *hit);
       break;
     }
   }
@@ -151,15 +157,18 @@ bool Tracer::curved_part_blocked(const CurvedRay& curved, const RayPart& part, c
 
 // intersect_objects for a chord from a to b, over the objects it may meet
 // (for_each_chord_object): the nearest hit so far bounds the later queries.
-std::optional<std::pair<double, std::uint32_t>> Tracer::intersect_chord(const Vec3& a, const Vec3& b,
-                                                                        Interval fraction) const {
-  std::optional<std::pair<double, std::uint32_t>> best;
+std::optional<ObjectHit> Tracer::intersect_chord(const Vec3& a, const Vec3& b, Interval fraction) const {
+  std::optional<ObjectHit> best;
   for_each_chord_object(scene_.objects, segments_, a, b,
                         [&](std::uint32_t i, const Shape& shape, const UnitSegment* unit) {
-                          const auto s = unit ? unit->intersect(shape, fraction) : shape.intersect_segment(a, b, fraction);
-                          if (s) {
-                            best = {*s, i};
-                            fraction.hi = *s;
+                          if (unit) {
+                            if (const auto s = unit->intersect(shape, fraction)) {
+                              best = ObjectHit{*s, i, {}};
+                              fraction.hi = *s;
+                            }
+                          } else if (const auto hit = shape.intersect_segment_hit(a, b, fraction)) {
+                            best = ObjectHit{hit->t, i, hit->detail};
+                            fraction.hi = hit->t;
                           }
                           return false;
                         });
@@ -174,14 +183,15 @@ std::optional<SurfaceHit> Tracer::hit_on_curved_part(const CurvedRay& curved, co
                         const auto hit = intersect_chord(a.q, b.q, kChordFraction);
                         if (!hit) return false;
                         const Vec3 direction = normalize(b.q - a.q);
-                        const double s = std::clamp(hit->first, 0.0, 1.0);
-                        double t = refine_on_curve(curve, hit->second, a.t + s * (b.t - a.t), a.t, b.t);
+                        const double s = std::clamp(hit->t, 0.0, 1.0);
+                        HitDetail detail = hit->detail;
+                        double t = refine_on_curve(curve, hit->object, a.t + s * (b.t - a.t), a.t, b.t, detail);
                         t = std::clamp(t, part.range.lo, part.range.hi);
                         // The curve's direction at the hit, for shapes that re-derive their normal from a ray.
                         const double dt = 1e-7 * (b.t - a.t) + 1e-12;
                         Vec3 tangent = normalize(curve.point(t + dt) - curve.point(t - dt));
                         if (!(length(tangent) > 0.5)) tangent = direction;
-                        result = SurfaceHit{t, hit->second, curved.ray().at(t), curve.point(t), tangent, true};
+                        result = SurfaceHit{t, hit->object, curved.ray().at(t), curve.point(t), tangent, true, detail};
                         return true;
                       });
   return result;
@@ -191,10 +201,10 @@ std::optional<SurfaceHit> Tracer::hit_on_curved_part(const CurvedRay& curved, co
 // finding the root of the surface's signed distance along q(t), bracketed by the
 // piece's ends (or by the chord estimate), with the Illinois variant of regula
 // falsi. Without a sign change the chord estimate stands: it is within tolerance.
-double Tracer::refine_on_curve(const PartFlattener& curve, std::uint32_t object, double t, double t0,
-                               double t1) const {
+double Tracer::refine_on_curve(const PartFlattener& curve, std::uint32_t object, double t, double t0, double t1,
+                               HitDetail& detail) const {
   const Shape& shape = *scene_.objects[object].shape;
-  if (!shape.has_signed_distance()) return refine_by_chords(curve, shape, t, t1 - t0);
+  if (!shape.has_signed_distance()) return refine_by_chords(curve, shape, t, t1 - t0, detail);
   const auto f = [&](double u) { return shape.signed_distance(curve.point(u)); };
   double lo = t0, hi = t1, f_lo = f(t0), f_hi = f(t1);
   if ((f_lo > 0) == (f_hi > 0)) {
@@ -237,11 +247,13 @@ double Tracer::refine_on_curve(const PartFlattener& curve, std::uint32_t object,
 // second round on, a move under 64e-6 of the parameter leaves an error of about
 // 1e-6 of it, far below what the shapes' float arithmetic resolves: stop there
 // (a further round would only confirm it).
-double Tracer::refine_by_chords(const PartFlattener& curve, const Shape& shape, double t, double window) const {
+double Tracer::refine_by_chords(const PartFlattener& curve, const Shape& shape, double t, double window,
+                                HitDetail& detail) const {
   const auto along = [&](double at, double w) -> std::optional<double> {
-    const auto s = shape.intersect_segment(curve.point(at - w), curve.point(at + w), {0.0, 1.0});
+    const auto s = shape.intersect_segment_hit(curve.point(at - w), curve.point(at + w), {0.0, 1.0});
     if (!s) return std::nullopt;
-    return (at - w) + *s * (2 * w);
+    detail = s->detail;
+    return (at - w) + s->t * (2 * w);
   };
   double w = 0.125 * window;
   for (int round = 0; round < 12 && w > 1e-12 * (1.0 + std::abs(t)); ++round) {

@@ -19,6 +19,14 @@ struct SurfaceHit {
   Vec3 object_point;         // T_all(L(t)), on the undeformed surface
   Vec3 object_direction;     // unit direction of the (chord of the) ray there, in object space
   bool curved = false;       // found on a curved part
+  HitDetail detail;          // the shape's own record of where (a mesh's triangle), for its normal
+};
+
+// The nearest hit of a ray or chord over the objects: its t (or fraction), object and detail.
+struct ObjectHit {
+  double t;
+  std::uint32_t object;
+  HitDetail detail;
 };
 
 // Per-thread buffers for tracing.
@@ -41,8 +49,7 @@ class Tracer {
   bool occluded(const Ray& ray, Interval range, const Tolerance& tolerance, TraceScratch& scratch) const;
 
   // Nearest hit of a straight ray over all objects.
-  std::optional<std::pair<double, std::uint32_t>> intersect_objects(const Ray& ray,
-                                                                    Interval range) const;
+  std::optional<ObjectHit> intersect_objects(const Ray& ray, Interval range) const;
 
   // Rays whose flattening hit the piece budget (the tolerance may not hold there).
   std::size_t truncated_rays() const { return truncated_.load(std::memory_order_relaxed); }
@@ -58,10 +65,13 @@ class Tracer {
                            PieceBudget& budget) const;
   bool chord_blocked(const Vec3& a, const Vec3& b, Interval fraction) const;
   // The first hit on the chord from a to b, as the fraction of the way, and its object.
-  std::optional<std::pair<double, std::uint32_t>> intersect_chord(const Vec3& a, const Vec3& b,
-                                                                  Interval fraction) const;
-  double refine_on_curve(const PartFlattener& curve, std::uint32_t object, double t, double t0, double t1) const;
-  double refine_by_chords(const PartFlattener& curve, const Shape& shape, double t, double window) const;
+  std::optional<ObjectHit> intersect_chord(const Vec3& a, const Vec3& b, Interval fraction) const;
+  // Both move t onto the curve; refine_by_chords also updates `detail` to the
+  // hit of its last chord.
+  double refine_on_curve(const PartFlattener& curve, std::uint32_t object, double t, double t0, double t1,
+                         HitDetail& detail) const;
+  double refine_by_chords(const PartFlattener& curve, const Shape& shape, double t, double window,
+                          HitDetail& detail) const;
 
   const Scene& scene_;
   std::vector<TargetBox> targets_;  // the objects' boxes: curved stretches clear of them need no chords
