@@ -16,6 +16,7 @@
 #include <system_error>
 #include <vector>
 
+#include "core/ascii_lower.h"
 #include "mesh/mesh_file_guard.h"
 #include "mesh/mesh_normals.h"
 
@@ -23,9 +24,7 @@ namespace deflect {
 namespace {
 
 std::string lower_extension(const std::filesystem::path& file) {
-  std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
+  return ascii_lower(file.extension().string());
 }
 
 // The colour a file gives a material, or nothing when assimp invented the

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "core/ascii_lower.h"
+
 namespace deflect {
 
 std::uint64_t default_memory_limit() {
@@ -22,8 +24,7 @@ std::optional<std::uint64_t> parse_memory_size(std::string_view text) {
   if (s.empty() || !(std::isdigit(static_cast<unsigned char>(s[0])) || s[0] == '.')) return std::nullopt;
   char* end = nullptr;
   const double value = std::strtod(s.c_str(), &end);
-  std::string unit(end);
-  std::transform(unit.begin(), unit.end(), unit.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::string unit = ascii_lower(end);
   if (unit.size() > 1 && (unit.back() == 'b')) unit.pop_back();           // "GB", "GiB" -> "g", "gi"
   if (unit.size() == 2 && unit[1] == 'i') unit.pop_back();                 // "gi" -> "g"
   int shift = 0;

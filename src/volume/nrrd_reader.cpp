@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/ascii_lower.h"
 #include "volume/volume_readers.h"
 
 namespace deflect {
@@ -42,12 +43,6 @@ std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r");
   if (b == std::string::npos) return {};
   return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-}
-
-// Teem compares the names of types, encodings, endians and spaces without case.
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
 }
 
 struct Field {
@@ -100,7 +95,7 @@ ParsedHeader parse_header(const std::filesystem::path& file) {
     const auto colon = line.find(": ");
     if (colon == std::string::npos)
       fail_volume(file, fmt::format("line {}: expected \"field: value\", got \"{}\"", number, line));
-    std::string key = lower(line.substr(0, colon));
+    std::string key = ascii_lower(line.substr(0, colon));
     // Old spellings are the same fields.
     if (key == "datafile") key = "data file";
     if (key == "lineskip") key = "line skip";
@@ -175,7 +170,7 @@ class HeaderReader {
 // Sign flips that take a NRRD space to RAS (x right, y anterior, z superior).
 Vec3 to_ras(const std::filesystem::path& file, const Field* space, const HeaderReader& r) {
   if (!space) return splat<3>(1.0);
-  const std::string s = lower(space->value);
+  const std::string s = ascii_lower(space->value);
   if (s == "right-anterior-superior" || s == "ras" || s == "scanner-xyz" || s == "3d-right-handed" ||
       s == "3d-left-handed")
     return splat<3>(1.0);
@@ -198,7 +193,8 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
     r.fail(dimension, fmt::format("dimension {}: only 3-D scalar volumes are supported", dimension.value));
   const Field& type_field = r.required("type");
   const TypeName* type = nullptr;
-  const std::string type_name = lower(type_field.value);
+  // Teem compares the names of types, encodings, endians and spaces without case.
+  const std::string type_name = ascii_lower(type_field.value);
   for (const TypeName& t : kTypeNames)
     if (type_name == t.name) type = &t;
   if (!type) r.fail(type_field, fmt::format("unsupported type \"{}\" (scalar integer and float types only)",
@@ -214,7 +210,7 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
   }
 
   const Field& encoding = r.required("encoding");
-  const std::string encoding_name = lower(encoding.value);
+  const std::string encoding_name = ascii_lower(encoding.value);
   if (encoding_name == "raw") {
     layout.compression = Compression::None;
   } else if (encoding_name == "gzip" || encoding_name == "gz") {
@@ -223,7 +219,7 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
     r.fail(encoding, fmt::format("unsupported encoding \"{}\" (use raw or gzip)", encoding.value));
   }
   if (const Field* endian = r.find("endian")) {
-    const std::string endian_name = lower(endian->value);
+    const std::string endian_name = ascii_lower(endian->value);
     if (endian_name == "little") layout.endian = Endian::Little;
     else if (endian_name == "big") layout.endian = Endian::Big;
     else r.fail(*endian, fmt::format("endian \"{}\" must be little or big", endian->value));

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "core/ascii_lower.h"
 #include "volume/volume_readers.h"
 
 namespace deflect {
@@ -27,8 +28,7 @@ VolumeGrid read_raw(const std::filesystem::path& file, const RawVolumeSpec& spec
 }
 
 VolumeGrid read_volume_file(const std::filesystem::path& file, const VolumeReadOptions& options) {
-  std::string name = file.filename().string();
-  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string name = ascii_lower(file.filename().string());
   const auto ends_with = [&](const char* suffix) {
     const std::string s(suffix);
     return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "core/ascii_lower.h"
 #include "core/located_error.h"
 #include "scene/json/input_error.h"
 #include "scene/memory_limit.h"
@@ -18,11 +19,6 @@
 namespace deflect::warp {
 namespace {
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
 [[noreturn]] void fail_file(const std::filesystem::path& path, const std::string& message) {
   throw InputError(path.string() + ": error: " + message);
 }
@@ -30,7 +26,7 @@ std::string lower(std::string s) {
 }  // namespace
 
 std::optional<OutputFormat> output_format_for(const std::filesystem::path& path) {
-  const std::string ext = lower(path.extension().string());
+  const std::string ext = ascii_lower(path.extension().string());
   if (ext == ".png") return OutputFormat{"png", "PNG", 1, 4, false};
   if (ext == ".jpg" || ext == ".jpeg") return OutputFormat{"jpeg", "JPEG", 1, 3, true};
   if (ext == ".tif" || ext == ".tiff") return OutputFormat{"tiff", "TIFF", 1, kMaxChannels, false};
