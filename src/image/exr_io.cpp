@@ -18,9 +18,6 @@ namespace {
 constexpr const char* kChannels[4] = {"R", "G", "B", "A"};
 constexpr std::size_t kPixelStride = 4 * sizeof(float);
 
-[[noreturn]] void fail(const std::filesystem::path& path, const std::string& what) {
-  throw LocatedError(path.string() + ": error: " + what);
-}
 
 }  // namespace
 
@@ -32,7 +29,7 @@ void write_exr(const Image& image, const std::filesystem::path& path,
   for (const auto& [key, value] : metadata) {
     // Overwriting e.g. "compression" with a string would corrupt the header.
     if (key.empty() || header.find(key) != header.end()) {
-      fail(path, "invalid EXR metadata name '" + key + "'");
+      fail_with_file(path, "invalid EXR metadata name '" + key + "'");
     }
     header.insert(key, Imf::StringAttribute(value));
   }
@@ -49,7 +46,7 @@ void write_exr(const Image& image, const std::filesystem::path& path,
     file.writePixels(image.height);
   } catch (const std::exception& e) {
     // Iex messages lack the path; the file is closed by the destructor.
-    fail(path, std::string("cannot write EXR: ") + e.what());
+    fail_with_file(path, std::string("cannot write EXR: ") + e.what());
   }
 }
 
@@ -71,7 +68,7 @@ Image read_exr(const std::filesystem::path& path) {
     file.readPixels(window.min.y, window.max.y);
     return image;
   } catch (const std::exception& e) {
-    fail(path, std::string("cannot read EXR: ") + e.what());
+    fail_with_file(path, std::string("cannot read EXR: ") + e.what());
   }
 }
 

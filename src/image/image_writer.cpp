@@ -12,17 +12,14 @@
 namespace deflect {
 namespace {
 
-[[noreturn]] void fail(const std::filesystem::path& path, const std::string& what) {
-  throw LocatedError(path.string() + ": error: " + what);
-}
 
 void check_shape(const Image& image, const std::filesystem::path& out) {
   if (image.width <= 0 || image.height <= 0) {
-    fail(out, "cannot write an empty image (" + std::to_string(image.width) + "x" +
+    fail_with_file(out, "cannot write an empty image (" + std::to_string(image.width) + "x" +
                   std::to_string(image.height) + ")");
   }
   if (image.rgba.size() != image.pixel_count() * 4) {
-    fail(out, "image data has " + std::to_string(image.rgba.size()) + " floats, expected " +
+    fail_with_file(out, "image data has " + std::to_string(image.rgba.size()) + " floats, expected " +
                   std::to_string(image.pixel_count() * 4) + " for " + std::to_string(image.width) +
                   "x" + std::to_string(image.height) + " RGBA");
   }
@@ -52,7 +49,7 @@ void write_image_atomically(const Image& image, const std::filesystem::path& out
   const std::filesystem::path folder = out.parent_path().empty() ? "." : out.parent_path();
   std::error_code ec;
   if (!std::filesystem::is_directory(folder, ec)) {
-    fail(out, "cannot write image: folder '" + folder.string() +
+    fail_with_file(out, "cannot write image: folder '" + folder.string() +
                   (std::filesystem::exists(folder, ec) ? "' is not a folder" : "' does not exist"));
   }
 

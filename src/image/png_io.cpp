@@ -32,9 +32,6 @@ void on_png_error(png_structp png, png_const_charp message) {
 
 void on_png_warning(png_structp, png_const_charp) {}  // warnings are not failures
 
-[[noreturn]] void fail(const std::filesystem::path& path, const std::string& what) {
-  throw LocatedError(path.string() + ": error: " + what);
-}
 
 struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
@@ -130,9 +127,9 @@ void write_png(const Image& image, const std::filesystem::path& path,
   // Everything that can be refused is checked before the file is created.
   std::vector<png_text> texts;
   for (const auto& [key, value] : metadata) {
-    if (!valid_keyword(key)) fail(path, "invalid PNG metadata key '" + key + "'");
+    if (!valid_keyword(key)) fail_with_file(path, "invalid PNG metadata key '" + key + "'");
     if (value.find('\0') != std::string::npos)
-      fail(path, "PNG metadata '" + key + "' contains NUL");
+      fail_with_file(path, "PNG metadata '" + key + "' contains NUL");
     png_text t{};
     // libpng copies the strings; its struct just is not const-correct.
     t.key = const_cast<png_charp>(key.c_str());
@@ -162,7 +159,7 @@ void write_png(const Image& image, const std::filesystem::path& path,
   FilePtr file(std::fopen(path.c_str(), "wb"));
   if (!file) {
     const int err = errno;
-    fail(path, std::string("cannot create file (") + std::strerror(err) + ")");
+    fail_with_file(path, std::string("cannot create file (") + std::strerror(err) + ")");
   }
 
   PngErrorSink sink;
@@ -171,13 +168,13 @@ void write_png(const Image& image, const std::filesystem::path& path,
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!info) {
     png_destroy_write_struct(&png, nullptr);
-    fail(path, "cannot initialise libpng (out of memory)");
+    fail_with_file(path, "cannot initialise libpng (out of memory)");
   }
   const bool ok = encode(png, info, file.get(), static_cast<png_uint_32>(image.width),
                          static_cast<png_uint_32>(image.height), rows.data(), texts.data(),
                          static_cast<int>(texts.size()));
   png_destroy_write_struct(&png, &info);
-  if (!ok) fail(path, std::string("cannot write PNG: ") + sink.message);
+  if (!ok) fail_with_file(path, std::string("cannot write PNG: ") + sink.message);
 
   // Write errors (a full disk) may only show when buffers are flushed.
   const bool flushed = std::fflush(file.get()) == 0 && std::ferror(file.get()) == 0;
@@ -185,7 +182,7 @@ void write_png(const Image& image, const std::filesystem::path& path,
   const bool closed = std::fclose(file.release()) == 0;
   const int close_error = errno;
   if (!flushed || !closed) {
-    fail(path, std::string("cannot write PNG (") +
+    fail_with_file(path, std::string("cannot write PNG (") +
                    std::strerror(!flushed ? flush_error : close_error) + ")");
   }
 }
@@ -194,7 +191,7 @@ Image read_png(const std::filesystem::path& path) {
   FilePtr file(std::fopen(path.c_str(), "rb"));
   if (!file) {
     const int err = errno;
-    fail(path, std::string("cannot open PNG (") + std::strerror(err) + ")");
+    fail_with_file(path, std::string("cannot open PNG (") + std::strerror(err) + ")");
   }
 
   PngErrorSink sink;
@@ -203,7 +200,7 @@ Image read_png(const std::filesystem::path& path) {
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!info) {
     png_destroy_read_struct(&png, nullptr, nullptr);
-    fail(path, "cannot initialise libpng (out of memory)");
+    fail_with_file(path, "cannot initialise libpng (out of memory)");
   }
   // Frees libpng's state on every exit, including the throws below.
   struct ReadGuard {
@@ -214,15 +211,15 @@ Image read_png(const std::filesystem::path& path) {
 
   HeaderInfo header;
   if (!decode_header(png, info, file.get(), &header)) {
-    fail(path, std::string("cannot read PNG: ") + sink.message);
+    fail_with_file(path, std::string("cannot read PNG: ") + sink.message);
   }
   if (header.channels != 4 || (header.bit_depth != 8 && header.bit_depth != 16)) {
-    fail(path, "unexpected PNG layout after conversion");
+    fail_with_file(path, "unexpected PNG layout after conversion");
   }
   std::vector<png_byte> data(header.row_bytes * header.height);
   std::vector<png_bytep> rows(header.height);
   for (std::size_t y = 0; y < rows.size(); ++y) rows[y] = data.data() + y * header.row_bytes;
-  if (!decode_rows(png, rows.data())) fail(path, std::string("cannot read PNG: ") + sink.message);
+  if (!decode_rows(png, rows.data())) fail_with_file(path, std::string("cannot read PNG: ") + sink.message);
 
   Image image = Image::blank(static_cast<int>(header.width), static_cast<int>(header.height));
   const double max = header.bit_depth == 16 ? 65535.0 : 255.0;
