@@ -125,12 +125,7 @@ MeshShape::~MeshShape() {
 
 // The hot path: one Embree query, nothing allocated, nothing shared written.
 std::optional<double> MeshShape::intersect(const Ray& ray, Interval range) const {
-  if (const auto hit = first_hit(ray, range)) return hit->t;
-  return std::nullopt;
-}
-
-std::optional<ShapeHit> MeshShape::intersect_hit(const Ray& ray, Interval range) const {
-  if (const auto hit = first_hit(ray, range)) return ShapeHit{hit->t, {hit->triangle, hit->u, hit->v}};
+  if (const auto hit = intersect_hit(ray, range)) return hit->t;
   return std::nullopt;
 }
 
@@ -144,8 +139,7 @@ std::optional<ShapeHit> MeshShape::intersect_segment_hit(const Vec3& a, const Ve
   if (!(length_squared(chord) > 0)) return std::nullopt;
   // Ray's direction is meant to be unit length, but fill_ray and Embree take
   // it as it is: a segment's fraction is then Embree's own t.
-  if (const auto hit = first_hit({a, chord}, fraction)) return ShapeHit{hit->t, {hit->triangle, hit->u, hit->v}};
-  return std::nullopt;
+  return intersect_hit({a, chord}, fraction);
 }
 
 bool MeshShape::occludes_segment(const Vec3& a, const Vec3& b, Interval fraction) const {
@@ -154,7 +148,7 @@ bool MeshShape::occludes_segment(const Vec3& a, const Vec3& b, Interval fraction
   return occludes({a, chord}, fraction);  // as intersect_segment: t along b - a is the fraction
 }
 
-// The same ray and range as first_hit, so the same triangles count.
+// The same ray and range as intersect_hit, so the same triangles count.
 bool MeshShape::occludes(const Ray& ray, Interval range) const {
   if (range.empty()) return false;
   RTCRay r;
@@ -165,7 +159,7 @@ bool MeshShape::occludes(const Ray& ray, Interval range) const {
   return r.tfar == -std::numeric_limits<float>::infinity();  // Embree's mark of a hit
 }
 
-std::optional<MeshShape::Hit> MeshShape::first_hit(const Ray& ray, Interval range) const {
+std::optional<ShapeHit> MeshShape::intersect_hit(const Ray& ray, Interval range) const {
   if (range.empty()) return std::nullopt;
   RTCRayHit rh;
   fill_ray(rh, ray, range);
@@ -173,7 +167,7 @@ std::optional<MeshShape::Hit> MeshShape::first_hit(const Ray& ray, Interval rang
   rtcInitIntersectContext(&context);
   rtcIntersect1(scene_, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  return Hit{std::clamp(static_cast<double>(rh.ray.tfar), range.lo, range.hi), rh.hit.primID, rh.hit.u, rh.hit.v};
+  return ShapeHit{std::clamp(static_cast<double>(rh.ray.tfar), range.lo, range.hi), {rh.hit.primID, rh.hit.u, rh.hit.v}};
 }
 
 Vec3 MeshShape::interpolated_normal(std::uint32_t triangle, double u, double v) const {
@@ -208,7 +202,8 @@ Vec3 MeshShape::normal_at(const Ray& ray, double t) const {
   // Find the triangle again from the ray: a window around t wide enough for
   // float rounding of the BVH, narrow enough not to reach another surface.
   const double w = 1e-5 * (1.0 + std::abs(t) + length(ray.origin));
-  if (auto hit = first_hit(ray, {std::max(0.0, t - w), t + w})) return interpolated_normal(hit->triangle, hit->u, hit->v);
+  if (auto hit = intersect_hit(ray, {std::max(0.0, t - w), t + w}))
+    return interpolated_normal(hit->detail.primitive, hit->detail.u, hit->detail.v);
   return normal(ray.at(t));  // grazing: the closest triangle says it instead
 }
 
@@ -228,7 +223,7 @@ bool MeshShape::inside(const Vec3& p) const {
     int crossings = 0;
     double t0 = 0;
     while (crossings < 1'000'000) {
-      const auto hit = first_hit({p, d}, {t0, std::numeric_limits<double>::infinity()});
+      const auto hit = intersect_hit({p, d}, {t0, std::numeric_limits<double>::infinity()});
       if (!hit) break;
       ++crossings;
       t0 = hit->t + step;

@@ -28,7 +28,8 @@ class MeshShape final : public Shape {
   std::optional<double> intersect(const Ray& ray, Interval range) const override;
   // One Embree query with direction b - a as it is: t along it is the fraction.
   std::optional<double> intersect_segment(const Vec3& a, const Vec3& b, Interval fraction) const override;
-  // The same, with the triangle hit and its barycentrics (u, v) as the detail.
+  // The same, with the triangle hit and its barycentrics (u, v) as the detail:
+  // Embree's hit as it comes, what the others are made from.
   std::optional<ShapeHit> intersect_hit(const Ray& ray, Interval range) const override;
   std::optional<ShapeHit> intersect_segment_hit(const Vec3& a, const Vec3& b, Interval fraction) const override;
   bool takes_segments() const override { return true; }
@@ -55,16 +56,10 @@ class MeshShape final : public Shape {
   RTCScene embree_scene() const { return scene_; }
 
  private:
-  struct Hit {
-    double t;
-    std::uint32_t triangle;
-    double u, v;
-  };
   struct Closest {
     std::uint32_t triangle;
     double u, v, distance;
   };
-  std::optional<Hit> first_hit(const Ray& ray, Interval range) const;
   Closest closest(const Vec3& p) const;
   Vec3 interpolated_normal(std::uint32_t triangle, double u, double v) const;
 
