@@ -175,6 +175,17 @@ TEST(MeshIntersect, NormalIsInterpolatedWithTheHitsBarycentrics) {
   EXPECT_NEAR(seg->detail.u, 0.2, 1e-6);
 }
 
+// A mesh wall (in z = 0) as the only object, behind one deflector that bends
+// rays crossing it near the middle.
+Scene deflected_wall(const TriangleMesh& wall) {
+  Scene s;
+  SceneObject o{std::make_unique<MeshShape>(wall), {}, {}};
+  o.bounds = o.shape->bounds();
+  s.objects.push_back(std::move(o));
+  s.field = DeflectorField({Deflector{{{0.1, 0.2, 0.1}}, {{0.3, -0.2, 0.45}}, 1.2}});
+  return s;
+}
+
 // The tracer's hits on a mesh, straight and curved, carry the triangle and
 // barycentrics of the point they report: the normal read off them is the one
 // interpolated here at hit.object_point.
@@ -184,11 +195,7 @@ TEST(MeshIntersect, TracerHitsCarryTheirTriangleForTheNormal) {
   m.normals = {normalize(Vec3{{-1, -1, 2}}), normalize(Vec3{{1, -0.5, 2}}), normalize(Vec3{{0.7, 1, 2}}),
                normalize(Vec3{{-0.4, 0.8, 2}})};
   m.triangles = {{0, 1, 2}, {0, 2, 3}};
-  Scene s;
-  SceneObject o{std::make_unique<MeshShape>(m), {}, {}};
-  o.bounds = o.shape->bounds();
-  s.objects.push_back(std::move(o));
-  s.field = DeflectorField({Deflector{{{0.1, 0.2, 0.1}}, {{0.3, -0.2, 0.45}}, 1.2}});
+  const Scene s = deflected_wall(m);
   const Tracer tracer(s);
   TraceScratch scratch;
   // Barycentric interpolation on whichever triangle holds p (z = 0), in double.
@@ -331,15 +338,11 @@ TEST(MeshIntersect, MeshAndSphereOccludeEachOtherThroughDeflectors) {
 // far closer than the flattening tolerance: against the root of z(T(L(t))) = 0
 // found by bisection on the true curve.
 TEST(MeshIntersect, CurvedHitsOnAMeshAreRefinedOntoTheCurve) {
-  Scene s;
   TriangleMesh wall;
   wall.positions = {{{-3, -3, 0}}, {{3, -3, 0}}, {{3, 3, 0}}, {{-3, 3, 0}}};
   wall.normals.assign(4, Vec3{{0, 0, 1}});
   wall.triangles = {{0, 1, 2}, {0, 2, 3}};
-  SceneObject o{std::make_unique<MeshShape>(wall), {}, {}};
-  o.bounds = o.shape->bounds();
-  s.objects.push_back(std::move(o));
-  s.field = DeflectorField({Deflector{{{0.1, 0.2, 0.1}}, {{0.3, -0.2, 0.45}}, 1.2}});
+  const Scene s = deflected_wall(wall);
   const Tracer tracer(s);
   TraceScratch scratch;
   std::mt19937_64 rng(31);
