@@ -243,6 +243,34 @@ TEST(NrrdReader, AttachedGzipAndDetachedHeaders) {
   EXPECT_FLOAT_EQ(d.at(0, 0, 1), 50.0f);
 }
 
+// Without space directions, "axis mins" place the grid and "axis maxs" give
+// the spacing where "spacings" do not, with teem's centring rule: a cell-centred
+// axis' min is its first cell's edge, half a spacing before the first sample,
+// and it has `size` cells where a node-centred one has size - 1. The expected
+// numbers are worked out by hand for sizes 3 4 5.
+TEST(NrrdReader, AxisMinsAndMaxsPlaceGridsWithoutSpaceDirections) {
+  const Bytes data = pack(ramp(), true);
+  const auto read = [&](const std::string& name, const std::string& fields) {
+    return read_volume_file(write_file(name, concat(text(nrrd_header("short", "raw", "endian: big\n" + fields + "\n")), data)),
+                            {});
+  };
+  // Node x: at its min; cell y and unknown z (teem's default: cell): half a spacing in.
+  const double spaced[3][4] = {{2, 0, 0, 10}, {0, 1, 0, -3.5}, {0, 0, 0.5, 1.25}};
+  expect_affine(read("mins.nrrd", "spacings: 2 1 0.5\naxis mins: 10 -4 1\ncenters: node cell ???\n"), spaced);
+  // No spacings: node axes span size - 1 spacings, cell axes size.
+  const double spanned[3][4] = {{3, 0, 0, 0}, {0, 8.0 / 3, 0, 0}, {0, 0, 2, 1}};
+  expect_affine(read("maxs.nrrd", "axis mins: 0 0 0\naxis maxs: 6 8 10\ncenterings: node node cell\n"), spanned);
+  // NaN entries are missing ones.
+  const double partial[3][4] = {{1, 0, 0, 0}, {0, 1, 0, 5.5}, {0, 0, 1, 0}};
+  expect_affine(read("nan.nrrd", "spacings: 1 1 1\naxis mins: nan 5 NaN\n"), partial);
+  // Space directions make the per-axis fields descriptive, as in teem.
+  const double directed[3][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}};
+  expect_affine(read("directed.nrrd", "space: RAS\nspace directions: (1,0,0) (0,1,0) (0,0,1)\naxis mins: 100 100 100\n"),
+                directed);
+  expect_refusal("badcenter.nrrd", "line 10: centers: \"middle\" is not cell, node or ???",
+                 [&] { (void)read("badcenter.nrrd", "spacings: 1 1 1\naxis mins: 0 0 0\ncenters: cell middle node\n"); });
+}
+
 // The NRRD format's type table lists these spellings too; "long long int" and
 // "unsigned long long int" are the names teem itself writes for 64-bit data.
 TEST(NrrdReader, LongLongTypeSpellings) {

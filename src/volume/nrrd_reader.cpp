@@ -182,6 +182,53 @@ Vec3 to_ras(const std::filesystem::path& file, const Field* space, const HeaderR
                              space->value));
 }
 
+// A NRRD without space directions: per axis, the spacing and the position of
+// the first sample. As teem computes them (nrrdOriginCalculate): "spacings"
+// where given, else (max - min) over the axis' cells (size for cell-centred
+// axes, size - 1 for node-centred ones); the first sample at "axis mins",
+// plus half a spacing on a cell-centred axis, whose min is the first cell's
+// edge. Teem takes axes of unknown centring as cell-centred. Missing or NaN
+// entries leave an axis a unit spacing at 0.
+struct PerAxisFrame {
+  Vec3 spacing = splat<3>(1.0);
+  Vec3 first_sample{};
+};
+
+PerAxisFrame per_axis_frame(const HeaderReader& r, const GridSize& size) {
+  const auto per_axis = [&](const char* key) {
+    std::vector<double> v(3, std::nan(""));
+    if (const Field* f = r.find(key)) v = r.numbers(*f, 3, key);
+    return v;
+  };
+  const std::vector<double> spacings = per_axis("spacings"), mins = per_axis("axis mins"),
+                            maxs = per_axis("axis maxs");
+  std::array<bool, 3> cell{true, true, true};
+  const Field* centers = r.find("centers");
+  if (!centers) centers = r.find("centerings");
+  if (centers) {
+    std::istringstream s(centers->value);
+    std::string c;
+    for (int a = 0; a < 3; ++a) {
+      if (!(s >> c)) r.fail(*centers, fmt::format("centers: expected 3 values, got {}", a));
+      c = ascii_lower(c);
+      if (c != "cell" && c != "node" && c != "???" && c != "none")
+        r.fail(*centers, fmt::format("centers: \"{}\" is not cell, node or ???", c));
+      cell[a] = c != "node";
+    }
+  }
+  PerAxisFrame out;
+  for (int a = 0; a < 3; ++a) {
+    const double cells = static_cast<double>(cell[a] ? size[a] : size[a] - 1);
+    if (std::isfinite(spacings[a])) {
+      out.spacing[a] = spacings[a];
+    } else if (std::isfinite(mins[a]) && std::isfinite(maxs[a]) && cells > 0) {
+      out.spacing[a] = (maxs[a] - mins[a]) / cells;
+    }
+    if (std::isfinite(mins[a])) out.first_sample[a] = mins[a] + (cell[a] ? out.spacing[a] / 2 : 0.0);
+  }
+  return out;
+}
+
 }  // namespace
 
 VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions& options) {
@@ -235,9 +282,13 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
     const std::vector<Vec3> d = r.vectors(*directions, 3, "space directions");
     for (int c = 0; c < 3; ++c)
       for (int row = 0; row < 3; ++row) affine.linear(row, c) = d[c][row];
-  } else if (const Field* spacings = r.find("spacings")) {
-    const std::vector<double> s = r.numbers(*spacings, 3, "spacings");
-    for (int a = 0; a < 3; ++a) affine.linear(a, a) = std::isnan(s[a]) ? 1.0 : s[a];
+  } else {
+    // Without space directions the axes are the world's, scaled by their
+    // spacings (or the span from "axis mins" to "axis maxs"), and "axis mins"
+    // place the grid; see per_axis_frame.
+    const PerAxisFrame frame = per_axis_frame(r, layout.size);
+    for (int a = 0; a < 3; ++a) affine.linear(a, a) = frame.spacing[a];
+    affine.offset = frame.first_sample;
   }
   if (const Field* origin = r.find("space origin")) {
     affine.offset = r.vectors(*origin, 1, "space origin")[0];
