@@ -294,6 +294,22 @@ TEST_F(MeshLoader, CoordinatesEmbreeCannotTraceAreRefused) {
   EXPECT_NEAR(*t, 5.0, 1e-9);
 }
 
+// A NaN coordinate is refused like an infinite one, whatever else the file
+// holds. assimp's JoinIdenticalVertices used to merge such a vertex into a
+// finite one first; its triangle then had no area and vanished silently.
+TEST_F(MeshLoader, NonFiniteVerticesAreRefusedBeforeAnyMerging) {
+  write("nan_y.obj", "v 0 nan 0\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 5 5\nv 6 5 5\nf 2 3 4\nf 5 6 1\n");
+  write("all_nan.obj", "v nan nan nan\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 2 3 4\nf 2 3 1\n");
+  write("nan.stl", "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\n"
+                   "endfacet\nfacet normal 0 0 1\nouter loop\nvertex 0 0 1\nvertex 1 nan 1\nvertex 0 1 1\nendloop\n"
+                   "endfacet\nendsolid s\n");
+  for (const char* file : {"nan_y.obj", "all_nan.obj", "nan.stl"}) {
+    SCOPED_TRACE(file);
+    const std::string e = error_of(std::string(R"({"type": "mesh", "file": ")") + file + "\"}");
+    EXPECT_NE(e.find((dir_ / file).string() + "' has a vertex with non-finite coordinates"), std::string::npos) << e;
+  }
+}
+
 // Small is not degenerate: a triangle with 1 mm legs in a file in metres (area
 // 5e-7) loads, as does a 1e-5 one (assimp's FindDegenerates, no longer used,
 // dropped triangles under an area of 1e-6). A collapsed one (two corners at one

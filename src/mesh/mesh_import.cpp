@@ -91,6 +91,17 @@ std::optional<std::string> why_no_triangles(const std::string& name) {
   return std::nullopt;
 }
 
+bool has_non_finite_vertex(const aiScene& scene) {
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    const aiMesh& mesh = *scene.mMeshes[m];
+    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+      const aiVector3D& p = mesh.mVertices[v];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return true;
+    }
+  }
+  return false;
+}
+
 std::string empty_mesh_message(const std::string& name, const std::optional<std::string>& why) {
   return why ? fmt::format("mesh file '{}' holds no triangles (an empty mesh: {})", name, *why)
              : fmt::format("mesh file '{}' holds no triangles (an empty mesh)", name);
@@ -119,7 +130,15 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
                               aiProcess_ValidateDataStructure;
   const aiScene* scene = nullptr;
   try {
-    scene = importer.ReadFile(name, kSteps);
+    // Read first, post-process after the check of the file's own vertices:
+    // JoinIdenticalVertices merges a vertex with a NaN coordinate into a
+    // finite one, and its triangles then vanish as degenerate, without a word.
+    scene = importer.ReadFile(name, 0);
+    if (scene && has_non_finite_vertex(*scene))
+      throw MeshImportError(fmt::format("mesh file '{}' has a vertex with non-finite coordinates", name));
+    if (scene) scene = importer.ApplyPostProcessing(kSteps);
+  } catch (const MeshImportError&) {
+    throw;
   } catch (const std::exception& e) {  // assimp normally catches its own, but not always bad_alloc
     throw MeshImportError(fmt::format("cannot read mesh file '{}': {}", name, e.what()));
   }
