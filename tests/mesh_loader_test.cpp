@@ -227,6 +227,36 @@ TEST_F(MeshLoader, BrokenAndEmptyFilesAreRefusedByName) {
   EXPECT_NE(error_of(R"({"type": "mesh", "file": "huge.ply"})").find("353535235358 vertex elements"), std::string::npos);
 }
 
+// ASCII PLY and OFF hold one element a line. assimp made up the lines a
+// truncated file lacks (copies of the last face) and clamped OFF face indices
+// into range; both are refused, saying what the header promised. The same
+// files, complete, load with the triangles written.
+TEST_F(MeshLoader, TruncatedAsciiPlyAndOffAndStrayOffIndicesAreRefused) {
+  const std::string ply_header =
+      "ply\nformat ascii 1.0\ncomment made by the test\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string ply_vertices = "0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
+  write("whole.ply", ply_header + ply_vertices + "3 0 1 2\n\n3 0 2 3\n");
+  write("short.ply", ply_header + ply_vertices + "3 0 1 2\n");
+  write("whole.off", "OFF\n# a square\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n");
+  write("short.off", "OFF 4 2 0\n0 0 0\n1 0 0\n1 1 0\n");
+  write("stray.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 4\n");
+  for (const char* file : {"whole.ply", "whole.off"}) {
+    SCOPED_TRACE(file);
+    EXPECT_EQ(mesh_of(load(std::string(R"({"type": "mesh", "file": ")") + file + "\"}")).mesh().triangle_count(), 2u);
+  }
+  const std::pair<const char*, const char*> refused[] = {
+      {"short.ply", "' declares 4 vertex elements and 2 face elements but holds only 5 lines of data (truncated)"},
+      {"short.off", "' declares 4 vertices and 2 faces but holds only 3 lines of data (truncated)"},
+      {"stray.off", "': face 2 refers to vertex 4, but the file has 4 vertices (0 to 3)"},
+  };
+  for (const auto& [file, what] : refused) {
+    SCOPED_TRACE(file);
+    const std::string e = error_of(std::string(R"({"type": "mesh", "file": ")") + file + "\"}");
+    EXPECT_NE(e.find("mesh file '" + (dir_ / file).string() + what), std::string::npos) << e;
+  }
+}
+
 // Files without triangles are refused as empty meshes in deflect's words, saying
 // what they hold instead, not with assimp's post-processing messages
 // ("No meshes remaining", "Validation failed: ...", an incomplete scene).

@@ -39,23 +39,78 @@ std::optional<unsigned long long> parse_count(const std::string& token, bool& ov
                                     file.string(), what, size));
 }
 
+// Calls visit(line) for the data lines of an ASCII file from byte `offset`
+// on (lines holding more than blanks; with `comments`, not starting with '#'),
+// until it returns false; returns how many it was given.
+template <typename Visit>
+unsigned long long visit_data_lines(const std::filesystem::path& file, std::size_t offset, bool comments,
+                                    Visit&& visit) {
+  std::ifstream in(file, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(offset));
+  unsigned long long n = 0;
+  for (std::string line; std::getline(in, line);) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || (comments && line[first] == '#')) continue;
+    ++n;
+    if (!visit(line)) break;
+  }
+  return n;
+}
+
+[[noreturn]] void refuse_truncated(const std::filesystem::path& file, const std::string& what,
+                                   unsigned long long lines) {
+  throw MeshImportError(fmt::format("mesh file '{}' declares {} but holds only {} line{} of data (truncated)",
+                                    file.string(), what, lines, lines == 1 ? "" : "s"));
+}
+
 // OFF: [ST][C][N][4][n]OFF, for nOFF a dimension, then "vertices faces edges".
-// Each vertex needs at least "0 0 0\n" (6 bytes), each face at least 2.
+// Each vertex needs at least "0 0 0\n" (6 bytes), each face at least 2. In
+// ASCII, each vertex and face is a line, and every line the counts promise
+// must be there: assimp makes up the missing ones. A face's indices must name
+// vertices of the file: assimp clamps them into range instead.
 void check_off(const std::filesystem::path& file, const std::string& start, std::uintmax_t size) {
-  std::istringstream in(start);
   std::vector<std::string> tokens;
-  std::string line;
-  while (tokens.size() < 4 && std::getline(in, line)) {
+  std::size_t body = 0;  // where the line after the counts starts
+  std::size_t k = 1;     // the token holding the vertex count
+  while (body < start.size()) {
+    const std::size_t end = std::min(start.find('\n', body), start.size());
+    const std::string line = start.substr(body, end - body);
     std::istringstream words(line.substr(0, line.find('#')));
     for (std::string w; words >> w;) tokens.push_back(w);
+    body = end + 1;
+    if (!tokens.empty()) {
+      if (tokens[0].size() < 3 || tokens[0].compare(tokens[0].size() - 3, 3, "OFF") != 0) return;
+      k = tokens[0].find('n') != std::string::npos ? 2 : 1;  // nOFF: skip the dimension
+      if (tokens.size() > k && tokens[k] == "BINARY") return;
+      if (tokens.size() >= k + 2) break;
+    }
   }
-  if (tokens.empty() || tokens[0].size() < 3 || tokens[0].compare(tokens[0].size() - 3, 3, "OFF") != 0) return;
-  std::size_t k = tokens[0].find('n') != std::string::npos ? 2 : 1;  // nOFF: skip the dimension
-  if (tokens.size() < k + 2 || tokens[k] == "BINARY") return;
+  if (tokens.size() < k + 2) return;
   bool overflow_v = false, overflow_f = false;
   const auto vertices = parse_count(tokens[k], overflow_v), faces = parse_count(tokens[k + 1], overflow_f);
   if (overflow_v || (vertices && *vertices > size / 6)) refuse(file, tokens[k] + " vertices", size);
   if (overflow_f || (faces && *faces > size / 2)) refuse(file, tokens[k + 1] + " faces", size);
+  if (!vertices || !faces || body > start.size()) return;
+  const unsigned long long wanted = *vertices + *faces;
+  unsigned long long seen = 0, face = 0;
+  const unsigned long long got = visit_data_lines(file, body, true, [&](const std::string& line) {
+    if (++seen > *vertices) {
+      ++face;
+      std::istringstream words(line);
+      long long n = 0;
+      if (!(words >> n) || n < 0) return seen < wanted;  // not a face line: assimp will say so
+      for (long long i = 0; i < n; ++i) {
+        long long index = 0;
+        if (!(words >> index)) break;
+        if (index < 0 || static_cast<unsigned long long>(index) >= *vertices)
+          throw MeshImportError(fmt::format("mesh file '{}': face {} refers to vertex {}, but the file has {} "
+                                            "vertices (0 to {})",
+                                            file.string(), face, index, *vertices, *vertices - 1));
+      }
+    }
+    return seen < wanted;
+  });
+  if (got < wanted) refuse_truncated(file, fmt::format("{} vertices and {} faces", *vertices, *faces), got);
 }
 
 // PLY: "element NAME COUNT" followed by its properties; an element takes at
@@ -75,12 +130,14 @@ void check_ply(const std::filesystem::path& file, const std::string& start, std:
   };
   std::vector<Element> elements;
   bool ended = false;
+  std::size_t body = 0;  // where the data start
   while (std::getline(in, line)) {
     std::istringstream words(line);
     std::string word;
     words >> word;
     if (word == "end_header") {
       ended = true;
+      body = static_cast<std::size_t>(in.tellg());  // in is good: it just read this line
       break;
     }
     if (word == "format") {
@@ -114,6 +171,21 @@ void check_ply(const std::filesystem::path& file, const std::string& start, std:
     if (count) needed += *count * e.min_bytes;
     if (needed > size) refuse(file, fmt::format("{} {} elements", e.count, e.name), size);
   }
+  // ASCII PLY holds one element a line, and assimp makes up the lines a
+  // truncated file lacks (copies of the last face).
+  if (!ascii || in.eof()) return;
+  unsigned long long wanted = 0;
+  std::string what;
+  for (const Element& e : elements) {
+    bool overflow = false;
+    const auto count = parse_count(e.count, overflow);
+    if (!count) return;  // assimp will say what is wrong
+    wanted += *count;
+    what += fmt::format("{}{} {} element{}", what.empty() ? "" : " and ", *count, e.name, *count == 1 ? "" : "s");
+  }
+  const unsigned long long got =
+      visit_data_lines(file, body, false, [&, seen = 0ULL](const std::string&) mutable { return ++seen < wanted; });
+  if (got < wanted) refuse_truncated(file, what, got);
 }
 
 }  // namespace

@@ -91,12 +91,20 @@ std::optional<std::string> why_no_triangles(const std::string& name) {
   return std::nullopt;
 }
 
+// Whether a polygon of the file, as read, has a corner with a non-finite
+// coordinate. Points and lines do not count: a point cloud is refused for
+// holding no surface, whatever its points are.
 bool has_non_finite_vertex(const aiScene& scene) {
   for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
     const aiMesh& mesh = *scene.mMeshes[m];
-    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
-      const aiVector3D& p = mesh.mVertices[v];
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return true;
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      if (face.mNumIndices < 3) continue;
+      for (unsigned c = 0; c < face.mNumIndices; ++c) {
+        if (face.mIndices[c] >= mesh.mNumVertices) continue;  // left to assimp's validation
+        const aiVector3D& p = mesh.mVertices[face.mIndices[c]];
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return true;
+      }
     }
   }
   return false;
