@@ -371,6 +371,31 @@ TEST(NrrdReader, RefusesBadHeadersAndData) {
   bad("list.nhdr", nrrd_header("short", "raw", "endian: little\ndata file: LIST\n"), {}, "several files");
   const auto missing = write_file("missing.nhdr", text(nrrd_header("short", "raw", "endian: little\ndata file: nowhere.raw\n")));
   expect_nifti_refusal(missing, "nowhere.raw");
+  // A colour or vector axis is not a third spatial one.
+  bad("rgb.nrrd", nrrd_header("uchar", "raw", "kinds: RGB-color domain domain\n\n"), data,
+      "line 7: kinds: axis 0 is \"RGB-color\", which is not spatial");
+  bad("vector.nrrd", nrrd_header("uchar", "raw", "kinds: domain domain 3-vector\n\n"), data,
+      "kinds: axis 2 is \"3-vector\"");
+  // The data right after the fields, without the blank line: said so, not quoted.
+  const Bytes binary = {0x00, 0x01, 0x02, 0xff, 0x0a, 0x05};
+  bad("noblank.nrrd", nrrd_header("short", "raw", "endian: little\n"), binary,
+      "line 8: binary data where a header field was expected (the blank line that ends the header is missing)");
+  // Text data without the blank line: quoted, cut at 80 characters.
+  bad("noblank_text.nrrd", nrrd_header("short", "raw", "endian: little\n"), text(std::string(500, 'A') + "\n"),
+      "line 8: expected \"field: value\" (or the blank line before the data), got \"" + std::string(80, 'A') + "...\"");
+  // Errors in a detached data file name the header as well as the data file.
+  write_file("short.raw", Bytes(10, 1));
+  const auto skipped = write_file(
+      "skips.nhdr", text(nrrd_header("short", "raw", "endian: little\nline skip: 3\ndata file: short.raw\n")));
+  expect_nifti_refusal(skipped, "its data file");
+  expect_nifti_refusal(skipped, "short.raw: truncated: the data ends within the lines \"line skip\" skips");
+  const auto gone = write_file(
+      "gone.nhdr", text(nrrd_header("short", "raw", "endian: little\nline skip: 1\ndata file: gone.raw\n")));
+  expect_nifti_refusal(gone, "its data file");
+  expect_nifti_refusal(gone, "gone.raw: cannot open the file");
+  // Data said to start past the file's end: how long the file is.
+  const auto far = write_file("far.nhdr", text(nrrd_header("short", "raw", "endian: little\nbyte skip: 5000\ndata file: short.raw\n")));
+  expect_nifti_refusal(far, "need 120 bytes from byte 5000, but the file is only 10 bytes long");
 }
 
 TEST(RawReader, DimensionsTypeSpacingOriginAndGzip) {

@@ -4,7 +4,10 @@
 // (content, kinds, labels, units, ...) are accepted and ignored.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstring>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -92,9 +95,16 @@ ParsedHeader parse_header(const std::filesystem::path& file) {
     }
     if (line[0] == '#') continue;
     if (line.find(":=") != std::string::npos && line.find(":=") < line.find(": ")) continue;  // key/value pair
+    // Binary bytes here are the data of a header that lacks its blank line.
+    if (std::any_of(line.begin(), line.end(),
+                    [](char c) { return (static_cast<unsigned char>(c) < 32 && c != '\t') || c == 127; }))
+      fail_volume(file, fmt::format("line {}: binary data where a header field was expected (the blank line that "
+                                    "ends the header is missing)",
+                                    number));
     const auto colon = line.find(": ");
     if (colon == std::string::npos)
-      fail_volume(file, fmt::format("line {}: expected \"field: value\", got \"{}\"", number, line));
+      fail_volume(file, fmt::format("line {}: expected \"field: value\" (or the blank line before the data), got \"{}\"", number,
+                                    line.size() > 80 ? line.substr(0, 80) + "..." : line));
     std::string key = ascii_lower(line.substr(0, colon));
     // Old spellings are the same fields.
     if (key == "datafile") key = "data file";
@@ -238,6 +248,18 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
   const Field& dimension = r.required("dimension");
   if (dimension.value != "3")
     r.fail(dimension, fmt::format("dimension {}: only 3-D scalar volumes are supported", dimension.value));
+  // Every axis must be one of space: a colour or vector axis would be read as a third spatial one.
+  if (const Field* kinds = r.find("kinds")) {
+    std::istringstream words(kinds->value);
+    int axis = 0;
+    for (std::string kind; words >> kind; ++axis) {
+      const std::string k = ascii_lower(kind);
+      if (k != "domain" && k != "space" && k != "???" && k != "none")
+        r.fail(*kinds, fmt::format("kinds: axis {} is \"{}\", which is not spatial; only 3-D scalar volumes are "
+                                   "supported (every axis \"domain\" or \"space\")",
+                                   axis, kind));
+    }
+  }
   const Field& type_field = r.required("type");
   const TypeName* type = nullptr;
   // Teem compares the names of types, encodings, endians and spaces without case.
@@ -318,16 +340,22 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
   } else if (!parsed.ended_by_blank_line) {
     fail_volume(file, "truncated: the header never ends (no blank line) and names no \"data file\"");
   }
+  // What is wrong with a detached data file names the header the user gave too.
+  const auto fail_data = [&](const std::string& what) {
+    if (data == file) fail_volume(file, what);
+    fail_volume(file, fmt::format("its data file {}: {}", data.string(), what));
+  };
   if (const Field* line_skip = r.find("line skip")) {
     const double n = r.numbers(*line_skip, 1, "line skip")[0];
     if (!(n >= 0) || n != std::floor(n)) r.fail(*line_skip, "line skip must be a whole number >= 0");
     std::ifstream in(data, std::ios::binary);
+    if (!in) fail_data(fmt::format("cannot open the file: {}", std::strerror(errno)));
     in.seekg(static_cast<std::streamoff>(start));
     // Skipped without keeping them: a data file without newlines is one
     // gigabyte-long "line". Running into the end means no data are left.
     for (double k = 0; k < n; ++k) {
       in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
-      if (!in || in.eof()) fail_volume(data, "truncated: the data ends within the lines \"line skip\" skips");
+      if (!in || in.eof()) fail_data("truncated: the data ends within the lines \"line skip\" skips");
     }
     start = static_cast<std::uint64_t>(in.tellg());  // the stream is good here, so this is the position
   }
@@ -341,10 +369,10 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
       if (layout.compression != Compression::None) r.fail(*byte_skip, "byte skip -1 is only allowed with raw encoding");
       std::error_code ec;
       const std::uint64_t size = std::filesystem::file_size(data, ec);
-      if (ec) fail_volume(data, "cannot read the file: " + ec.message());
+      if (ec) fail_data("cannot read the file: " + ec.message());
       if (size < start + needed)
-        fail_volume(file, fmt::format("truncated: {} {} voxels need {} bytes, but the file has {}",
-                                      size_text(layout.size), scalar_name(layout.type), needed, size - start));
+        fail_data(fmt::format("truncated: {} {} voxels need {} bytes, but the file has {}", size_text(layout.size),
+                              scalar_name(layout.type), needed, size > start ? size - start : 0));
       layout.offset = size - start - needed;
     } else {
       // Bounded so the conversion below is defined; no file is 2^53 bytes long.

@@ -193,10 +193,11 @@ std::vector<float> read_voxels(const std::filesystem::path& file, const VoxelLay
   // Uncompressed files are checked before the big allocation.
   if (auto left = in.plain_bytes_left()) {
     if (*left < layout.offset + needed)
-      fail_volume(file, fmt::format("truncated: {} {} voxels need {} bytes from byte {}, but the file ends after {}",
-                                    size_text(layout.size), scalar_name(layout.type), needed,
-                                    layout.file_offset + layout.offset,
-                                    *left > layout.offset ? *left - layout.offset : 0));
+      fail_volume(file, fmt::format("truncated: {} {} voxels need {} bytes from byte {}, but {}", size_text(layout.size),
+                                    scalar_name(layout.type), needed, layout.file_offset + layout.offset,
+                                    *left > layout.offset
+                                        ? fmt::format("only {} follow", *left - layout.offset)
+                                        : fmt::format("the file is only {} bytes long", layout.file_offset + *left)));
     if (layout.exact_size && *left > layout.offset + needed)
       fail_volume(file, fmt::format("inconsistent: {} {} voxels need {} bytes after a {}-byte header, but the file "
                                     "has {} more; check the dimensions, type and header size",
