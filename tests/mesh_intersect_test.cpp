@@ -333,35 +333,47 @@ TEST(MeshIntersect, MeshAndSphereOccludeEachOtherThroughDeflectors) {
   }
 }
 
-// Curved hits on an open mesh are refined onto the true curve to about 1e-6 of
-// their parameter (refine_by_chords stops once a round's move predicts that),
-// far closer than the flattening tolerance: against the root of z(T(L(t))) = 0
-// found by bisection on the true curve.
+// Curved hits on an open mesh are refined onto the true curve: against the
+// root of the surface's height along T(L(t)) found by bisection here. Where the
+// curve crosses the plane of the triangle its chord hit within that triangle,
+// the root of that plane: to rounding. On a roof whose ridge the rays cross
+// with long chords (tolerance 2e-2), some chords hit one panel where the curve
+// meets the other; those are refined by ever shorter chords, to about 1e-6 of
+// the parameter (refine_by_chords stops once a round's move predicts that).
 TEST(MeshIntersect, CurvedHitsOnAMeshAreRefinedOntoTheCurve) {
   TriangleMesh wall;
   wall.positions = {{{-3, -3, 0}}, {{3, -3, 0}}, {{3, 3, 0}}, {{-3, 3, 0}}};
   wall.normals.assign(4, Vec3{{0, 0, 1}});
   wall.triangles = {{0, 1, 2}, {0, 2, 3}};
-  const Scene s = deflected_wall(wall);
-  const Tracer tracer(s);
-  TraceScratch scratch;
-  std::mt19937_64 rng(31);
-  std::uniform_real_distribution<double> u(-0.8, 0.8);
-  int curved = 0;
-  for (int k = 0; k < 200; ++k) {
-    const Ray ray{{{u(rng), u(rng), 4}}, normalize(Vec3{{0.2 * u(rng), 0.2 * u(rng), -1}})};
-    const auto hit = tracer.first_hit(ray, {}, {2e-3, 0}, scratch);
-    ASSERT_TRUE(hit.has_value());
-    if (!hit->curved) continue;
-    ++curved;
-    const auto z = [&](double t) { return s.field.transform(ray.at(t))[2]; };
-    double lo = hit->t - 0.05, hi = hit->t + 0.05;  // the chord's hit is within 2e-3 of the curve
-    ASSERT_GT(z(lo), 0);
-    ASSERT_LT(z(hi), 0);
-    for (int it = 0; it < 80; ++it) (z(0.5 * (lo + hi)) > 0 ? lo : hi) = 0.5 * (lo + hi);
-    EXPECT_NEAR(hit->t, lo, 2e-6 * (1 + lo)) << "ray " << k;
-  }
-  EXPECT_GT(curved, 100);
+  // A roof along y: z = 0.3 - |x|, ridge at x = 0.
+  TriangleMesh roof;
+  roof.positions = {{{-3, -3, -2.7}}, {{0, -3, 0.3}}, {{0, 3, 0.3}}, {{-3, 3, -2.7}}, {{3, -3, -2.7}}, {{3, 3, -2.7}}};
+  roof.normals.assign(6, Vec3{{0, 0, 1}});
+  roof.triangles = {{0, 1, 2}, {0, 2, 3}, {1, 4, 5}, {1, 5, 2}};
+  const auto check = [](const TriangleMesh& mesh, auto height, double spread, double tolerance, double accuracy) {
+    const Scene s = deflected_wall(mesh);
+    const Tracer tracer(s);
+    TraceScratch scratch;
+    std::mt19937_64 rng(31);
+    std::uniform_real_distribution<double> u(-spread, spread);
+    int curved = 0;
+    for (int k = 0; k < 200; ++k) {
+      const Ray ray{{{u(rng), u(rng), 4}}, normalize(Vec3{{0.2 * u(rng), 0.2 * u(rng), -1}})};
+      const auto hit = tracer.first_hit(ray, {}, {tolerance, 0}, scratch);
+      EXPECT_TRUE(hit.has_value());
+      if (!hit || !hit->curved) continue;
+      ++curved;
+      const auto above = [&](double t) { const Vec3 q = s.field.transform(ray.at(t)); return q[2] - height(q); };
+      double lo = hit->t - 0.2, hi = hit->t + 0.2;  // the chord's hit is within the tolerance of the curve
+      EXPECT_GT(above(lo), 0);
+      EXPECT_LT(above(hi), 0);
+      for (int it = 0; it < 100; ++it) (above(0.5 * (lo + hi)) > 0 ? lo : hi) = 0.5 * (lo + hi);
+      EXPECT_NEAR(hit->t, lo, accuracy * (1 + lo)) << "ray " << k;
+    }
+    EXPECT_GT(curved, 100);
+  };
+  check(wall, [](const Vec3&) { return 0.0; }, 0.8, 2e-3, 1e-11);
+  check(roof, [](const Vec3& q) { return 0.3 - std::abs(q[0]); }, 0.3, 5e-2, 2e-6);
 }
 
 // A mesh box and the analytic box it tessellates, rendered through the same

@@ -3,6 +3,7 @@
 // straight ray. The curved-ray code is built on it, so analytic shapes, implicit
 // surfaces, CSG and (later) meshes are traced alike. Shapes form an open set
 // (meshes, volumes and CSG nest), hence a virtual interface rather than a variant.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -77,6 +78,10 @@ class Shape {
   // normal_at() for a hit whose detail an intersect_*hit() call gave (or left
   // unset): a shape that reads its normal off the detail need not query again.
   virtual Vec3 normal_for(const HitDetail& /*detail*/, const Ray& ray, double t) const { return normal_at(ray, t); }
+  // The flat primitive a hit's detail names, as its three corners (Embree's
+  // order: barycentrics (u, v) weight the second and third), for shapes made
+  // of triangles: the tracer refines a curved hit onto that triangle's plane.
+  virtual std::optional<std::array<Vec3, 3>> hit_triangle(const HitDetail& /*detail*/) const { return std::nullopt; }
 };
 
 // The segment from a to b as the unit ray along it and its length, for

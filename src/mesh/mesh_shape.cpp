@@ -212,6 +212,12 @@ Vec3 MeshShape::normal_for(const HitDetail& detail, const Ray& ray, double t) co
   return normal_at(ray, t);
 }
 
+std::optional<std::array<Vec3, 3>> MeshShape::hit_triangle(const HitDetail& detail) const {
+  if (detail.primitive >= mesh_.triangles.size()) return std::nullopt;
+  const auto& tri = mesh_.triangles[detail.primitive];
+  return std::array<Vec3, 3>{mesh_.positions[tri[0]], mesh_.positions[tri[1]], mesh_.positions[tri[2]]};
+}
+
 bool MeshShape::inside(const Vec3& p) const {
   // Directions that no axis-aligned or diagonal edge lies along.
   static const Vec3 kDirections[3] = {normalize(Vec3{{0.5381, 0.6729, 0.5077}}),

@@ -42,13 +42,15 @@ class MeshShape final : public Shape {
   Vec3 normal_at(const Ray& ray, double t) const override;
   // The detail's triangle and barycentrics, interpolated: no second query.
   Vec3 normal_for(const HitDetail& detail, const Ray& ray, double t) const override;
+  // The detail's triangle, in the double-precision mesh.
+  std::optional<std::array<Vec3, 3>> hit_triangle(const HitDetail& detail) const override;
   // Ray-crossing parity (majority of three directions); meaningful for closed meshes.
   bool inside(const Vec3& p) const override;
   Bounds bounds() const override { return bounds_; }
   // Distance to the closest triangle, negative where inside() holds.
   double signed_distance(const Vec3& p) const override;
   // Meshes may be open, so the sign is unreliable: the tracer refines curved
-  // hits by shrinking chords instead.
+  // hits onto the hit triangle's plane (hit_triangle), or by shrinking chords.
   bool has_signed_distance() const override { return false; }
 
   const TriangleMesh& mesh() const { return mesh_; }

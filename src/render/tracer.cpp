@@ -197,26 +197,12 @@ std::optional<SurfaceHit> Tracer::hit_on_curved_part(const CurvedRay& curved, co
   return result;
 }
 
-// The chord hit is within the tolerance of the curve; move it onto the curve by
-// finding the root of the surface's signed distance along q(t), bracketed by the
-// piece's ends (or by the chord estimate), with the Illinois variant of regula
-// falsi. Without a sign change the chord estimate stands: it is within tolerance.
-double Tracer::refine_on_curve(const PartFlattener& curve, std::uint32_t object, double t, double t0, double t1,
-                               HitDetail& detail) const {
-  const Shape& shape = *scene_.objects[object].shape;
-  if (!shape.has_signed_distance()) return refine_by_chords(curve, shape, t, t1 - t0, detail);
-  const auto f = [&](double u) { return shape.signed_distance(curve.point(u)); };
-  double lo = t0, hi = t1, f_lo = f(t0), f_hi = f(t1);
-  if ((f_lo > 0) == (f_hi > 0)) {
-    const double f_t = f(t);
-    if ((f_lo > 0) != (f_t > 0)) {
-      hi = t, f_hi = f_t;
-    } else if ((f_t > 0) != (f_hi > 0)) {
-      lo = t, f_lo = f_t;
-    } else {
-      return t;
-    }
-  }
+namespace {
+
+// A root of f in [lo, hi], where f(lo) = f_lo and f(hi) = f_hi differ in sign,
+// by the Illinois variant of regula falsi, to about 1e-13 of the parameter.
+template <typename F>
+double illinois_root(F&& f, double lo, double hi, double f_lo, double f_hi) {
   int side = 0;
   for (int it = 0; it < 100 && hi - lo > 1e-13 * (1.0 + std::abs(lo)); ++it) {
     const double m = f_lo == f_hi ? 0.5 * (lo + hi) : (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
@@ -234,6 +220,58 @@ double Tracer::refine_on_curve(const PartFlattener& curve, std::uint32_t object,
     }
   }
   return 0.5 * (lo + hi);
+}
+
+// Barycentrics (u, v) of p projected into the triangle (a, b, c): p ~ a + u (b - a) + v (c - a).
+std::array<double, 2> barycentrics(const std::array<Vec3, 3>& tri, const Vec3& p) {
+  const Vec3 e1 = tri[1] - tri[0], e2 = tri[2] - tri[0], d = p - tri[0];
+  const double d11 = dot(e1, e1), d12 = dot(e1, e2), d22 = dot(e2, e2), d1 = dot(d, e1), d2 = dot(d, e2);
+  const double det = d11 * d22 - d12 * d12;
+  return {(d22 * d1 - d12 * d2) / det, (d11 * d2 - d12 * d1) / det};
+}
+
+}  // namespace
+
+// The chord hit is within the tolerance of the curve; move it onto the curve.
+// Shapes with a signed distance: its root along q(t), bracketed by the piece's
+// ends (or by the chord estimate). Triangles (meshes): where the curve crosses
+// the plane of the triangle the chord hit, if that crossing lies in the
+// triangle; else, near an edge, ever shorter chords (refine_by_chords).
+// Without a sign change the chord estimate stands: it is within tolerance.
+double Tracer::refine_on_curve(const PartFlattener& curve, std::uint32_t object, double t, double t0, double t1,
+                               HitDetail& detail) const {
+  const Shape& shape = *scene_.objects[object].shape;
+  if (!shape.has_signed_distance()) {
+    if (const auto tri = shape.hit_triangle(detail)) {
+      const Vec3 n = cross((*tri)[1] - (*tri)[0], (*tri)[2] - (*tri)[0]);
+      const auto f = [&](double u) { return dot(n, curve.point(u) - (*tri)[0]); };
+      const double f0 = f(t0), f1 = f(t1);
+      if ((f0 > 0) != (f1 > 0)) {
+        const double root = illinois_root(f, t0, t1, f0, f1);
+        const auto [u, v] = barycentrics(*tri, curve.point(root));
+        // The plane is crossed within the triangle (up to rounding at its edges).
+        constexpr double kEdge = 1e-9;
+        if (u >= -kEdge && v >= -kEdge && u + v <= 1 + kEdge) {
+          detail.u = std::clamp(u, 0.0, 1.0), detail.v = std::clamp(v, 0.0, 1.0 - detail.u);
+          return root;
+        }
+      }
+    }
+    return refine_by_chords(curve, shape, t, t1 - t0, detail);
+  }
+  const auto f = [&](double u) { return shape.signed_distance(curve.point(u)); };
+  double lo = t0, hi = t1, f_lo = f(t0), f_hi = f(t1);
+  if ((f_lo > 0) == (f_hi > 0)) {
+    const double f_t = f(t);
+    if ((f_lo > 0) != (f_t > 0)) {
+      hi = t, f_hi = f_t;
+    } else if ((f_t > 0) != (f_hi > 0)) {
+      lo = t, f_lo = f_t;
+    } else {
+      return t;
+    }
+  }
+  return illinois_root(f, lo, hi, f_lo, f_hi);
 }
 
 // For shapes without a reliable inside/outside (open meshes): intersect the shape
