@@ -5,10 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "image/image_writer.h"
+#include "render/camera.h"
 #include "render/renderer.h"
 #include "volume/scene_volume.h"
+#include "volume/volume_integrator.h"
 
 namespace deflect {
 namespace {
@@ -185,6 +188,41 @@ INSTANTIATE_TEST_SUITE_P(Modes, DeflectedVolume, ::testing::Values(VolumeMode::D
                          [](const ::testing::TestParamInfo<VolumeMode>& mode) {
                            return mode.param == VolumeMode::Dvr ? "Dvr" : mode.param == VolumeMode::Mip ? "Mip" : "Iso";
                          });
+
+// An iso hit through deflectors lies on the iso-surface: the value the test's
+// own trilinear interpolation gives at T_all(L(t_first)) is the iso-value, for
+// every ray that finds one, at a loose tolerance (long chords, whose samples
+// may tell the side of the iso-value differently from the curve near a
+// crossing) as at a tight one. With straight rays as the check on the check.
+TEST(VolumeDeflection, IsoHitsLieOnTheIsoSurface) {
+  Scene scene = base_scene();
+  std::vector<Deflector> field;
+  for (const TestDeflector& d : kDeflectors) field.push_back({d.c, d.g, d.r});
+  scene.field = DeflectorField(field);
+  const std::vector<float> values = coarse_values();
+  auto grid = std::make_shared<const VolumeGrid>(GridSize{kCoarse, kCoarse, kCoarse}, values, box_affine(kCoarse));
+  scene.volumes.emplace_back(grid, settings(VolumeMode::Iso, grid->voxel_length()));
+  const CameraRays camera(scene.camera, scene.film.width, scene.film.height);
+  VolumeScratch scratch;
+  for (const double tolerance : {3e-2, 1e-3}) {
+    int hits = 0, curved = 0;
+    double worst = 0;
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x) {
+        const Ray ray = camera.at(2 * x + 0.5, 2 * y + 0.5);
+        const VolumeLayer layer =
+            integrate_volumes(scene, ray, std::numeric_limits<double>::infinity(), {tolerance, 0}, scratch);
+        if (!(layer.alpha > 0)) continue;
+        ++hits;
+        const Vec3 p = ray.at(layer.t_first), q = pull(p);
+        if (length(q - p) > 1e-3) ++curved;
+        worst = std::max(worst, std::abs(coarse_at(values, q[0], q[1], q[2]) - 0.5));
+      }
+    EXPECT_GT(hits, 400) << tolerance;
+    EXPECT_GT(curved, 100) << tolerance;
+    EXPECT_LT(worst, 1e-5) << "tolerance " << tolerance;
+  }
+}
 
 // A constant volume is its own pull-back (V o T = V when the field lies inside
 // the box), so deflecting it must change nothing. A curved ray is longer in

@@ -198,19 +198,40 @@ VolumeLayer integrate_iso(const Scene& scene, const SceneVolume& volume, const s
         const int now = grid.sample(s.x, s.y, s.z) >= iso ? 1 : 0;
         if (side >= 0 && now != side) {
           // Illinois regula falsi on f(t) = V(q(t)) - iso between the samples.
+          const auto f = [&](double t) { return grid.sample(index_point(t)) - iso; };
           double lo = t_prev, hi = s.t;
-          double f_lo = grid.sample(index_point(lo)) - iso, f_hi = grid.sample(index_point(hi)) - iso;
+          double f_lo = f(lo), f_hi = f(hi);
+          // On a curved leg the samples lie on its chords, and the curve may
+          // cross the iso-value a little before or after them: move the
+          // bracket a sample spacing at a time until the curve's own values
+          // straddle it. If they never do, the chords crossed where the curve
+          // does not: march on.
+          const double spacing = hi - lo;
+          for (int k = 0; k < 4 && (f_lo >= 0) == (f_hi >= 0); ++k) {
+            if ((f_lo >= 0) == (now == 1)) {  // the curve is past the iso-value already at lo
+              hi = lo, f_hi = f_lo;
+              lo = std::max(0.0, lo - spacing), f_lo = f(lo);
+            } else {  // not yet at hi
+              lo = hi, f_lo = f_hi;
+              hi += spacing, f_hi = f(hi);
+            }
+          }
+          if ((f_lo >= 0) == (f_hi >= 0)) {
+            side = now;
+            t_prev = s.t;
+            return true;
+          }
           int last = 0;
           for (int it = 0; it < 40 && hi - lo > 1e-7 * (1.0 + hi); ++it) {
             const double m = f_lo == f_hi ? 0.5 * (lo + hi) : (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
             const double mid = m > lo && m < hi ? m : 0.5 * (lo + hi);
-            const double f = grid.sample(index_point(mid)) - iso;
-            if ((f >= 0) == (f_lo >= 0)) {
-              lo = mid, f_lo = f;
+            const double f_mid = f(mid);
+            if ((f_mid >= 0) == (f_lo >= 0)) {
+              lo = mid, f_lo = f_mid;
               if (last == -1) f_hi *= 0.5;
               last = -1;
             } else {
-              hi = mid, f_hi = f;
+              hi = mid, f_hi = f_mid;
               if (last == 1) f_lo *= 0.5;
               last = 1;
             }
