@@ -41,19 +41,35 @@ std::optional<unsigned long long> parse_count(const std::string& token, bool& ov
 
 // Calls visit(line) for the data lines of an ASCII file from byte `offset`
 // on (lines holding more than blanks; with `comments`, not starting with '#'),
-// until it returns false; returns how many it was given.
+// until it returns false; returns how many it was given. Read in chunks, and
+// only a line's first 4 KiB are kept: a broken file may be one endless line.
 template <typename Visit>
 unsigned long long visit_data_lines(const std::filesystem::path& file, std::size_t offset, bool comments,
                                     Visit&& visit) {
   std::ifstream in(file, std::ios::binary);
   in.seekg(static_cast<std::streamoff>(offset));
+  constexpr std::size_t kKeep = 4096;
+  std::vector<char> chunk(std::size_t{1} << 20);
+  std::string line;
   unsigned long long n = 0;
-  for (std::string line; std::getline(in, line);) {
+  bool more = true;
+  const auto end_line = [&] {
     const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || (comments && line[first] == '#')) continue;
-    ++n;
-    if (!visit(line)) break;
+    if (first != std::string::npos && !(comments && line[first] == '#')) {
+      ++n;
+      more = visit(line);
+    }
+    line.clear();
+  };
+  while (more && in) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    for (std::size_t i = 0; i < got && more; ++i) {
+      if (chunk[i] == '\n') end_line();
+      else if (line.size() < kKeep) line.push_back(chunk[i]);
+    }
   }
+  if (more && !line.empty()) end_line();
   return n;
 }
 
@@ -96,12 +112,21 @@ void check_off(const std::filesystem::path& file, const std::string& start, std:
   const unsigned long long got = visit_data_lines(file, body, true, [&](const std::string& line) {
     if (++seen > *vertices) {
       ++face;
-      std::istringstream words(line);
+      // "n i_1 ... i_n [colour]", read with from_chars: this runs for every face.
+      const char* p = line.data();
+      const char* const end = p + line.size();
+      const auto next = [&](long long& value) {
+        while (p < end && (*p == ' ' || *p == '\t' || *p == '\r')) ++p;
+        const auto [stop, ec] = std::from_chars(p, end, value);
+        if (ec != std::errc()) return false;
+        p = stop;
+        return true;
+      };
       long long n = 0;
-      if (!(words >> n) || n < 0) return seen < wanted;  // not a face line: assimp will say so
+      if (!next(n) || n < 0) return seen < wanted;  // not a face line: assimp will say so
       for (long long i = 0; i < n; ++i) {
         long long index = 0;
-        if (!(words >> index)) break;
+        if (!next(index)) break;
         if (index < 0 || static_cast<unsigned long long>(index) >= *vertices)
           throw MeshImportError(fmt::format("mesh file '{}': face {} refers to vertex {}, but the file has {} "
                                             "vertices (0 to {})",
