@@ -228,8 +228,9 @@ TEST_F(MeshLoader, BrokenAndEmptyFilesAreRefusedByName) {
 }
 
 // ASCII PLY and OFF hold one element a line. assimp made up the lines a
-// truncated file lacks (copies of the last face) and clamped OFF face indices
-// into range; both are refused, saying what the header promised. The same
+// truncated file lacks (copies of the last face), clamped OFF face indices
+// into range and crashed on some OFF lines that are not faces; all are
+// refused, saying what the header promised or which line is wrong. The same
 // files, complete, load with the triangles written.
 TEST_F(MeshLoader, TruncatedAsciiPlyAndOffAndStrayOffIndicesAreRefused) {
   const std::string ply_header =
@@ -241,6 +242,11 @@ TEST_F(MeshLoader, TruncatedAsciiPlyAndOffAndStrayOffIndicesAreRefused) {
   write("whole.off", "OFF\n# a square\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n");
   write("short.off", "OFF 4 2 0\n0 0 0\n1 0 0\n1 1 0\n");
   write("stray.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 4\n");
+  // Lines that are not faces (assimp crashed on some) and vertices without three coordinates.
+  write("text.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n    <library_cameras>\n");
+  write("empty_face.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n0\n");
+  write("cut_face.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2\n");
+  write("flat_vertex.off", "OFF\n4 2 0\n0 0 0\n1 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n");
   for (const char* file : {"whole.ply", "whole.off"}) {
     SCOPED_TRACE(file);
     EXPECT_EQ(mesh_of(load(std::string(R"({"type": "mesh", "file": ")") + file + "\"}")).mesh().triangle_count(), 2u);
@@ -249,6 +255,10 @@ TEST_F(MeshLoader, TruncatedAsciiPlyAndOffAndStrayOffIndicesAreRefused) {
       {"short.ply", "' declares 4 vertex elements and 2 face elements but holds only 5 lines of data (truncated)"},
       {"short.off", "' declares 4 vertices and 2 faces but holds only 3 lines of data (truncated)"},
       {"stray.off", "': face 2 refers to vertex 4, but the file has 4 vertices (0 to 3)"},
+      {"text.off", "': face 2 is not a vertex count and that many vertex indices (it reads \"    <library_cameras>\")"},
+      {"empty_face.off", "': face 2 is not a vertex count and that many vertex indices (it reads \"0\")"},
+      {"cut_face.off", "': face 2 is not a vertex count and that many vertex indices (it reads \"3 0 2\")"},
+      {"flat_vertex.off", "': vertex 2 is not three coordinates (it reads \"1 0\")"},
   };
   for (const auto& [file, what] : refused) {
     SCOPED_TRACE(file);

@@ -108,30 +108,41 @@ void check_off(const std::filesystem::path& file, const std::string& start, std:
   if (overflow_f || (faces && *faces > size / 2)) refuse(file, tokens[k + 1] + " faces", size);
   if (!vertices || !faces || body > start.size()) return;
   const unsigned long long wanted = *vertices + *faces;
-  unsigned long long seen = 0, face = 0;
+  const bool plain_vertices = k == 1;  // x y z [...]; nOFF's have its dimension
+  unsigned long long seen = 0;
+  const auto refuse_line = [&](const char* what, unsigned long long number, const std::string& line) {
+    throw MeshImportError(fmt::format("mesh file '{}': {} {} is not {} (it reads \"{}\")", file.string(),
+                                      seen > *vertices ? "face" : "vertex", number, what,
+                                      line.size() > 60 ? line.substr(0, 60) + "..." : line));
+  };
   const unsigned long long got = visit_data_lines(file, body, true, [&](const std::string& line) {
-    if (++seen > *vertices) {
-      ++face;
-      // "n i_1 ... i_n [colour]", read with from_chars: this runs for every face.
-      const char* p = line.data();
-      const char* const end = p + line.size();
-      const auto next = [&](long long& value) {
-        while (p < end && (*p == ' ' || *p == '\t' || *p == '\r')) ++p;
-        const auto [stop, ec] = std::from_chars(p, end, value);
-        if (ec != std::errc()) return false;
-        p = stop;
-        return true;
-      };
-      long long n = 0;
-      if (!next(n) || n < 0) return seen < wanted;  // not a face line: assimp will say so
-      for (long long i = 0; i < n; ++i) {
-        long long index = 0;
-        if (!next(index)) break;
-        if (index < 0 || static_cast<unsigned long long>(index) >= *vertices)
-          throw MeshImportError(fmt::format("mesh file '{}': face {} refers to vertex {}, but the file has {} "
-                                            "vertices (0 to {})",
-                                            file.string(), face, index, *vertices, *vertices - 1));
-      }
+    ++seen;
+    // Read with from_chars: this runs for every vertex and face.
+    const char* p = line.data();
+    const char* const end = p + line.size();
+    const auto next = [&](auto& value) {
+      while (p < end && (*p == ' ' || *p == '\t' || *p == '\r')) ++p;
+      const auto [stop, ec] = std::from_chars(p, end, value);
+      if (ec != std::errc()) return false;
+      p = stop;
+      return true;
+    };
+    if (seen <= *vertices) {
+      double x = 0, y = 0, z = 0;
+      if (plain_vertices && !(next(x) && next(y) && next(z))) refuse_line("three coordinates", seen, line);
+      return seen < wanted;
+    }
+    // "n i_1 ... i_n [colour]"; assimp crashes on some lines that are not (found by fuzzing).
+    const unsigned long long face = seen - *vertices;
+    long long n = 0;
+    if (!next(n) || n < 1) refuse_line("a vertex count and that many vertex indices", face, line);
+    for (long long i = 0; i < n; ++i) {
+      long long index = 0;
+      if (!next(index)) refuse_line("a vertex count and that many vertex indices", face, line);
+      if (index < 0 || static_cast<unsigned long long>(index) >= *vertices)
+        throw MeshImportError(fmt::format("mesh file '{}': face {} refers to vertex {}, but the file has {} "
+                                          "vertices (0 to {})",
+                                          file.string(), face, index, *vertices, *vertices - 1));
     }
     return seen < wanted;
   });
