@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -239,6 +240,8 @@ TEST_F(MeshLoader, TruncatedAsciiPlyAndOffAndStrayOffIndicesAreRefused) {
   const std::string ply_vertices = "0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
   write("whole.ply", ply_header + ply_vertices + "3 0 1 2\n\n3 0 2 3\n");
   write("short.ply", ply_header + ply_vertices + "3 0 1 2\n");
+  write("stray.ply", ply_header + ply_vertices + "3 0 1 2\n3 0 2 4\n");
+  write("cut.ply", ply_header + ply_vertices + "3 0 1\n3 0 2 3\n");
   write("whole.off", "OFF\n# a square\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n");
   write("short.off", "OFF 4 2 0\n0 0 0\n1 0 0\n1 1 0\n");
   write("stray.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 4\n");
@@ -252,7 +255,9 @@ TEST_F(MeshLoader, TruncatedAsciiPlyAndOffAndStrayOffIndicesAreRefused) {
     EXPECT_EQ(mesh_of(load(std::string(R"({"type": "mesh", "file": ")") + file + "\"}")).mesh().triangle_count(), 2u);
   }
   const std::pair<const char*, const char*> refused[] = {
-      {"short.ply", "' declares 4 vertex elements and 2 face elements but holds only 5 lines of data (truncated)"},
+      {"short.ply", "' declares 4 vertex elements and 2 face elements but its data end within face element 2 (truncated)"},
+      {"stray.ply", "': face 2 refers to vertex 4, but the file has 4 vertices (0 to 3)"},
+      {"cut.ply", "': face element 1 is cut short (it reads \"3 0 1\")"},
       {"short.off", "' declares 4 vertices and 2 faces but holds only 3 lines of data (truncated)"},
       {"stray.off", "': face 2 refers to vertex 4, but the file has 4 vertices (0 to 3)"},
       {"text.off", "': face 2 is not a vertex count and that many vertex indices (it reads \"    <library_cameras>\")"},
@@ -264,6 +269,50 @@ TEST_F(MeshLoader, TruncatedAsciiPlyAndOffAndStrayOffIndicesAreRefused) {
     SCOPED_TRACE(file);
     const std::string e = error_of(std::string(R"({"type": "mesh", "file": ")") + file + "\"}");
     EXPECT_NE(e.find("mesh file '" + (dir_ / file).string() + what), std::string::npos) << e;
+  }
+}
+
+// Binary PLY data are walked against the header too: the mesh fuzzer found
+// files whose garbage list counts made assimp write past its buffers. Written
+// here byte by byte, little- and big-endian: complete files load; short data,
+// a stray vertex index and a negative list count are refused by element.
+TEST_F(MeshLoader, BinaryPlyDataMustMatchTheirHeader) {
+  const auto binary = [](bool big, const std::vector<int>& faces, int count_of_second = 3, std::size_t cut = 0) {
+    std::string out = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+                      " 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                      "element face 2\nproperty list char int vertex_indices\nproperty uchar flags\nend_header\n";
+    const auto put = [&](const void* bytes, std::size_t n) {
+      std::string b(static_cast<const char*>(bytes), n);
+      if (big) std::reverse(b.begin(), b.end());
+      out += b;
+    };
+    const float corners[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    for (const auto& c : corners)
+      for (float v : c) put(&v, 4);
+    for (int f = 0; f < 2; ++f) {
+      const signed char n = static_cast<signed char>(f == 0 ? 3 : count_of_second);
+      put(&n, 1);
+      for (int k = 0; k < 3; ++k) put(&faces[3 * f + k], 4);
+      out += '\x07';  // flags
+    }
+    return out.substr(0, out.size() - cut);
+  };
+  for (const bool big : {false, true}) {
+    SCOPED_TRACE(big ? "big-endian" : "little-endian");
+    write("whole.ply", binary(big, {0, 1, 2, 0, 2, 3}));
+    EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "whole.ply"})")).mesh().triangle_count(), 2u);
+    const std::pair<std::string, std::string> refused[] = {
+        {binary(big, {0, 1, 2, 0, 2, 3}, 3, 2),
+         "' declares 4 vertex elements and 2 face elements but its data end within face element 2 (truncated)"},
+        {binary(big, {0, 1, 2, 0, 2, 9}), "': face 2 refers to vertex 9, but the file has 4 vertices (0 to 3)"},
+        {binary(big, {0, -1, 2, 0, 2, 3}), "': face 1 refers to vertex -1, but the file has 4 vertices (0 to 3)"},
+        {binary(big, {0, 1, 2, 0, 2, 3}, -2), "': face element 2 has a list of -2 entries"},
+    };
+    for (const auto& [bytes, what] : refused) {
+      write("bad.ply", bytes);
+      const std::string e = error_of(R"({"type": "mesh", "file": "bad.ply"})");
+      EXPECT_NE(e.find("mesh file '" + (dir_ / "bad.ply").string() + what), std::string::npos) << e;
+    }
   }
 }
 

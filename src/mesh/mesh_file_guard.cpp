@@ -5,10 +5,12 @@
 #include <charconv>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <vector>
 
 #include "mesh/mesh_import.h"
+#include "mesh/ply_body.h"
 
 namespace deflect {
 namespace {
@@ -150,19 +152,17 @@ void check_off(const std::filesystem::path& file, const std::string& start, std:
 }
 
 // PLY: "element NAME COUNT" followed by its properties; an element takes at
-// least its scalar sizes (binary) or two bytes per property (ASCII).
+// least its scalar sizes (binary) or two bytes per property (ASCII). Then the
+// data are walked against the header (ply_body.h).
 void check_ply(const std::filesystem::path& file, const std::string& start, std::uintmax_t size) {
-  static const std::map<std::string, unsigned> kSizes = {
-      {"char", 1},  {"uchar", 1}, {"int8", 1},    {"uint8", 1},   {"short", 2},   {"ushort", 2},
-      {"int16", 2}, {"uint16", 2}, {"int", 4},    {"uint", 4},    {"int32", 4},   {"uint32", 4},
-      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
   if (start.rfind("ply", 0) != 0) return;
   std::istringstream in(start);
   std::string line;
-  bool ascii = true;
+  std::optional<PlyFormat> format;
   struct Element {
     std::string name, count;
     unsigned long long min_bytes = 0;
+    std::vector<PlyProperty> properties;
   };
   std::vector<Element> elements;
   bool ended = false;
@@ -179,17 +179,31 @@ void check_ply(const std::filesystem::path& file, const std::string& start, std:
     if (word == "format") {
       std::string f;
       words >> f;
-      ascii = f == "ascii";
+      if (f == "ascii") format = PlyFormat::Ascii;
+      if (f == "binary_little_endian") format = PlyFormat::BinaryLittleEndian;
+      if (f == "binary_big_endian") format = PlyFormat::BinaryBigEndian;
     } else if (word == "element") {
       Element e;
       words >> e.name >> e.count;
       elements.push_back(e);
     } else if (word == "property" && !elements.empty()) {
+      PlyProperty p;
       std::string type;
       words >> type;
-      if (type == "list") words >> type;  // the count's type: a list takes at least its count
-      const auto it = kSizes.find(type);
-      elements.back().min_bytes += ascii ? 2 : (it != kSizes.end() ? it->second : 1);
+      if (type == "list") {
+        p.list = true;
+        words >> type;  // the count's type: a list takes at least its count
+        p.count_type = PlyType::named(type);
+        std::string item;
+        words >> item;
+        p.type = PlyType::named(item);
+      } else {
+        p.type = PlyType::named(type);
+      }
+      words >> p.name;
+      const unsigned bytes = p.list ? p.count_type.bytes : p.type.bytes;
+      elements.back().min_bytes += format == PlyFormat::Ascii ? 2 : (bytes > 0 ? bytes : 1);
+      elements.back().properties.push_back(p);
     }
   }
   // Assimp's PLY reader never returns from a header without its end (found
@@ -199,6 +213,8 @@ void check_ply(const std::filesystem::path& file, const std::string& start, std:
                                       "first {} KiB (a broken header)",
                                       file.string(), kHeaderBytes >> 10));
   unsigned long long needed = 0;
+  std::vector<PlyElement> declared;
+  bool counted = true;
   for (const Element& e : elements) {
     bool overflow = false;
     const auto count = parse_count(e.count, overflow);
@@ -206,22 +222,10 @@ void check_ply(const std::filesystem::path& file, const std::string& start, std:
       refuse(file, fmt::format("{} {} elements", e.count, e.name), size);
     if (count) needed += *count * e.min_bytes;
     if (needed > size) refuse(file, fmt::format("{} {} elements", e.count, e.name), size);
+    if (count) declared.push_back({e.name, *count, e.properties});
+    else counted = false;
   }
-  // ASCII PLY holds one element a line, and assimp makes up the lines a
-  // truncated file lacks (copies of the last face).
-  if (!ascii || in.eof()) return;
-  unsigned long long wanted = 0;
-  std::string what;
-  for (const Element& e : elements) {
-    bool overflow = false;
-    const auto count = parse_count(e.count, overflow);
-    if (!count) return;  // assimp will say what is wrong
-    wanted += *count;
-    what += fmt::format("{}{} {} element{}", what.empty() ? "" : " and ", *count, e.name, *count == 1 ? "" : "s");
-  }
-  const unsigned long long got =
-      visit_data_lines(file, body, false, [&, seen = 0ULL](const std::string&) mutable { return ++seen < wanted; });
-  if (got < wanted) refuse_truncated(file, what, got);
+  if (format && counted) check_ply_body(file, body, *format, declared);  // else assimp will say what is wrong
 }
 
 }  // namespace

@@ -5,10 +5,10 @@
 // minutes and gigabytes to refuse, and an ASCII PLY header can do the same.
 // For those formats (OFF, PLY) the declared counts are checked against the
 // file's size first: every element needs a few bytes, so a count the file is
-// too short to hold is refused at once. In ASCII, where each element is a
-// line, every line the header promises must be there, and OFF faces must
-// name the file's vertices: assimp makes up missing lines and clamps stray
-// indices. Other formats are left to assimp.
+// too short to hold is refused at once. Then the data are walked against the
+// header (ASCII OFF here, PLY in ply_body.h): assimp makes up missing
+// elements, clamps stray OFF indices and, on garbage binary PLY lists, writes
+// past its buffers. Other formats are left to assimp.
 #include <filesystem>
 
 namespace deflect {
