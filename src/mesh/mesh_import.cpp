@@ -117,6 +117,13 @@ std::string empty_mesh_message(const std::string& name, const std::optional<std:
 
 }  // namespace
 
+MeshImportError stray_vertex_error(const std::filesystem::path& file, unsigned long long face, double index,
+                                   unsigned long long vertices) {
+  return MeshImportError(fmt::format("mesh file '{}': face {} refers to vertex {}, but the file has {} vertices{}",
+                                     file.string(), face, index, vertices,
+                                     vertices > 0 ? fmt::format(" (0 to {})", vertices - 1) : ""));
+}
+
 TriangleMesh import_mesh(const std::filesystem::path& file) {
   const std::string name = file.string();
   std::error_code ec;

@@ -17,6 +17,11 @@ class MeshImportError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// "face K refers to vertex I, but the file has V vertices (0 to V - 1)", for
+// the checks of a file's data before assimp reads it (K counts from 1).
+MeshImportError stray_vertex_error(const std::filesystem::path& file, unsigned long long face, double index,
+                                   unsigned long long vertices);
+
 // Normals: the file's own where it has vertex normals (STL's are facet
 // normals, so STL files count as having none); otherwise generated with
 // generate_normals (mesh_normals.h). Base colour: the diffuse (or glTF base)

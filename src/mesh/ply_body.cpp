@@ -64,9 +64,7 @@ class Walk {
   }
   void check_vertex(const Place& at, long double index) const {
     if (!(index >= 0 && index < static_cast<long double>(vertices_)) || index != static_cast<long long>(index))
-      throw MeshImportError(fmt::format("mesh file '{}': face {} refers to vertex {}, but the file has {} vertices{}",
-                                        file_.string(), at.index + 1, static_cast<double>(index), vertices_,
-                                        vertices_ > 0 ? fmt::format(" (0 to {})", vertices_ - 1) : ""));
+      throw stray_vertex_error(file_, at.index + 1, static_cast<double>(index), vertices_);
   }
   const std::vector<PlyElement>& elements() const { return elements_; }
 
