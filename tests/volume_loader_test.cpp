@@ -128,6 +128,11 @@ TEST(VolumeLoader, ErrorsNameTheSceneKeyAndTheFile) {
                "unknown voxel type \"uint12\" (use uint8, int8, uint16, int16, uint32, int32, uint64, int64, float32");
   const LoadedScene raw = load(R"({"type": "volume", "file": "v.raw", "raw": {"dimensions": [3, 3, 3], "type": "uint8"}})");
   EXPECT_FLOAT_EQ(raw.scene.volumes[0].grid().at(2, 2, 2), 1.0f);
+  // header_bytes past 2^31 is a size like any other (here: more than the file holds); fractions are not.
+  expect_error(R"({"type": "volume", "file": "v.raw", "raw": {"dimensions": [3, 3, 3], "type": "uint8",
+                  "header_bytes": 3000000000}})", "v.raw: truncated");
+  expect_error(R"({"type": "volume", "file": "v.raw", "raw": {"dimensions": [3, 3, 3], "type": "uint8",
+                  "header_bytes": 1.5}})", "header_bytes: must be a whole number of bytes >= 0");
   expect_error(R"({"type": "volume", "file": "v.raw", "max_memory_mb": 0.00001,
                   "raw": {"dimensions": [3, 3, 3], "type": "uint8"}})", "max_memory_mb");
   expect_error(volume(R"("max_memory_mb": 0.001)"), "(20 bytes a voxel) needs ");  // shaded dvr: values + gradients

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -39,8 +40,10 @@ RawVolumeSpec read_raw_spec(ObjectReader& raw) {
   for (int a = 0; a < 3; ++a)
     if (!(spec.spacing[a] > 0)) raw.fail("spacing", "voxel sizes must be positive");
   spec.origin = raw.vec3("origin", spec.origin);
-  const int header = raw.integer("header_bytes", 0);
-  if (header < 0) raw.fail("header_bytes", "must not be negative");
+  // A number, not a JSON int: headers past 2 GiB (a raw dump after a large preamble) are fine.
+  const double header = raw.number("header_bytes", 0);
+  if (!(header >= 0 && header <= 0x1p53) || header != std::floor(header))
+    raw.fail("header_bytes", "must be a whole number of bytes >= 0");
   spec.header_bytes = static_cast<std::uint64_t>(header);
   raw.finish();
   return spec;
