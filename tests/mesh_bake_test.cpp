@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <filesystem>
+#include <limits>
 #include <map>
 #include <random>
 
@@ -12,8 +14,10 @@
 #include "mesh/bake_scene.h"
 #include "mesh/mesh_primitives.h"
 #include "mesh/mesh_shape.h"
+#include "mesh/closest_point.h"
 #include "mesh/position_key.h"
 #include "render/renderer.h"
+#include "scene/scene_loader.h"
 
 namespace deflect {
 namespace {
@@ -121,6 +125,54 @@ TEST(MeshBake, StaysWithinTheToleranceOfTheTrueDeformedSurface) {
     }
     EXPECT_LE(worst, tol);
   }
+}
+
+// Every baked triangle faces the way the true deformed surface does at the
+// point it stands for: its corners map back (T_all) onto one source triangle,
+// found here by brute force from the centre of those points, and the deformed
+// surface's normal at T_all^-1 of that centre is J^T n, with n the source
+// triangle's normal and J of T_all by central differences. The teapot
+// example's chains stretch the spout's tip so unevenly that a flat triangle
+// within the tolerance everywhere could still lie face down (93 did).
+TEST(MeshBake, BakedTrianglesFaceLikeTheDeformedSurface) {
+  const std::filesystem::path file = std::filesystem::path(DEFLECT_SOURCE_DIR) / "examples/teapot.json";
+  if (!std::filesystem::exists("/usr/share/assimp/models/Collada/teapots.DAE")) GTEST_SKIP() << "no assimp-testmodels";
+  const LoadedScene loaded = load_scene(file);
+  const Scene& scene = loaded.scene;
+  const std::vector<NamedMesh> baked = bake_scene(scene, 4'000'000);
+  ASSERT_EQ(baked.size(), 1u);
+  const TriangleMesh& out = baked[0].mesh;
+  const TriangleMesh& source = dynamic_cast<const MeshShape&>(*scene.objects.at(0).shape).mesh();
+  const auto flat_normal = [](const TriangleMesh& m, const std::array<std::uint32_t, 3>& t) {
+    return cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
+  };
+  int reversed = 0, checked = 0;
+  for (const auto& t : out.triangles) {
+    Vec3 centre{};
+    for (int k = 0; k < 3; ++k) centre = centre + scene.field.transform(out.positions[t[k]]) / 3.0;
+    const Vec3 stands_for = scene.field.inverse(centre);
+    if (length(stands_for - centre) < 1e-9) continue;  // outside every field: the source triangle as it is
+    double best = std::numeric_limits<double>::infinity();
+    Vec3 n{};
+    for (const auto& s : source.triangles) {
+      const Vec3 p = closest_point_on_triangle(centre, source.positions[s[0]], source.positions[s[1]],
+                                               source.positions[s[2]]).point;
+      if (length(p - centre) < best) best = length(p - centre), n = flat_normal(source, s);
+    }
+    ASSERT_LT(best, 1e-6) << "the corners do not map back onto one source triangle";
+    // J^T n, J column by column from central differences of T_all.
+    Vec3 facing{};
+    const double h = 1e-6;
+    for (int col = 0; col < 3; ++col) {
+      Vec3 e{};
+      e[col] = h;
+      facing[col] = dot((scene.field.transform(stands_for + e) - scene.field.transform(stands_for - e)) / (2 * h), n);
+    }
+    ++checked;
+    if (!(dot(flat_normal(out, t), facing) > 0)) ++reversed;
+  }
+  EXPECT_GT(checked, 1000);
+  EXPECT_EQ(reversed, 0) << "of " << checked << " baked triangles a field reaches";
 }
 
 TEST(MeshBake, NoDeflectorsLeavesTheMeshAsItIs) {
