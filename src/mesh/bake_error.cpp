@@ -74,16 +74,16 @@ bool DeformationError::triangle_needs_split(const Vec3& pa, const Vec3& pb, cons
   if (longest > kResolution * r) return true;
   const double tol = allowed((ba + bb + bc) / 3.0);
   // The centroid, then the centroids of the three corner quarters.
-  static constexpr double kSamples[4][3] = {
-      {1.0 / 3, 1.0 / 3, 1.0 / 3}, {2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6}, {1.0 / 6, 1.0 / 6, 2.0 / 3}};
-  for (const auto& w : kSamples)
+  const Vec3 centre = field_.inverse((pa + pb + pc) / 3.0);
+  if (length(centre - (ba + bb + bc) / 3.0) > tol) return true;
+  static constexpr double kQuarters[3][3] = {{2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6}, {1.0 / 6, 1.0 / 6, 2.0 / 3}};
+  for (const auto& w : kQuarters)
     if (error(pa * w[0] + pb * w[1] + pc * w[2], ba * w[0] + bb * w[1] + bc * w[2]) > tol) return true;
   // Within the tolerance everywhere, a baked triangle can still lie face down:
   // where T^-1 stretches very unevenly (the teapot's spout tip) it squeezes
   // triangles into slivers thinner than the tolerance. It must face as the
   // deformed surface does at its centre, J^T n (n the flat piece's normal).
   if (longest > 1e-3 * tol) {
-    const Vec3 centre = field_.inverse((pa + pb + pc) / 3.0);
     const Vec3 facing = field_.jacobian(centre).transposed() * cross(pb - pa, pc - pa);
     if (!(dot(cross(bb - ba, bc - ba), facing) > 0)) return true;
   }
