@@ -159,6 +159,8 @@ TEST(NiftiReader, RefusesBadFiles) {
   expect_nifti_refusal(with([](NiftiFields& f) { f.datatype = 128, f.bitpix = 24; }, "rgb.nii"), "rgb24");
   expect_nifti_refusal(with([](NiftiFields& f) { f.datatype = 77; }, "unknown.nii"), "unknown NIfTI datatype 77");
   expect_nifti_refusal(with([](NiftiFields& f) { f.dim[0] = 4, f.dim[4] = 3; }, "frames.nii"), "3 volumes");
+  expect_nifti_refusal(with([](NiftiFields& f) { f.dim[0] = 5, f.dim[4] = 1, f.dim[5] = 3; }, "vectors.nii"),
+                       "3 values per voxel (dim[5], a vector or multi-component image)");
   expect_nifti_refusal(with([](NiftiFields& f) { f.dim[0] = 2; }, "flat.nii"), "not a volume");
   expect_nifti_refusal(with([](NiftiFields& f) { f.dim[2] = 0; }, "zero.nii"), "dim[2] = 0");
   expect_nifti_refusal(with([](NiftiFields& f) { f.pixdim[3] = 0; }, "pix0.nii"), "pixdim[3] = 0");

@@ -209,6 +209,10 @@ VolumeGrid read_nifti(const std::filesystem::path& file, const VolumeReadOptions
   // Counted in floating point: NIfTI-2's 64-bit dims overflow an integer product.
   double frames = 1;
   for (int k = 4; k <= ndim; ++k) frames *= static_cast<double>(h.dim[k]);
+  // NIfTI keeps dim[5] for the values of one voxel (vectors, displacement fields).
+  if (ndim >= 5 && h.dim[5] > 1)
+    fail_volume(file, fmt::format("unsupported: {} values per voxel (dim[5], a vector or multi-component image); "
+                                  "only scalar volumes are supported", h.dim[5]));
   if (frames > 1)
     fail_volume(file, fmt::format("unsupported: {:.0f} volumes in one file (dim[4..7]); only single 3-D volumes are "
                                   "supported", frames));
