@@ -273,6 +273,27 @@ TEST(NrrdReader, AxisMinsAndMaxsPlaceGridsWithoutSpaceDirections) {
                  [&] { (void)read("badcenter.nrrd", "spacings: 1 1 1\naxis mins: 0 0 0\ncenters: cell middle node\n"); });
 }
 
+// World units are millimetres, as NIfTI's: "space units" (with space
+// directions) or "units" (without) in metres or microns are converted; mixed
+// units are refused.
+TEST(NrrdReader, UnitsBecomeMillimetres) {
+  const Bytes data = pack(ramp(), true);
+  const auto read = [&](const std::string& name, const std::string& fields) {
+    return read_volume_file(write_file(name, concat(text(nrrd_header("short", "raw", "endian: big\n" + fields + "\n")), data)),
+                            {});
+  };
+  const double metres[3][4] = {{1000, 0, 0, 10}, {0, 2000, 0, 0}, {0, 0, 500, -20}};
+  expect_affine(read("m.nrrd", "space: RAS\nspace directions: (1,0,0) (0,2,0) (0,0,0.5)\nspace origin: (0.01,0,-0.02)\n"
+                               "space units: \"m\" \"m\" \"m\"\n"),
+                metres);
+  const double microns[3][4] = {{0.002, 0, 0, 0}, {0, 0.001, 0, 0}, {0, 0, 0.004, 0}};
+  expect_affine(read("um.nrrd", "spacings: 2 1 4\nunits: um um um\n"), microns);
+  const double as_is[3][4] = {{2, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 4, 0}};
+  expect_affine(read("mm.nrrd", "spacings: 2 1 4\nunits: \"mm\" \"mm\" \"mm\"\n"), as_is);
+  expect_refusal("mixed.nrrd", "line 9: units: \"mm\" \"m\" \"mm\" mixes units",
+                 [&] { (void)read("mixed.nrrd", "spacings: 2 1 4\nunits: \"mm\" \"m\" \"mm\"\n"); });
+}
+
 // The NRRD format's type table lists these spellings too; "long long int" and
 // "unsigned long long int" are the names teem itself writes for 64-bit data.
 TEST(NrrdReader, LongLongTypeSpellings) {

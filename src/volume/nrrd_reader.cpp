@@ -239,6 +239,33 @@ PerAxisFrame per_axis_frame(const HeaderReader& r, const GridSize& size) {
   return out;
 }
 
+// The scale to millimetres of a units field: three quoted names, all alike.
+double millimetres_per_unit(const HeaderReader& r, const Field& units) {
+  std::vector<std::string> names;
+  for (std::size_t pos = 0; (pos = units.value.find('"', pos)) != std::string::npos;) {
+    const auto close = units.value.find('"', pos + 1);
+    if (close == std::string::npos) r.fail(units, "units: unclosed '\"'");
+    names.push_back(ascii_lower(units.value.substr(pos + 1, close - pos - 1)));
+    pos = close + 1;
+  }
+  if (names.empty()) {  // unquoted, as some writers put them
+    std::istringstream words(units.value);
+    for (std::string w; words >> w;) names.push_back(ascii_lower(w));
+  }
+  const auto scale = [](const std::string& n) {
+    if (n == "m" || n == "meter" || n == "meters" || n == "metre" || n == "metres") return 1000.0;
+    if (n == "um" || n == "micron" || n == "microns" || n == "micrometer" || n == "micrometers") return 1e-3;
+    if (n == "cm") return 10.0;
+    return 1.0;  // mm, or unknown
+  };
+  if (names.empty()) return 1.0;
+  const double first = scale(names[0]);
+  for (const std::string& n : names)
+    if (scale(n) != first)
+      r.fail(units, fmt::format("units: {} mixes units; give every axis the same one", units.value));
+  return first;
+}
+
 }  // namespace
 
 VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions& options) {
@@ -317,6 +344,16 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
     for (int a = 0; a < 3; ++a)
       if (!std::isfinite(affine.offset[a]))
         r.fail(*origin, fmt::format("space origin: {} is not a position (it must be finite)", affine.offset[a]));
+  }
+  // World units are millimetres, as for NIfTI: "space units" (or, without a
+  // space, the per-axis "units") in metres or microns are converted; none or
+  // other names are taken as millimetres.
+  if (const Field* units = r.find("space directions") ? r.find("space units") : r.find("units")) {
+    const double to_mm = millimetres_per_unit(r, *units);
+    for (int row = 0; row < 3; ++row) {
+      for (int c = 0; c < 3; ++c) affine.linear(row, c) *= to_mm;
+      affine.offset[row] *= to_mm;
+    }
   }
   const Vec3 flip = to_ras(file, space, r);
   for (int row = 0; row < 3; ++row) {
