@@ -230,6 +230,23 @@ std::array<double, 2> barycentrics(const std::array<Vec3, 3>& tri, const Vec3& p
   return {(d22 * d1 - d12 * d2) / det, (d11 * d2 - d12 * d1) / det};
 }
 
+// Where the curve crosses the plane of the triangle `tri` between t0 and t1,
+// if it does so inside the triangle (up to rounding at its edges); `detail`
+// then takes the crossing's barycentrics.
+std::optional<double> refine_on_triangle(const PartFlattener& curve, const std::array<Vec3, 3>& tri, double t0,
+                                         double t1, HitDetail& detail) {
+  const Vec3 n = cross(tri[1] - tri[0], tri[2] - tri[0]);
+  const auto f = [&](double u) { return dot(n, curve.point(u) - tri[0]); };
+  const double f0 = f(t0), f1 = f(t1);
+  if ((f0 > 0) == (f1 > 0)) return std::nullopt;
+  const double root = illinois_root(f, t0, t1, f0, f1);
+  const auto [u, v] = barycentrics(tri, curve.point(root));
+  constexpr double kEdge = 1e-9;
+  if (!(u >= -kEdge && v >= -kEdge && u + v <= 1 + kEdge)) return std::nullopt;
+  detail.u = std::clamp(u, 0.0, 1.0), detail.v = std::clamp(v, 0.0, 1.0 - detail.u);
+  return root;
+}
+
 }  // namespace
 
 // The chord hit is within the tolerance of the curve; move it onto the curve.
@@ -242,21 +259,8 @@ double Tracer::refine_on_curve(const PartFlattener& curve, std::uint32_t object,
                                HitDetail& detail) const {
   const Shape& shape = *scene_.objects[object].shape;
   if (!shape.has_signed_distance()) {
-    if (const auto tri = shape.hit_triangle(detail)) {
-      const Vec3 n = cross((*tri)[1] - (*tri)[0], (*tri)[2] - (*tri)[0]);
-      const auto f = [&](double u) { return dot(n, curve.point(u) - (*tri)[0]); };
-      const double f0 = f(t0), f1 = f(t1);
-      if ((f0 > 0) != (f1 > 0)) {
-        const double root = illinois_root(f, t0, t1, f0, f1);
-        const auto [u, v] = barycentrics(*tri, curve.point(root));
-        // The plane is crossed within the triangle (up to rounding at its edges).
-        constexpr double kEdge = 1e-9;
-        if (u >= -kEdge && v >= -kEdge && u + v <= 1 + kEdge) {
-          detail.u = std::clamp(u, 0.0, 1.0), detail.v = std::clamp(v, 0.0, 1.0 - detail.u);
-          return root;
-        }
-      }
-    }
+    if (const auto tri = shape.hit_triangle(detail))
+      if (const auto root = refine_on_triangle(curve, *tri, t0, t1, detail)) return *root;
     return refine_by_chords(curve, shape, t, t1 - t0, detail);
   }
   const auto f = [&](double u) { return shape.signed_distance(curve.point(u)); };

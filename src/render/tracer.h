@@ -66,8 +66,8 @@ class Tracer {
   bool chord_blocked(const Vec3& a, const Vec3& b, Interval fraction) const;
   // The first hit on the chord from a to b, as the fraction of the way, and its object.
   std::optional<ObjectHit> intersect_chord(const Vec3& a, const Vec3& b, Interval fraction) const;
-  // Both move t onto the curve; refine_by_chords also updates `detail` to the
-  // hit of its last chord.
+  // Both move t onto the curve and update `detail` to the hit they end on:
+  // the crossing's barycentrics on the hit triangle, or refine_by_chords' last chord's hit.
   double refine_on_curve(const PartFlattener& curve, std::uint32_t object, double t, double t0, double t1,
                          HitDetail& detail) const;
   double refine_by_chords(const PartFlattener& curve, const Shape& shape, double t, double window,
