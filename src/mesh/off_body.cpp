@@ -7,44 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "mesh/data_lines.h"
 #include "mesh/mesh_import.h"
 
 namespace deflect {
 namespace {
-
-// Calls visit(line) for the data lines of an ASCII file from byte `offset`
-// on (lines holding more than blanks; with `comments`, not starting with '#'),
-// until it returns false; returns how many it was given. Read in chunks, and
-// only a line's first 4 KiB are kept: a broken file may be one endless line.
-template <typename Visit>
-unsigned long long visit_data_lines(const std::filesystem::path& file, std::uint64_t offset, bool comments,
-                                    Visit&& visit) {
-  std::ifstream in(file, std::ios::binary);
-  in.seekg(static_cast<std::streamoff>(offset));
-  constexpr std::size_t kKeep = 4096;
-  std::vector<char> chunk(std::size_t{1} << 20);
-  std::string line;
-  unsigned long long n = 0;
-  bool more = true;
-  const auto end_line = [&] {
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first != std::string::npos && !(comments && line[first] == '#')) {
-      ++n;
-      more = visit(line);
-    }
-    line.clear();
-  };
-  while (more && in) {
-    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
-    const auto got = static_cast<std::size_t>(in.gcount());
-    for (std::size_t i = 0; i < got && more; ++i) {
-      if (chunk[i] == '\n') end_line();
-      else if (line.size() < kKeep) line.push_back(chunk[i]);
-    }
-  }
-  if (more && !line.empty()) end_line();
-  return n;
-}
 
 [[noreturn]] void refuse_truncated(const std::filesystem::path& file, const std::string& what,
                                    unsigned long long lines) {
@@ -63,8 +30,9 @@ void check_off_body(const std::filesystem::path& file, std::uint64_t body, unsig
                                       seen > vertices ? "face" : "vertex", number, what,
                                       line.size() > 60 ? line.substr(0, 60) + "..." : line));
   };
-  const unsigned long long got = visit_data_lines(file, body, true, [&](const std::string& line) {
+  const unsigned long long got = visit_data_lines(file, body, true, [&](const std::string& line, bool cut) {
     ++seen;
+    if (cut) return seen < wanted;  // longer than is kept: counted, not read
     // Read with from_chars: this runs for every vertex and face.
     const char* p = line.data();
     const char* const end = p + line.size();

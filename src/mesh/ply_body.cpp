@@ -8,6 +8,7 @@
 #include <fstream>
 #include <optional>
 
+#include "mesh/data_lines.h"
 #include "mesh/mesh_import.h"
 
 namespace deflect {
@@ -171,50 +172,57 @@ void walk_binary(const Walk& walk, const std::filesystem::path& file, std::uint6
   }
 }
 
-// ASCII: one element a line, its properties' values in order.
-void walk_ascii(const Walk& walk, const std::filesystem::path& file, std::uint64_t offset) {
-  std::ifstream in(file, std::ios::binary);
-  in.seekg(static_cast<std::streamoff>(offset));
-  std::string line;
-  for (const PlyElement& e : walk.elements()) {
-    Place at{&e, 0};
-    for (at.index = 0; at.index < e.count; ++at.index) {
-      // The next line holding anything but blanks.
-      do {
-        if (!std::getline(in, line)) walk.truncated(at);
-      } while (line.find_first_not_of(" \t\r") == std::string::npos);
-      const char* c = line.data();
-      const char* const end = c + line.size();
-      const auto token = [&]() -> std::string_view {
-        while (c < end && (*c == ' ' || *c == '\t' || *c == '\r')) ++c;
-        const char* start = c;
-        while (c < end && *c != ' ' && *c != '\t' && *c != '\r') ++c;
-        return {start, static_cast<std::size_t>(c - start)};
-      };
-      const auto cut_short = [&] {
-        walk.bad(at, fmt::format("is cut short (it reads \"{}\")", line.size() > 60 ? line.substr(0, 60) + "..." : line));
-      };
-      const auto integer = [&](std::string_view t, long long& value) {
-        const auto [stop, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
-        return ec == std::errc() && stop == t.data() + t.size();
-      };
-      for (const PlyProperty& p : e.properties) {
-        const std::string_view first = token();
-        if (first.empty()) cut_short();
-        if (!p.list) continue;
-        long long n = 0;
-        if (!integer(first, n) || n < 0) walk.bad(at, fmt::format("has a list of \"{}\" entries", first));
-        for (long long k = 0; k < n; ++k) {
-          const std::string_view item = token();
-          if (item.empty()) cut_short();
-          if (!is_face_indices(e, p)) continue;
-          long long index = 0;
-          if (!integer(item, index)) walk.bad(at, fmt::format("has the vertex index \"{}\"", item));
-          walk.check_vertex(at, static_cast<long double>(index));
-        }
-      }
+// One ASCII element's line against its properties.
+void check_ascii_element(const Walk& walk, const Place& at, const std::string& line) {
+  const char* c = line.data();
+  const char* const end = c + line.size();
+  const auto token = [&]() -> std::string_view {
+    while (c < end && (*c == ' ' || *c == '\t' || *c == '\r')) ++c;
+    const char* start = c;
+    while (c < end && *c != ' ' && *c != '\t' && *c != '\r') ++c;
+    return {start, static_cast<std::size_t>(c - start)};
+  };
+  const auto cut_short = [&] {
+    walk.bad(at, fmt::format("is cut short (it reads \"{}\")", line.size() > 60 ? line.substr(0, 60) + "..." : line));
+  };
+  const auto integer = [&](std::string_view t, long long& value) {
+    const auto [stop, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
+    return ec == std::errc() && stop == t.data() + t.size();
+  };
+  for (const PlyProperty& p : at.element->properties) {
+    const std::string_view first = token();
+    if (first.empty()) cut_short();
+    if (!p.list) continue;
+    long long n = 0;
+    if (!integer(first, n) || n < 0) walk.bad(at, fmt::format("has a list of \"{}\" entries", first));
+    for (long long k = 0; k < n; ++k) {
+      const std::string_view item = token();
+      if (item.empty()) cut_short();
+      if (!is_face_indices(*at.element, p)) continue;
+      long long index = 0;
+      if (!integer(item, index)) walk.bad(at, fmt::format("has the vertex index \"{}\"", item));
+      walk.check_vertex(at, static_cast<long double>(index));
     }
   }
+}
+
+// ASCII: one element a line, its properties' values in order.
+void walk_ascii(const Walk& walk, const std::filesystem::path& file, std::uint64_t offset) {
+  const std::vector<PlyElement>& elements = walk.elements();
+  Place at{elements.empty() ? nullptr : &elements[0], 0};
+  std::size_t e = 0;  // the element the next line belongs to
+  const auto skip_empty = [&] {
+    while (e < elements.size() && at.index >= elements[e].count) ++e, at = {e < elements.size() ? &elements[e] : nullptr, 0};
+  };
+  skip_empty();
+  if (e == elements.size()) return;
+  visit_data_lines(file, offset, false, [&](const std::string& line, bool cut) {
+    if (!cut) check_ascii_element(walk, at, line);  // a line longer than is kept is counted, not read
+    ++at.index;
+    skip_empty();
+    return e < elements.size();
+  });
+  if (e < elements.size()) walk.truncated(at);
 }
 
 }  // namespace
