@@ -175,6 +175,45 @@ TEST(MeshBake, BakedTrianglesFaceLikeTheDeformedSurface) {
   EXPECT_EQ(reversed, 0) << "of " << checked << " baked triangles a field reaches";
 }
 
+// Anywhere inside a baked triangle, not only where the baker samples: a point
+// x mixing the baked corners stands for the same mix p of their images T(v')
+// on the source triangle, so |T^-1(p) - x| bounds x's distance from the true
+// deformed surface from above. It must stay within the tolerance at x. The
+// baker samples mid-edges, quarter points and centroids; between them the
+// teapot's spout reached 1.13 times the tolerance (15 of 61,856 random points).
+TEST(MeshBake, RandomInteriorPointsStayWithinTheTolerance) {
+  const std::filesystem::path file = std::filesystem::path(DEFLECT_SOURCE_DIR) / "examples/teapot.json";
+  if (!std::filesystem::exists("/usr/share/assimp/models/Collada/teapots.DAE")) GTEST_SKIP() << "no assimp-testmodels";
+  const LoadedScene loaded = load_scene(file);
+  const Scene& scene = loaded.scene;
+  const std::vector<NamedMesh> baked = bake_scene(scene, 4'000'000);
+  ASSERT_EQ(baked.size(), 1u);
+  const TriangleMesh& out = baked[0].mesh;
+  const Tolerance tolerance = scene.flattening_tolerance();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  int checked = 0, beyond = 0;
+  double worst = 0;
+  for (const auto& t : out.triangles) {
+    const Vec3 a = out.positions[t[0]], b = out.positions[t[1]], c = out.positions[t[2]];
+    const Vec3 ta = scene.field.transform(a), tb = scene.field.transform(b), tc = scene.field.transform(c);
+    if (length(ta - a) + length(tb - b) + length(tc - c) == 0) continue;  // untouched by the fields
+    for (int k = 0; k < 4; ++k) {
+      double w1 = u(rng), w2 = u(rng);
+      if (w1 + w2 > 1) w1 = 1 - w1, w2 = 1 - w2;
+      const double w0 = 1 - w1 - w2;
+      const Vec3 x = a * w0 + b * w1 + c * w2;
+      const Vec3 p = ta * w0 + tb * w1 + tc * w2;
+      const double ratio = length(scene.field.inverse(p) - x) / tolerance.at(length(x - scene.camera.position));
+      worst = std::max(worst, ratio);
+      beyond += ratio > 1;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 10000);
+  EXPECT_EQ(beyond, 0) << "of " << checked << " points; the worst at " << worst << " times the tolerance";
+}
+
 TEST(MeshBake, NoDeflectorsLeavesTheMeshAsItIs) {
   const TriangleMesh sphere = icosphere({{1, 2, 3}}, 0.5, 2);
   const TriangleMesh baked = bake_mesh(sphere, DeflectorField{}, {{1e-6, 0}, {}, 1000});

@@ -13,6 +13,12 @@ namespace {
 // field slips between them, however small it is.
 constexpr double kResolution = 0.5;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// The samples are held to this fraction of the tolerance: the deviation can
+// peak between them. For a deviation quadratic over the piece (T^-1 smooth at
+// the piece's size) the peak is at most 1.067 times the largest sample (a
+// numerical search over random quadratic maps); higher-order terms near the
+// teapot's spout tip took it to 1.13. 0.85 leaves room for 1.18.
+constexpr double kSampleMargin = 0.85;
 
 double segment_distance(const Vec3& c, const Vec3& a, const Vec3& b) {
   const Vec3 ab = b - a;
@@ -55,7 +61,7 @@ bool DeformationError::edge_needs_split(const Vec3& pa, const Vec3& pb, const Ve
   if (r == kInf) return false;
   const double len = length(pb - pa);
   if (len > kResolution * r) return true;
-  const double tol = allowed((ba + bb) * 0.5);
+  const double tol = kSampleMargin * allowed((ba + bb) * 0.5);
   if (len <= 1e-3 * tol) return false;  // nothing left to gain: stop refining rounding noise
   // At this size T^-1 is smooth along the edge: its deviation is close to a
   // parabola, largest mid-edge; the quarter points guard the rest.
@@ -72,7 +78,7 @@ bool DeformationError::triangle_needs_split(const Vec3& pa, const Vec3& pb, cons
   if (r == kInf) return false;
   const double longest = std::max({length(pb - pa), length(pc - pb), length(pa - pc)});
   if (longest > kResolution * r) return true;
-  const double tol = allowed((ba + bb + bc) / 3.0);
+  const double tol = kSampleMargin * allowed((ba + bb + bc) / 3.0);
   // The centroid, then the centroids of the three corner quarters.
   const Vec3 centre = field_.inverse((pa + pb + pc) / 3.0);
   if (length(centre - (ba + bb + bc) / 3.0) > tol) return true;
