@@ -316,6 +316,104 @@ TEST_F(MeshLoader, BinaryPlyDataMustMatchTheirHeader) {
   }
 }
 
+// glTF 2.0 data written here: a square of 4 vertices (floats, bytes 0-47) and
+// 6 indices (uint16, bytes 48-59) in one buffer, stored in a .bin file, in a
+// data URI and in a .glb's binary chunk. assimp drops a face with a stray
+// index and cuts a list that is no whole number of triangles, silently; they
+// are refused, as are data past the end of a view, a buffer or the file.
+TEST_F(MeshLoader, GltfDataMustHoldWhatTheJsonDeclares) {
+  struct Quad {
+    std::vector<int> indices = {0, 1, 2, 0, 2, 3};
+    int position_count = 4;
+    std::size_t cut = 0;  // bytes missing at the buffer's end (a multiple of 4: a .glb pads its chunk to one)
+  };
+  const auto bytes_of = [](const Quad& q) {
+    std::string out;
+    const float corners[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    for (const auto& c : corners) out.append(reinterpret_cast<const char*>(c), sizeof c);
+    for (int i : q.indices) {
+      out += static_cast<char>(i & 0xFF);
+      out += static_cast<char>(i >> 8 & 0xFF);
+    }
+    return out;
+  };
+  const auto json_of = [](const Quad& q, std::size_t buffer_bytes, const std::string& uri) {
+    const std::size_t index_bytes = 2 * q.indices.size();
+    return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+      "meshes": [{"name": "quad", "primitives": [{"attributes": {"POSITION": 1}, "indices": 0}]}],
+      "accessors": [{"bufferView": 0, "componentType": 5123, "count": )" + std::to_string(q.indices.size()) +
+           R"(, "type": "SCALAR"},
+        {"bufferView": 1, "componentType": 5126, "count": )" + std::to_string(q.position_count) +
+           R"(, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}],
+      "bufferViews": [{"buffer": 0, "byteOffset": 48, "byteLength": )" + std::to_string(index_bytes) +
+           R"(}, {"buffer": 0, "byteOffset": 0, "byteLength": 48}],
+      "buffers": [{"byteLength": )" + std::to_string(buffer_bytes) + "" + uri + "}]}";
+  };
+  const auto base64 = [](const std::string& in) {
+    static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (std::size_t i = 0; i < in.size(); i += 3) {
+      unsigned v = 0;
+      for (std::size_t k = 0; k < 3; ++k) v = v << 8 | (i + k < in.size() ? static_cast<unsigned char>(in[i + k]) : 0u);
+      for (std::size_t k = 0; k < 4; ++k) out += i + k <= in.size() + (k == 0) ? digits[v >> (18 - 6 * k) & 63] : '=';
+    }
+    return out;
+  };
+  const auto glb_of = [](const std::string& json, const std::string& bin, std::size_t bin_length_extra) {
+    std::string j = json, b = bin;
+    while (j.size() % 4) j += ' ';
+    while (b.size() % 4) b += '\0';
+    std::string out;
+    const auto u32 = [&](std::size_t v) {
+      for (int k = 0; k < 4; ++k) out += static_cast<char>(v >> (8 * k) & 0xFF);
+    };
+    out += "glTF";
+    u32(2);
+    u32(12 + 8 + j.size() + 8 + b.size());
+    u32(j.size());
+    out += "JSON" + j;
+    u32(b.size() + bin_length_extra);
+    out += std::string("BIN\0", 4) + b;
+    return out;
+  };
+  // Writes the quad as .gltf + .bin, as .gltf with a data URI and as .glb; the error of each ("" loads).
+  const auto errors_of = [&](const Quad& q, std::size_t glb_extra = 0) {
+    const std::string data = bytes_of(q);
+    const std::string kept = data.substr(0, data.size() - q.cut);
+    write("quad.bin", kept);
+    write("bin.gltf", json_of(q, data.size(), R"(, "uri": "quad.bin")"));
+    write("uri.gltf", json_of(q, data.size(), R"(, "uri": "data:application/octet-stream;base64,)" + base64(kept) + "\""));
+    write("quad.glb", glb_of(json_of(q, data.size(), ""), kept, glb_extra));
+    std::vector<std::string> out;
+    for (const char* f : {"bin.gltf", "uri.gltf", "quad.glb"})
+      out.push_back(error_of(R"({"type": "mesh", "file": ")" + std::string(f) + "\"}"));
+    return out;
+  };
+  for (const std::string& e : errors_of({})) EXPECT_EQ(e, "");
+  write("good.gltf", json_of({}, 60, R"(, "uri": "quad.bin")"));
+  EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "good.gltf"})")).mesh().triangle_count(), 2u);
+
+  const std::pair<Quad, std::string> refused[] = {
+      {{{0, 1, 2, 0, 2, 9}, 4, 0},
+       "': mesh 'quad' (primitive 0): index 5 (of 6) refers to vertex 9, but POSITION has 4 vertices (0 to 3)"},
+      {{{0, 1, 2, 0, 2}, 4, 0}, "': mesh 'quad' (primitive 0): its 5 indices are not a whole number of triangles"},
+      {{{0, 1, 2, 0, 2, 3}, 5, 0},
+       "': mesh 'quad' (primitive 0): accessor 1 (5 elements of 12 bytes, 12 apart, from byte 0) runs past the end of "
+       "buffer view 1 (48 bytes)"},
+      {{{0, 1, 2, 0, 2, 3}, 4, 4}, "': buffer 0 declares 60 bytes, but "},
+  };
+  for (const auto& [quad, what] : refused) {
+    for (const std::string& e : errors_of(quad)) {
+      SCOPED_TRACE(what);
+      EXPECT_NE(e.find("mesh file '"), std::string::npos) << e;
+      EXPECT_NE(e.find(what), std::string::npos) << e;
+    }
+  }
+  const std::string e = errors_of({}, 100).back();
+  EXPECT_NE(e.find("quad.glb': its binary chunk (160 bytes) runs past the end of the file ("),
+            std::string::npos) << e;
+}
+
 // Files without triangles are refused as empty meshes in deflect's words, saying
 // what they hold instead, not with assimp's post-processing messages
 // ("No meshes remaining", "Validation failed: ...", an incomplete scene).

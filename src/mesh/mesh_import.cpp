@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/ascii_lower.h"
+#include "mesh/gltf_data.h"
 #include "mesh/mesh_file_guard.h"
 #include "mesh/mesh_normals.h"
 
@@ -133,6 +134,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
 
   const std::string ext = lower_extension(file);
   check_declared_counts(file);
+  check_gltf_data(file);
 
   Assimp::Importer importer;
   // Points and lines are not surfaces. Degenerate triangles are dropped below,

@@ -1,0 +1,306 @@
+#include "mesh/gltf_data.h"
+
+#include <fmt/format.h>
+
+#include <cstdint>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "core/ascii_lower.h"
+#include "mesh/mesh_import.h"
+
+namespace deflect {
+namespace {
+
+using nlohmann::json;
+using u64 = std::uint64_t;
+
+constexpr u64 kGlbMagic = 0x46546C67;   // "glTF"
+constexpr u64 kJsonChunk = 0x4E4F534A;  // "JSON"
+constexpr u64 kBinChunk = 0x004E4942;   // "BIN\0"
+
+// Thrown inside the walk for what it does not understand: assimp judges those.
+struct LeaveToAssimp {};
+
+std::optional<std::string> read_all(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) return std::nullopt;
+  return data;
+}
+
+u64 little_endian(const char* p, unsigned bytes) {
+  u64 v = 0;
+  for (unsigned i = bytes; i-- > 0;) v = v << 8 | static_cast<unsigned char>(p[i]);
+  return v;
+}
+
+// A non-negative integer member; `fallback` when absent; anything else is not ours to judge.
+u64 count_at(const json& object, const char* key, std::optional<u64> fallback = std::nullopt) {
+  const auto it = object.find(key);
+  if (it == object.end()) {
+    if (fallback) return *fallback;
+    throw LeaveToAssimp{};
+  }
+  if (!it->is_number_unsigned()) throw LeaveToAssimp{};
+  return it->get<u64>();
+}
+
+const json& element(const json& doc, const char* array, u64 index) {
+  const auto it = doc.find(array);
+  if (it == doc.end() || !it->is_array() || index >= it->size() || !(*it)[index].is_object()) throw LeaveToAssimp{};
+  return (*it)[index];
+}
+
+// a + b * c, or nullopt on overflow.
+std::optional<u64> add_product(u64 a, u64 b, u64 c) {
+  u64 product = 0, sum = 0;
+  if (__builtin_mul_overflow(b, c, &product) || __builtin_add_overflow(a, product, &sum)) return std::nullopt;
+  return sum;
+}
+
+std::optional<std::string> decode_base64(const std::string& text, std::size_t from) {
+  std::string out;
+  unsigned bits = 0, value = 0;
+  for (std::size_t i = from; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '=') break;
+    int d = c >= 'A' && c <= 'Z'   ? c - 'A'
+            : c >= 'a' && c <= 'z' ? c - 'a' + 26
+            : c >= '0' && c <= '9' ? c - '0' + 52
+            : c == '+'             ? 62
+            : c == '/'             ? 63
+                                   : -1;
+    if (d < 0) return std::nullopt;
+    value = (value << 6 | static_cast<unsigned>(d)) & 0xFFFFFF;
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<char>(value >> bits & 0xFF));
+    }
+  }
+  return out;
+}
+
+std::string percent_decoded(const std::string& uri) {
+  std::string out;
+  for (std::size_t i = 0; i < uri.size(); ++i) {
+    const auto hex = [](char c) {
+      return c >= '0' && c <= '9'   ? c - '0'
+             : c >= 'a' && c <= 'f' ? c - 'a' + 10
+             : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                    : -1;
+    };
+    if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) >= 0 && hex(uri[i + 2]) >= 0) {
+      out.push_back(static_cast<char>(hex(uri[i + 1]) * 16 + hex(uri[i + 2])));
+      i += 2;
+    } else {
+      out.push_back(uri[i]);
+    }
+  }
+  return out;
+}
+
+// Where an accessor's elements lie in a buffer's bytes.
+struct AccessorData {
+  const std::string* bytes;
+  u64 offset, stride, component_bytes;
+};
+
+class GltfWalk {
+ public:
+  GltfWalk(const std::filesystem::path& file, json doc, std::optional<std::string> bin)
+      : file_(file), doc_(std::move(doc)), bin_(std::move(bin)) {}
+
+  void run() {
+    const auto meshes = doc_.find("meshes");
+    if (meshes == doc_.end() || !meshes->is_array()) return;
+    for (std::size_t m = 0; m < meshes->size(); ++m) {
+      const json& mesh = (*meshes)[m];
+      const auto primitives = mesh.find("primitives");
+      if (!mesh.is_object() || primitives == mesh.end() || !primitives->is_array()) continue;
+      const auto name = mesh.find("name");
+      const std::string mesh_name =
+          name != mesh.end() && name->is_string() ? fmt::format("'{}'", name->get<std::string>()) : std::to_string(m);
+      for (std::size_t p = 0; p < primitives->size(); ++p) {
+        try {
+          check_primitive((*primitives)[p], fmt::format("mesh {} (primitive {})", mesh_name, p));
+        } catch (const LeaveToAssimp&) {
+        }
+      }
+    }
+  }
+
+ private:
+  [[noreturn]] void refuse(const std::string& what) const {
+    throw MeshImportError(fmt::format("mesh file '{}': {}", file_.string(), what));
+  }
+
+  void check_primitive(const json& primitive, const std::string& where) {
+    if (!primitive.is_object()) return;
+    const u64 mode = count_at(primitive, "mode", 4);
+    if (mode < 4 || mode > 6) return;              // points and lines: not surfaces
+    if (primitive.contains("extensions")) return;  // compressed (Draco) data are not read here
+    const auto attributes = primitive.find("attributes");
+    if (attributes == primitive.end() || !attributes->is_object() || !attributes->contains("POSITION")) return;
+    const u64 position = count_at(*attributes, "POSITION");
+    const u64 vertices = count_at(element(doc_, "accessors", position), "count");
+    for (const auto& [attribute, index] : attributes->items()) {
+      if (!index.is_number_unsigned()) return;
+      const u64 a = index.get<u64>();
+      const u64 count = count_at(element(doc_, "accessors", a), "count");
+      if (count != vertices)
+        refuse(fmt::format("{}: attribute {} has {} elements but POSITION has {}", where, attribute, count, vertices));
+      data_of(a, where);
+    }
+    u64 corners = vertices;
+    const char* what = "vertices";
+    if (primitive.contains("indices")) {
+      const u64 a = count_at(primitive, "indices");
+      const json& accessor = element(doc_, "accessors", a);
+      corners = count_at(accessor, "count");
+      what = "indices";
+      const u64 type = count_at(accessor, "componentType");
+      if (type != 5121 && type != 5123 && type != 5125)
+        refuse(fmt::format("{}: its indices (accessor {}) are not unsigned bytes, shorts or ints", where, a));
+      if (const auto data = data_of(a, where)) {
+        for (u64 k = 0; k < corners; ++k) {
+          const u64 v = little_endian(data->bytes->data() + data->offset + k * data->stride,
+                                      static_cast<unsigned>(data->component_bytes));
+          if (v >= vertices)
+            refuse(fmt::format("{}: index {} (of {}) refers to vertex {}, but POSITION has {} vertices{}", where, k,
+                               corners, v, vertices, vertices > 0 ? fmt::format(" (0 to {})", vertices - 1) : ""));
+        }
+      }
+    }
+    if (mode == 4 && corners % 3 != 0)
+      refuse(fmt::format("{}: its {} {} are not a whole number of triangles (a multiple of 3)", where, corners, what));
+  }
+
+  // Checks that accessor `a`'s elements lie within its buffer view and
+  // buffer, and says where they are; nullopt for elements stored nowhere
+  // (no buffer view: all zeros) or sparsely (not walked here).
+  std::optional<AccessorData> data_of(u64 a, const std::string& where) {
+    const json& accessor = element(doc_, "accessors", a);
+    if (accessor.contains("sparse") || !accessor.contains("bufferView")) return std::nullopt;
+    static const std::map<u64, u64> kComponentBytes{{5120, 1}, {5121, 1}, {5122, 2}, {5123, 2}, {5125, 4}, {5126, 4}};
+    static const std::map<std::string, u64> kComponents{{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4},
+                                                        {"MAT2", 4},   {"MAT3", 9}, {"MAT4", 16}};
+    const auto component = kComponentBytes.find(count_at(accessor, "componentType"));
+    const auto type = accessor.find("type");
+    if (component == kComponentBytes.end() || type == accessor.end() || !type->is_string()) throw LeaveToAssimp{};
+    const auto components = kComponents.find(type->get<std::string>());
+    if (components == kComponents.end()) throw LeaveToAssimp{};
+    const u64 bytes_per_element = component->second * components->second;
+    const u64 count = count_at(accessor, "count");
+    const u64 accessor_offset = count_at(accessor, "byteOffset", 0);
+    const u64 v = count_at(accessor, "bufferView");
+    const json& view = element(doc_, "bufferViews", v);
+    const u64 view_offset = count_at(view, "byteOffset", 0), view_length = count_at(view, "byteLength");
+    const u64 stride = count_at(view, "byteStride", bytes_per_element);
+    if (count > 0) {
+      u64 first_end = 0;
+      const bool overflow = __builtin_add_overflow(accessor_offset, bytes_per_element, &first_end);
+      const auto end = overflow ? std::nullopt : add_product(first_end, stride, count - 1);
+      if (!end || *end > view_length)
+        refuse(
+            fmt::format("{}: accessor {} ({} elements of {} bytes, {} apart, from byte {}) runs past the end of "
+                        "buffer view {} ({} bytes)",
+                        where, a, count, bytes_per_element, stride, accessor_offset, v, view_length));
+    }
+    const u64 b = count_at(view, "buffer");
+    const u64 declared = count_at(element(doc_, "buffers", b), "byteLength");
+    if (view_offset > declared || view_length > declared - view_offset)
+      refuse(fmt::format("{}: buffer view {} ({} bytes from byte {}) runs past the end of buffer {} ({} bytes)", where,
+                         v, view_length, view_offset, b, declared));
+    return AccessorData{&buffer(b, declared), view_offset + accessor_offset, stride, component->second};
+  }
+
+  // Buffer b's bytes, loaded once; it must hold the bytes it declares.
+  const std::string& buffer(u64 b, u64 declared) {
+    auto& slot = buffers_[b];
+    if (slot) return *slot;
+    const json& entry = element(doc_, "buffers", b);
+    const auto uri = entry.find("uri");
+    std::string data, source;
+    if (uri == entry.end()) {
+      if (!bin_ || b != 0) refuse(fmt::format("buffer {} has no uri, and only a .glb's first buffer may lack one", b));
+      data = *bin_, source = "the binary chunk";
+    } else if (!uri->is_string()) {
+      throw LeaveToAssimp{};
+    } else if (const std::string text = uri->get<std::string>(); text.rfind("data:", 0) == 0) {
+      const std::size_t marker = text.find(";base64,");
+      if (marker == std::string::npos) throw LeaveToAssimp{};
+      const auto decoded = decode_base64(text, marker + 8);
+      if (!decoded) refuse(fmt::format("buffer {}'s data URI is not base64", b));
+      data = *decoded, source = "its data URI";
+    } else {
+      const std::filesystem::path path = file_.parent_path() / percent_decoded(text);
+      auto read = read_all(path);
+      if (!read) refuse(fmt::format("buffer {}'s file '{}' cannot be read", b, path.string()));
+      data = std::move(*read), source = fmt::format("its file '{}'", path.string());
+    }
+    if (data.size() < declared)
+      refuse(fmt::format("buffer {} declares {} bytes, but {} holds only {}", b, declared, source, data.size()));
+    slot = std::move(data);
+    return *slot;
+  }
+
+  std::filesystem::path file_;
+  json doc_;
+  std::optional<std::string> bin_;  // a .glb's binary chunk
+  std::map<u64, std::optional<std::string>> buffers_;
+};
+
+}  // namespace
+
+void check_gltf_data(const std::filesystem::path& file) {
+  std::ifstream probe(file, std::ios::binary);
+  char magic[4] = {};
+  probe.read(magic, 4);
+  const bool glb = probe.gcount() == 4 && little_endian(magic, 4) == kGlbMagic;
+  probe.close();
+  if (!glb && ascii_lower(file.extension().string()) != ".gltf") return;
+  const auto data = read_all(file);
+  if (!data) return;  // assimp will say what is wrong
+  const auto refuse = [&](const std::string& what) {
+    throw MeshImportError(fmt::format("mesh file '{}': {}", file.string(), what));
+  };
+  std::string text;
+  std::optional<std::string> bin;
+  if (glb) {
+    if (data->size() < 20 || little_endian(data->data() + 4, 4) != 2)
+      return;  // glTF 1.0's binary form, or too short for assimp too
+    const u64 length = little_endian(data->data() + 8, 4);
+    if (length < 20) refuse(fmt::format("its header declares {} bytes, too few for a .glb (20 at least)", length));
+    if (length > data->size())
+      refuse(fmt::format("its header declares {} bytes, but the file is only {} bytes long", length, data->size()));
+    const u64 json_length = little_endian(data->data() + 12, 4);
+    if (little_endian(data->data() + 16, 4) != kJsonChunk) return;
+    if (json_length > length - 20)
+      refuse(fmt::format("its JSON chunk ({} bytes) runs past the end of the file ({} bytes)", json_length, length));
+    text = data->substr(20, json_length);
+    const u64 next = 20 + json_length;
+    if (next + 8 <= length && little_endian(data->data() + next + 4, 4) == kBinChunk) {
+      const u64 bin_length = little_endian(data->data() + next, 4);
+      if (bin_length > length - next - 8)
+        refuse(fmt::format("its binary chunk ({} bytes) runs past the end of the file ({} bytes)", bin_length, length));
+      bin = data->substr(next + 8, bin_length);
+    }
+  } else {
+    text = *data;
+  }
+  json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (!doc.is_object()) return;  // assimp will say what is wrong
+  const auto asset = doc.find("asset");
+  if (asset == doc.end() || !asset->is_object()) return;
+  const auto version = asset->find("version");
+  if (version == asset->end() || !version->is_string() || version->get<std::string>().rfind("2", 0) != 0) return;
+  GltfWalk(file, std::move(doc), std::move(bin)).run();
+}
+
+}  // namespace deflect

@@ -1,0 +1,19 @@
+#pragma once
+// The triangle data of a glTF 2.0 file (.gltf with its buffers, or .glb),
+// checked before assimp reads it. assimp 5.2.5 repairs faults without a word:
+// a face whose index names no vertex is dropped (assimp-testmodels'
+// glTF2/IndexOutOfRange), and a vertex list that is not a whole number of
+// triangles loses its tail (glTF2/IncorrectVertexArrays). So for every
+// triangle primitive (modes 4, 5, 6) the data it reads must lie within its
+// buffer view and buffer, the buffer must hold the bytes it declares, every
+// index must name a vertex of the POSITION accessor, and a triangle list must
+// hold whole triangles. Whatever this walk does not understand (glTF 1.0,
+// sparse or compressed data, JSON assimp itself will refuse) is left to assimp.
+#include <filesystem>
+
+namespace deflect {
+
+// Throws MeshImportError naming the file, the mesh and the primitive.
+void check_gltf_data(const std::filesystem::path& file);
+
+}  // namespace deflect
