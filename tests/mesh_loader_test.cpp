@@ -242,6 +242,10 @@ TEST_F(MeshLoader, TruncatedAsciiPlyAndOffAndStrayOffIndicesAreRefused) {
   write("short.ply", ply_header + ply_vertices + "3 0 1 2\n");
   write("stray.ply", ply_header + ply_vertices + "3 0 1 2\n3 0 2 4\n");
   write("cut.ply", ply_header + ply_vertices + "3 0 1\n3 0 2 3\n");
+  // Two vertex elements: assimp wrote the second into the first one's arrays.
+  write("twice.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nelement vertex 4\nproperty float x\n"
+                     "property float y\nproperty float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+                     "end_header\n0\n" + ply_vertices + "3 0 1 2\n3 0 2 3\n");
   write("whole.off", "OFF\n# a square\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n");
   write("short.off", "OFF 4 2 0\n0 0 0\n1 0 0\n1 1 0\n");
   write("stray.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 4\n");
@@ -258,6 +262,7 @@ TEST_F(MeshLoader, TruncatedAsciiPlyAndOffAndStrayOffIndicesAreRefused) {
       {"short.ply", "' declares 4 vertex elements and 2 face elements but its data end within face element 2 (truncated)"},
       {"stray.ply", "': face 2 refers to vertex 4, but the file has 4 vertices (0 to 3)"},
       {"cut.ply", "': face element 1 is cut short (it reads \"3 0 1\")"},
+      {"twice.ply", "' is a PLY file whose header declares element \"vertex\" twice"},
       {"short.off", "' declares 4 vertices and 2 faces but holds only 3 lines of data (truncated)"},
       {"stray.off", "': face 2 refers to vertex 4, but the file has 4 vertices (0 to 3)"},
       {"text.off", "': face 2 is not a vertex count and that many vertex indices (it reads \"    <library_cameras>\")"},

@@ -104,6 +104,13 @@ void check_ply(const std::filesystem::path& file, const std::string& start, std:
     } else if (word == "element") {
       Element e;
       words >> e.name >> e.count;
+      // assimp 5.2.5 reads a second element of one name into the first one's
+      // arrays (two vertex elements: a heap overflow, then a bad free; found
+      // by the mesh fuzzer).
+      for (const Element& before : elements)
+        if (before.name == e.name)
+          throw MeshImportError(fmt::format("mesh file '{}' is a PLY file whose header declares element \"{}\" twice",
+                                            file.string(), e.name));
       elements.push_back(e);
     } else if (word == "property" && !elements.empty()) {
       PlyProperty p;
