@@ -414,6 +414,26 @@ TEST_F(MeshLoader, GltfDataMustHoldWhatTheJsonDeclares) {
       EXPECT_NE(e.find(what), std::string::npos) << e;
     }
   }
+  // Primitives that are not triangles are read by assimp before they are
+  // dropped: one without attributes, or a line strip of one vertex (no
+  // buffer: its accessor is all zeros), made it ask for 64 GB (0 - 1 lines).
+  const std::pair<std::string, std::string> lines[] = {
+      {R"({"mode": 3})", "': mesh 0 (primitive 0) has no attributes"},
+      {R"({"mode": 3, "attributes": {"POSITION": 0}})",
+       "': mesh 0 (primitive 0): its 1 vertices are too few for a line strip (2 at least)"},
+      {R"({"mode": 5, "attributes": {"POSITION": 0}})",
+       "': mesh 0 (primitive 0): its 1 vertices are too few for a triangle strip (3 at least)"},
+      {R"({"attributes": {"NORMAL": 0}})", "': mesh 0 (primitive 0) has no POSITION attribute"},
+  };
+  for (const auto& [primitive, what] : lines) {
+    SCOPED_TRACE(primitive);
+    write("lines.gltf", R"({"asset": {"version": "2.0"}, "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}],
+      "accessors": [{"componentType": 5126, "count": 1, "type": "VEC3"}], "meshes": [{"primitives": [)" +
+                            primitive + "]}]}");
+    const std::string e = error_of(R"({"type": "mesh", "file": "lines.gltf"})");
+    EXPECT_NE(e.find("lines.gltf" + what), std::string::npos) << e;
+  }
+
   const std::string e = errors_of({}, 100).back();
   EXPECT_NE(e.find("quad.glb': its binary chunk (160 bytes) runs past the end of the file ("),
             std::string::npos) << e;

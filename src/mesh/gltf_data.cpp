@@ -142,11 +142,14 @@ class GltfWalk {
 
   void check_primitive(const json& primitive, const std::string& where) {
     if (!primitive.is_object()) return;
+    // Points and lines are dropped after reading, but assimp reads them
+    // first: a line strip of no vertices made it ask for 64 GB (0 - 1 lines).
     const u64 mode = count_at(primitive, "mode", 4);
-    if (mode < 4 || mode > 6) return;              // points and lines: not surfaces
+    if (mode > 6) return;
     if (primitive.contains("extensions")) return;  // compressed (Draco) data are not read here
     const auto attributes = primitive.find("attributes");
-    if (attributes == primitive.end() || !attributes->is_object() || !attributes->contains("POSITION")) return;
+    if (attributes == primitive.end() || !attributes->is_object()) refuse(fmt::format("{} has no attributes", where));
+    if (!attributes->contains("POSITION")) refuse(fmt::format("{} has no POSITION attribute", where));
     const u64 position = count_at(*attributes, "POSITION");
     const u64 vertices = count_at(element(doc_, "accessors", position), "count");
     for (const auto& [attribute, index] : attributes->items()) {
@@ -177,8 +180,18 @@ class GltfWalk {
         }
       }
     }
-    if (mode == 4 && corners % 3 != 0)
-      refuse(fmt::format("{}: its {} {} are not a whole number of triangles (a multiple of 3)", where, corners, what));
+    // The fewest corners a mode's first element needs, and how many each
+    // element of a list takes.
+    static constexpr u64 kFewest[7] = {1, 2, 2, 2, 3, 3, 3};
+    static constexpr u64 kPer[7] = {1, 2, 1, 1, 3, 1, 1};
+    static constexpr const char* kElements[7] = {"points", "lines", "a line loop", "a line strip",
+                                                 "triangles", "a triangle strip", "a triangle fan"};
+    if (corners < kFewest[mode])
+      refuse(fmt::format("{}: its {} {} are too few for {} ({} at least)", where, corners, what, kElements[mode],
+                         kFewest[mode]));
+    if (corners % kPer[mode] != 0)
+      refuse(fmt::format("{}: its {} {} are not a whole number of {} (a multiple of {})", where, corners, what,
+                         kElements[mode], kPer[mode]));
   }
 
   // Checks that accessor `a`'s elements lie within its buffer view and

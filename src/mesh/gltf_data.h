@@ -3,11 +3,13 @@
 // checked before assimp reads it. assimp 5.2.5 repairs faults without a word:
 // a face whose index names no vertex is dropped (assimp-testmodels'
 // glTF2/IndexOutOfRange), and a vertex list that is not a whole number of
-// triangles loses its tail (glTF2/IncorrectVertexArrays). So for every
-// triangle primitive (modes 4, 5, 6) the data it reads must lie within its
-// buffer view and buffer, the buffer must hold the bytes it declares, every
-// index must name a vertex of the POSITION accessor, and a triangle list must
-// hold whole triangles. Whatever this walk does not understand (glTF 1.0,
+// triangles loses its tail (glTF2/IncorrectVertexArrays); and it reads points
+// and lines before it drops them: a line strip without vertices made it ask
+// for 64 GB (found by the mesh fuzzer). So every primitive must have a
+// POSITION attribute, the data it reads must lie within its buffer view and
+// buffer, the buffer must hold the bytes it declares, every index must name a
+// vertex, and there must be whole elements of its mode (triangles, lines,
+// strips), at least one. Whatever this walk does not understand (glTF 1.0,
 // sparse or compressed data, JSON assimp itself will refuse) is left to assimp.
 #include <filesystem>
 
