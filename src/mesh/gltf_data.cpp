@@ -242,7 +242,7 @@ class GltfWalk {
     std::string data, source;
     if (uri == entry.end()) {
       if (!bin_ || b != 0) refuse(fmt::format("buffer {} has no uri, and only a .glb's first buffer may lack one", b));
-      data = *bin_, source = "the binary chunk";
+      data = std::move(*bin_), source = "the binary chunk";  // read once: the slot keeps it
     } else if (!uri->is_string()) {
       throw LeaveToAssimp{};
     } else if (const std::string text = uri->get<std::string>(); text.rfind("data:", 0) == 0) {
