@@ -321,6 +321,33 @@ TEST_F(MeshLoader, BinaryPlyDataMustMatchTheirHeader) {
   }
 }
 
+// assimp reads these text formats as UTF-8 only: a UTF-16 OBJ came back as
+// holding no triangles. Files with a UTF-16 or UTF-32 byte-order mark are
+// refused saying so; the same square in UTF-8 loads.
+TEST_F(MeshLoader, Utf16TextFilesAreRefusedSayingHowToConvertThem) {
+  const std::string square = kSquareObj;
+  std::string le = "\xFF\xFE", be = "\xFE\xFF", le32 = std::string("\xFF\xFE\0\0", 4);
+  for (const char c : square) {
+    le += c, le += '\0';
+    be += '\0', be += c;
+    le32 += c, le32 += std::string(3, '\0');
+  }
+  const std::pair<std::string, std::string> files[] = {
+      {le, "UTF-16LE text (it starts with a UTF-16LE byte-order mark)"},
+      {be, "UTF-16BE text (it starts with a UTF-16BE byte-order mark)"},
+      {le32, "UTF-32LE text (it starts with a UTF-32LE byte-order mark)"},
+  };
+  for (const auto& [bytes, what] : files) {
+    SCOPED_TRACE(what);
+    write("square.obj", bytes);
+    const std::string e = error_of(R"({"type": "mesh", "file": "square.obj"})");
+    EXPECT_NE(e.find("mesh file '" + (dir_ / "square.obj").string() + "' is " + what), std::string::npos) << e;
+    EXPECT_NE(e.find("convert it to UTF-8"), std::string::npos) << e;
+  }
+  write("square.obj", square);
+  EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "square.obj"})")).mesh().triangle_count(), 3u);
+}
+
 // glTF 2.0 data written here: a square of 4 vertices (floats, bytes 0-47) and
 // 6 indices (uint16, bytes 48-59) in one buffer, stored in a .bin file, in a
 // data URI and in a .glb's binary chunk. assimp drops a face with a stray

@@ -20,6 +20,7 @@
 #include "mesh/gltf_data.h"
 #include "mesh/mesh_file_guard.h"
 #include "mesh/mesh_normals.h"
+#include "mesh/text_encoding.h"
 
 namespace deflect {
 namespace {
@@ -133,6 +134,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
     throw MeshImportError(fmt::format("mesh file '{}' is not a regular file", name));
 
   const std::string ext = lower_extension(file);
+  check_text_encoding(file);
   check_declared_counts(file);
   check_gltf_data(file);
 
