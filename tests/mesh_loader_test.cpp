@@ -346,6 +346,13 @@ TEST_F(MeshLoader, Utf16TextFilesAreRefusedSayingHowToConvertThem) {
   }
   write("square.obj", square);
   EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "square.obj"})")).mesh().triangle_count(), 3u);
+  // A binary STL's free-form header may start with those bytes: it is no text.
+  std::string stl = "\xFF\xFE" + std::string(78, 'x') + std::string("\x01\0\0\0", 4);
+  const float facet[12] = {0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0};
+  stl.append(reinterpret_cast<const char*>(facet), sizeof facet);
+  stl += std::string(2, '\0');
+  write("binary.stl", stl);
+  EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "binary.stl"})")).mesh().triangle_count(), 1u);
 }
 
 // glTF 2.0 data written here: a square of 4 vertices (floats, bytes 0-47) and

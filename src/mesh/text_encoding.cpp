@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdint>
 #include <fstream>
 #include <string>
 
@@ -24,6 +25,18 @@ void check_text_encoding(const std::filesystem::path& file) {
   else if (got >= 2 && bom[0] == 0xFF && bom[1] == 0xFE) encoding = "UTF-16LE";
   else if (got >= 2 && bom[0] == 0xFE && bom[1] == 0xFF) encoding = "UTF-16BE";
   if (!encoding) return;
+  // A binary STL's 80-byte header is free-form: one whose size fits its
+  // triangle count (84 + 50 n bytes) is not text, whatever its first bytes.
+  if (ext == ".stl") {
+    unsigned char rest[80] = {};
+    in.read(reinterpret_cast<char*>(rest), 80);  // bytes 4 to 83: the count is at 80
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(file, ec);
+    if (!ec && in.gcount() == 80) {
+      const std::uintmax_t count = rest[76] | rest[77] << 8 | rest[78] << 16 | std::uintmax_t{rest[79]} << 24;
+      if (size == 84 + 50 * count) return;
+    }
+  }
   throw MeshImportError(fmt::format(
       "mesh file '{}' is {} text (it starts with a {} byte-order mark), which assimp does not read in this format; "
       "convert it to UTF-8 (for example: iconv -f {} -t UTF-8 IN > OUT, which drops the mark)",
