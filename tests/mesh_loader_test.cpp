@@ -468,6 +468,18 @@ TEST_F(MeshLoader, GltfDataMustHoldWhatTheJsonDeclares) {
     EXPECT_NE(e.find("lines.gltf" + what), std::string::npos) << e;
   }
 
+  // Buffer files are read only as far as they are declared, and only if regular.
+  for (const auto& [uri, what] : std::vector<std::pair<std::string, std::string>>{
+           {"/dev/zero", "buffer 0's file '/dev/zero' is not a regular file"},
+           {".", "is not a regular file"},
+           {"missing.bin", "missing.bin' does not exist"},
+           {"%00.bin", "buffer 0's uri names a NUL character (%00)"}}) {
+    SCOPED_TRACE(uri);
+    write("uri.gltf", json_of({}, 60, R"(, "uri": ")" + uri + "\""));
+    const std::string e = error_of(R"({"type": "mesh", "file": "uri.gltf"})");
+    EXPECT_NE(e.find(what), std::string::npos) << e;
+  }
+
   const std::string e = errors_of({}, 100).back();
   EXPECT_NE(e.find("quad.glb': its binary chunk (160 bytes) runs past the end of the file ("),
             std::string::npos) << e;

@@ -22,14 +22,21 @@ constexpr u64 kGlbMagic = 0x46546C67;   // "glTF"
 constexpr u64 kJsonChunk = 0x4E4F534A;  // "JSON"
 constexpr u64 kBinChunk = 0x004E4942;   // "BIN\0"
 
+// A .glb's chunks have 32-bit lengths; no real buffer is larger.
+constexpr u64 kLargestBuffer = u64{1} << 32;
+
 // Thrown inside the walk for what it does not understand: assimp judges those.
 struct LeaveToAssimp {};
 
+// The whole of a regular file (the .gltf or .glb itself); nullopt when it
+// cannot be read, which assimp will then report.
 std::optional<std::string> read_all(const std::filesystem::path& file) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (ec) return std::nullopt;
   std::ifstream in(file, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) return std::nullopt;
+  std::string data(static_cast<std::size_t>(size), '\0');
+  if (!in.read(data.data(), static_cast<std::streamsize>(size))) return std::nullopt;
   return data;
 }
 
@@ -252,10 +259,26 @@ class GltfWalk {
       if (!decoded) refuse(fmt::format("buffer {}'s data URI is not base64", b));
       data = *decoded, source = "its data URI";
     } else {
-      const std::filesystem::path path = file_.parent_path() / percent_decoded(text);
-      auto read = read_all(path);
-      if (!read) refuse(fmt::format("buffer {}'s file '{}' cannot be read", b, path.string()));
-      data = std::move(*read), source = fmt::format("its file '{}'", path.string());
+      // Only the bytes the buffer declares are read, and only from a regular
+      // file: a uri naming /dev/zero or a huge file must not be read whole.
+      const std::string name = percent_decoded(text);
+      if (name.find('\0') != std::string::npos) refuse(fmt::format("buffer {}'s uri names a NUL character (%00)", b));
+      const std::filesystem::path path = file_.parent_path() / name;
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(path, ec))
+        refuse(fmt::format("buffer {}'s file '{}' {}", b, path.string(),
+                           std::filesystem::exists(path, ec) ? "is not a regular file" : "does not exist"));
+      const std::uintmax_t size = std::filesystem::file_size(path, ec);
+      if (ec) refuse(fmt::format("buffer {}'s file '{}' cannot be read", b, path.string()));
+      source = fmt::format("its file '{}'", path.string());
+      if (declared > kLargestBuffer)
+        refuse(fmt::format("buffer {} declares {} bytes, more than the 4 GiB a buffer may hold here", b, declared));
+      if (size < declared)
+        refuse(fmt::format("buffer {} declares {} bytes, but {} holds only {}", b, declared, source, size));
+      std::ifstream in(path, std::ios::binary);
+      data.resize(static_cast<std::size_t>(declared));
+      if (!in.read(data.data(), static_cast<std::streamsize>(declared)))
+        refuse(fmt::format("buffer {}'s file '{}' cannot be read", b, path.string()));
     }
     if (data.size() < declared)
       refuse(fmt::format("buffer {} declares {} bytes, but {} holds only {}", b, declared, source, data.size()));
