@@ -135,6 +135,10 @@ TEST_F(Cli, BadUsageExitsTwoAndWritesNothing) {
   const Result threads = run("render " + scene.string() + " -o x.png --threads many");
   EXPECT_EQ(threads.code, 2);
   EXPECT_NE(threads.err.find("--threads: 'many' is not a number"), std::string::npos) << threads.err;
+  // TBB's arena crashed (SIGSEGV) when asked for some 70,000 threads.
+  const Result many = run("render " + scene.string() + " -o x.png --threads 100000");
+  EXPECT_EQ(many.code, 2);
+  EXPECT_NE(many.err.find("--threads: must be from 1 to 1024, got 100000"), std::string::npos) << many.err;
   EXPECT_EQ(run("--help").code, 0);
   EXPECT_EQ(files(), (std::vector<std::string>{"s.json", "stderr.txt", "stdin.txt", "stdout.txt"}));
 }

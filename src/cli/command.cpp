@@ -89,6 +89,12 @@ const CLI::Validator& positive_number() {
   return check;
 }
 
+const CLI::Validator& thread_count() {
+  static const CLI::Validator check =
+      number_check([](double v) { return v >= 1 && v <= kMaxThreads; }, "from 1 to 1024", "1..1024");
+  return check;
+}
+
 const CLI::Validator& non_negative_number() {
   static const CLI::Validator check = number_check([](double v) { return v >= 0; }, "0 or more", "NONNEGATIVE");
   return check;

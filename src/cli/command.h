@@ -43,6 +43,9 @@ Subcommand add_voxelize_command(CLI::App& parent);                     // voxeli
 // own print their range with 300 digits): "--width: must be greater than 0, got 0".
 const CLI::Validator& positive_number();
 const CLI::Validator& non_negative_number();
+// --threads: 1 to kMaxThreads (TBB's arena crashed at some 70,000).
+inline constexpr int kMaxThreads = 1024;
+const CLI::Validator& thread_count();
 
 // Options every scene-reading command shares.
 struct SceneArgs {

@@ -84,7 +84,7 @@ Subcommand add_render_command(CLI::App& parent, int argc, char** argv) {
   app->add_option("--width", args->width, "Override film/width (pixels)")->check(positive_number());
   app->add_option("--height", args->height, "Override film/height (pixels)")->check(positive_number());
   app->add_option("--spp", args->spp, "Override film/spp (samples per pixel)")->check(positive_number());
-  app->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(positive_number());
+  app->add_option("--threads", args->threads, "Worker threads, 1 to 1024 (default: all cores)")->check(thread_count());
   app->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary line");
   app->add_flag("--write-partial", args->write_partial,
                 "On Ctrl-C or SIGTERM, write the tiles finished so far (marked \"deflect:partial\" in the file's "

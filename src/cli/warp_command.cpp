@@ -151,7 +151,7 @@ Subcommand add_warp_command(CLI::App& parent, int argc, char** argv) {
   app->add_option("--png-level", args->png_level, "zlib level for PNG output, 0 (none) to 9 (smallest); default 1")
       ->check(CLI::Range(0, 9));
   add_max_memory_option(*app, args->max_memory);
-  app->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(positive_number());
+  app->add_option("--threads", args->threads, "Worker threads, 1 to 1024 (default: all cores)")->check(thread_count());
   app->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
   const std::string command_line = joined_command_line(argc, argv);
   return {app, [args, command_line] { return run_warp(*args, command_line); }};

@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <memory>
@@ -111,7 +112,10 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
     progress.advance();
   };
 
-  const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+  // More threads than cores only compete for them (and TBB warns that it
+  // ignores the request); its arena crashed when asked for some 70,000.
+  const int cores = tbb::this_task_arena::max_concurrency();
+  const int threads = options.threads > 0 ? std::min(options.threads, cores) : cores;
   tbb::task_arena arena(threads);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
