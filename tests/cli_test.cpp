@@ -143,6 +143,13 @@ TEST_F(Cli, BadUsageExitsTwoAndWritesNothing) {
   EXPECT_EQ(files(), (std::vector<std::string>{"s.json", "stderr.txt", "stdin.txt", "stdout.txt"}));
 }
 
+// A scene is read up to a cap: /dev/zero as the scene used to fill the memory.
+TEST_F(Cli, EndlessSceneFilesAreRefusedAtTheCap) {
+  const Result r = run("validate /dev/zero");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("/dev/zero: error: scene file is larger than 256 MiB"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, FailedRenderLeavesEarlierOutputUntouched) {
   const fs::path out = write("keep.png", "previous image");
   const auto bad = write("bad.json", R"({"film": {"width": 0}})");

@@ -150,7 +150,17 @@ JsonDocument JsonDocument::load(const std::filesystem::path& path) {
     fail_at({name}, std::string("cannot open scene file (") +
                         (err != 0 ? std::strerror(err) : "unknown reason") + ")");
   }
-  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  // Read in blocks up to a cap: a scene holds settings and names of data
+  // files, and even a million inline deflectors take about 100 MB; without a
+  // cap, /dev/zero given as the scene filled the memory.
+  constexpr std::size_t kMostBytes = std::size_t{256} << 20;
+  std::string text;
+  char block[1 << 16];
+  while (in.read(block, sizeof block) || in.gcount() > 0) {
+    text.append(block, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMostBytes)
+      fail_at({name}, "scene file is larger than 256 MiB (scenes name their meshes and volumes; they do not hold them)");
+  }
   if (in.bad()) fail_at({name}, "cannot read scene file (read error)");
   return parse(std::move(text), name);
 }
