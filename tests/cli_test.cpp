@@ -143,6 +143,16 @@ TEST_F(Cli, BadUsageExitsTwoAndWritesNothing) {
   EXPECT_EQ(files(), (std::vector<std::string>{"s.json", "stderr.txt", "stdin.txt", "stdout.txt"}));
 }
 
+// Writing over the file a command reads is refused, by any name for it.
+TEST_F(Cli, OutputThatIsTheInputIsRefused) {
+  const auto scene = write("scene.png", kGood);  // a scene file under an image's name
+  const Result r = run("render " + scene.string() + " -o " + (dir_ / "." / "scene.png").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("error: the output is the scene file itself"), std::string::npos) << r.err;
+  std::ifstream in(scene);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), kGood);
+}
+
 // A scene is read up to a cap: /dev/zero as the scene used to fill the memory.
 TEST_F(Cli, EndlessSceneFilesAreRefusedAtTheCap) {
   const Result r = run("validate /dev/zero");

@@ -26,6 +26,10 @@ struct BakeArgs {
 int run_bake(const BakeArgs& args, const std::string& command_line) {
   const std::filesystem::path output(args.output);
   if (const int code = check_output_path(args.output, [](const auto& p) { (void)mesh_format_for(p); })) return code;
+  if (would_overwrite(output, args.scene.scene)) {
+    std::cerr << args.output << ": error: the output is the scene file itself; choose another output\n";
+    return kExitUsage;
+  }
   return report_errors([&] {
     const LoadedScene loaded = load_scene(args.scene.scene, args.scene.load_options());
     for (const auto& w : loaded.warnings) std::cerr << w << "\n";

@@ -50,6 +50,11 @@ void add_max_memory_option(CLI::App& app, std::uint64_t& bytes) {
       ->type_name("SIZE");
 }
 
+bool would_overwrite(const std::filesystem::path& output, const std::filesystem::path& input) {
+  std::error_code ec;
+  return std::filesystem::equivalent(output, input, ec) && !ec;
+}
+
 int check_output_path(const std::string& output,
                       const std::function<void(const std::filesystem::path&)>& check_format) {
   const std::filesystem::path path(output);

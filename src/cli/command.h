@@ -68,6 +68,9 @@ void add_max_memory_option(CLI::App& app, std::uint64_t& bytes);
 // unknown extension (exit 2); a missing folder is bad input (exit 1). Returns 0
 // when the path is usable, else the exit code, after printing the message.
 int check_output_path(const std::string& output, const std::function<void(const std::filesystem::path&)>& check_format);
+// Whether writing `output` would replace the file `input` (the same file by
+// any name): a command must not overwrite what it reads.
+bool would_overwrite(const std::filesystem::path& output, const std::filesystem::path& input);
 
 // Runs `body`, turning input errors into a message and exit code 1.
 int report_errors(const std::function<int()>& body);

@@ -32,6 +32,10 @@ const char* signal_name(int signal) { return signal == SIGINT ? "SIGINT" : signa
 int run_render(const RenderArgs& args, const std::string& command_line) {
   const std::filesystem::path output(args.output);
   if (const int code = check_output_path(args.output, [](const auto& p) { (void)image_format_for(p); })) return code;
+  if (would_overwrite(output, args.scene.scene)) {
+    std::cerr << args.output << ": error: the output is the scene file itself; choose another output\n";
+    return kExitUsage;
+  }
   install_interrupt_handlers();
   return report_errors([&] {
     LoadOptions options = args.scene.load_options();

@@ -26,6 +26,10 @@ struct VoxelizeArgs {
 
 int run_voxelize(const VoxelizeArgs& args) {
   const std::filesystem::path output(args.output);
+  if (would_overwrite(output, args.scene.scene)) {
+    std::cerr << fmt::format("{}: error: the output is the scene file itself; choose another output\n", args.output);
+    return kExitUsage;
+  }
   if (output.extension() != ".nrrd") {
     std::cerr << fmt::format("{}: error: the output must be a .nrrd file\n", args.output);
     return kExitUsage;

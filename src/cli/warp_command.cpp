@@ -39,6 +39,10 @@ WarpJob usage_checked_job(const WarpArgs& args) {
   WarpJob job;
   job.input = args.input;
   job.output = args.output;
+  for (const std::string& read : {args.input, args.scene})
+    if (!read.empty() && would_overwrite(job.output, read))
+      throw UsageError(fmt::format("{}: the output is the {} itself; choose another output", args.output,
+                                   read == args.input ? "input image" : "scene file"));
   const auto format = output_format_for(job.output);
   if (!format)
     throw UsageError(fmt::format("{}: unsupported output format '{}' (use {})", args.output,
