@@ -14,6 +14,8 @@
 namespace deflect {
 
 inline constexpr int kMaxFilmSide = 65536;
+// 2^28 pixels: 5 GiB of film, and the most the image writers are asked to take.
+inline constexpr double kMaxFilmPixels = 268435456.0;
 // What one pixel of film costs while rendering and writing: float RGBA plus the 8-bit copy.
 inline constexpr double kFilmBytesPerPixel = 4 * sizeof(float) + 4;
 inline constexpr int kMaxSpp = 65536;
@@ -25,7 +27,11 @@ inline void check_film_limits(const Film& f, const ObjectReader& r, std::uint64_
     fail_at(r.loc("width"), fmt::format("/film/width: {} is outside 1..{}", f.width, kMaxFilmSide));
   if (f.height < 1 || f.height > kMaxFilmSide)
     fail_at(r.loc("height"), fmt::format("/film/height: {} is outside 1..{}", f.height, kMaxFilmSide));
-  const double bytes = static_cast<double>(f.width) * f.height * kFilmBytesPerPixel;
+  const double pixels = static_cast<double>(f.width) * f.height;
+  if (pixels > kMaxFilmPixels)
+    fail_at(r.loc("width"), fmt::format("/film: {}x{} is {:.0f} pixels, more than 268435456 (2^28)", f.width, f.height,
+                                        pixels));
+  const double bytes = pixels * kFilmBytesPerPixel;
   if (const std::string excess = memory_excess(bytes, max_memory, fmt::format("a {}x{} film", f.width, f.height));
       !excess.empty())
     fail_at(r.loc("width"), "/film: " + excess);
