@@ -156,6 +156,28 @@ TEST_F(WarpCli, WritesAnAnimation) {
   EXPECT_EQ(in->spec().get_string_attribute("deflect:frame"), "1 of 3, gravity x 0.5");
 }
 
+// All frames or none: a frame that cannot be written leaves every earlier
+// file as it was (a failed third frame used to delete the first two).
+TEST_F(WarpCli, AFailedAnimationLeavesEarlierFilesAsTheyWere) {
+  std::ofstream(dir_ / "anim_0000.png") << "old 0";
+  std::ofstream(dir_ / "anim_0001.png") << "old 1";
+  fs::create_directory(dir_ / "anim_0002.png");
+  const auto before = files();
+  const Result r = run("in.ppm -o anim.png --frames 3 --deflector 12,8,2,0,6 -q");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("anim_0002.png: error: cannot replace it: it is not a file but a folder"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(files(), before) << "no temporary file left";
+  for (const char* name : {"anim_0000.png", "anim_0001.png"}) {
+    std::ifstream in(dir_ / name);
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), std::string("old ") + name[8]);
+  }
+  fs::remove(dir_ / "anim_0002.png");
+  EXPECT_EQ(run("in.ppm -o anim.png --frames 3 --deflector 12,8,2,0,6 -q").code, 0);
+  EXPECT_EQ(files(), (std::vector<std::string>{"anim_0000.png", "anim_0001.png", "anim_0002.png", "in.ppm"}));
+  EXPECT_GT(fs::file_size(dir_ / "anim_0000.png"), 5u) << "replaced by the new frame";
+}
+
 TEST_F(WarpCli, OutputsSayHowTheyWereMade) {
   write("s.json", R"({"deflectors": [{"center": [3, 4], "gravity": [1, 0], "radius": 5}]})");
   const std::string scene = R"({"deflectors":[{"center":[3.0,4.0],"gravity":[1.0,0.0],"radius":5.0},)"

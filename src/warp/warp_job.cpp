@@ -5,7 +5,10 @@
 #include <exception>
 #include <memory>
 #include <thread>
+#include <utility>
+#include <vector>
 
+#include "image/temporary_file.h"
 #include "scene/json/input_error.h"
 #include "warp/warp_engine.h"
 
@@ -51,6 +54,51 @@ void warp_frame(const PixelBuffer& in, PixelBuffer& out, RowProgress& in_ready, 
   // which the caller has (the reader's error), before the consequence.
   if (!warped) return;
   if (write_error) std::rethrow_exception(write_error);
+}
+
+// Renames every frame over its target, all or nothing: files the targets
+// held are moved aside first and put back if any rename fails (a failed
+// third frame used to delete the first two, with what they held before).
+// Targets that are not files are refused before anything moves.
+std::vector<std::filesystem::path> commit_all(std::vector<std::unique_ptr<FrameWriter>>& writers) {
+  namespace fs = std::filesystem;
+  for (const auto& w : writers) {
+    std::error_code ec;
+    const fs::file_status st = fs::symlink_status(w->target(), ec);
+    if (fs::exists(st) && !fs::is_regular_file(st) && !fs::is_symlink(st))
+      throw InputError(fmt::format("{}: error: cannot replace it: it is not a file{}", w->target().string(),
+                                   fs::is_directory(st) ? " but a folder" : ""));
+  }
+  std::vector<std::pair<fs::path, fs::path>> aside;  // target, where its old file waits
+  std::vector<fs::path> written;
+  const auto restore = [&] {
+    std::error_code ec;
+    for (const auto& p : written) fs::remove(p, ec);
+    for (const auto& [target, backup] : aside) fs::rename(backup, target, ec);
+  };
+  try {
+    for (const auto& w : writers) {
+      std::error_code ec;
+      if (!fs::exists(fs::symlink_status(w->target(), ec))) continue;
+      const fs::path backup = temporary_sibling(w->target());
+      fs::rename(w->target(), backup, ec);
+      if (ec)
+        throw InputError(fmt::format("{}: error: cannot replace the file ({})", w->target().string(), ec.message()));
+      aside.emplace_back(w->target(), backup);
+    }
+    for (auto& w : writers) {
+      w->commit();
+      written.push_back(w->target());
+    }
+  } catch (...) {
+    restore();
+    throw;
+  }
+  for (const auto& [target, backup] : aside) {
+    std::error_code ec;
+    fs::remove(backup, ec);
+  }
+  return written;
 }
 
 }  // namespace
@@ -111,18 +159,7 @@ WarpReport run_warp_job(const WarpJob& job) {
 
   // Everything is written: now rename, all or nothing.
   WarpReport report{reader.layout(), reader.alpha_added(), {}};
-  try {
-    for (auto& w : writers) {
-      w->commit();
-      report.written.push_back(w->target());
-    }
-  } catch (...) {
-    for (const auto& p : report.written) {
-      std::error_code ec;
-      std::filesystem::remove(p, ec);
-    }
-    throw;
-  }
+  report.written = commit_all(writers);
   return report;
 }
 
