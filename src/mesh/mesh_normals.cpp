@@ -1,6 +1,8 @@
 #include "mesh/mesh_normals.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -61,18 +63,31 @@ void generate_normals(TriangleMesh& mesh, double crease_degrees) {
   // Corners at one position with bit-identical normals share a vertex: the same
   // faces summed in the same order give the same bits.
   std::map<std::pair<std::uint32_t, std::array<double, 3>>, std::uint32_t> vertex_of;
+  // Each corner's weight once, and each normal once per position and face
+  // normal: a corner's normal depends on nothing else. The sum over a
+  // position's corners is quadratic in how many meet there; a fan of 20,000
+  // triangles around one vertex took 11 s when every corner summed anew.
+  std::vector<double> weight(nt * 3);
+  for (std::size_t c = 0; c < nt * 3; ++c) weight[c] = corner_angle(mesh, mesh.triangles[c / 3], static_cast<int>(c % 3));
+  // Keyed by the face normal's bits: a degenerate face's NaN must not compare equal to everything.
+  std::map<std::pair<std::uint32_t, std::array<std::uint64_t, 3>>, Vec3> normal_for;
   for (std::size_t c = 0; c < nt * 3; ++c) {
     const std::size_t t = c / 3;
     const std::uint32_t g = corner_group[c];
-    Vec3 n{};
-    for (std::uint32_t k = start[g]; k < start[g + 1]; ++k) {
-      const std::uint32_t other = members[k];
-      const Vec3& f = face[other / 3];
-      if (dot(f, face[t]) >= cos_crease)
-        n += f * corner_angle(mesh, mesh.triangles[other / 3], static_cast<int>(other % 3));
+    const std::array<std::uint64_t, 3> bits{std::bit_cast<std::uint64_t>(face[t][0]),
+                                            std::bit_cast<std::uint64_t>(face[t][1]),
+                                            std::bit_cast<std::uint64_t>(face[t][2])};
+    const auto [known, fresh] = normal_for.try_emplace({g, bits});
+    Vec3& n = known->second;
+    if (fresh) {
+      for (std::uint32_t k = start[g]; k < start[g + 1]; ++k) {
+        const std::uint32_t other = members[k];
+        const Vec3& f = face[other / 3];
+        if (dot(f, face[t]) >= cos_crease) n += f * weight[other];
+      }
+      n = length(n) > 0 ? normalize(n) : face[t];
+      if (!(length(n) > 0)) n = Vec3{{0, 0, 1}};  // a degenerate face alone at its position
     }
-    n = length(n) > 0 ? normalize(n) : face[t];
-    if (!(length(n) > 0)) n = Vec3{{0, 0, 1}};  // a degenerate face alone at its position
     const Vec3& p = mesh.positions[mesh.triangles[t][c % 3]];
     const auto [it, inserted] =
         vertex_of.try_emplace({g, n.v}, static_cast<std::uint32_t>(out.positions.size()));
