@@ -209,6 +209,16 @@ TEST(DeflectorField, OverlapListsMatchBruteForce) {
   }
 }
 
+// The overlap lists grow with the square of a pile's size (20,000 fields on
+// one spot took 1.9 GB): past the cap the field refuses to be built. n fields
+// on one spot overlap in n (n - 1) / 2 pairs.
+TEST(DeflectorField, PilesPastTheOverlapCapAreRefused) {
+  const std::vector<Deflector> pile(14, Deflector{{{0, 0, 0}}, {{0.1, 0, 0}}, 1.0});  // 91 pairs
+  EXPECT_EQ(DeflectorField(pile, 91).later_overlaps(0).size(), 13u);
+  EXPECT_THROW(DeflectorField(pile, 90), TooManyOverlaps);
+  EXPECT_EQ(DeflectorField::kMaxOverlaps, 20'000'000u);
+}
+
 TEST(DeflectorField, JacobianIsTheProductAlongTheChain) {
   std::mt19937_64 rng(9);
   const auto ds = random_field(rng, 40, 1.5);

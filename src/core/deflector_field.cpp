@@ -1,11 +1,12 @@
 #include "core/deflector_field.h"
 
 #include <algorithm>
+#include <string>
 
 namespace deflect {
 
 template <std::size_t N>
-DeflectorFieldN<N>::DeflectorFieldN(std::vector<DeflectorN<N>> deflectors)
+DeflectorFieldN<N>::DeflectorFieldN(std::vector<DeflectorN<N>> deflectors, std::size_t max_overlaps)
     : deflectors_(std::move(deflectors)),
       later_(deflectors_.size()),
       earlier_(deflectors_.size()) {
@@ -19,6 +20,7 @@ DeflectorFieldN<N>::DeflectorFieldN(std::vector<DeflectorN<N>> deflectors)
   bvh_ = BallBVH<N>(std::move(balls));
 
   // Overlap lists through the BVH: each field's box finds its candidates.
+  std::size_t pairs = 0;
   for (std::uint32_t i = 0; i < deflectors_.size(); ++i) {
     const auto& a = deflectors_[i];
     bvh_.for_each_overlapping_box(a.center - splat<N>(a.radius), a.center + splat<N>(a.radius),
@@ -29,8 +31,12 @@ DeflectorFieldN<N>::DeflectorFieldN(std::vector<DeflectorN<N>> deflectors)
                                     if (length_squared(a.center - b.center) <= reach * reach) {
                                       later_[i].push_back(j);
                                       earlier_[j].push_back(i);
+                                      ++pairs;
                                     }
                                   });
+    if (pairs > max_overlaps)
+      throw TooManyOverlaps("the deflectors' fields overlap in more than " + std::to_string(max_overlaps) +
+                            " pairs (fields piled on one another; merge them into fewer, stronger ones)");
   }
   for (auto& l : later_) std::sort(l.begin(), l.end());
   for (auto& e : earlier_) std::sort(e.begin(), e.end(), std::greater<>());

@@ -5,6 +5,7 @@
 // (and the mirror list of earlier ones, for the inverse).
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include "core/ball_bvh.h"
@@ -13,13 +14,24 @@
 
 namespace deflect {
 
+// Thrown when the fields overlap in more pairs than a field keeps: the lists
+// grow with the square of how many fields meet (20,000 fields on one spot took
+// 1.9 GB), and a point in such a pile is moved by all of them anyway.
+struct TooManyOverlaps : std::length_error {
+  using std::length_error::length_error;
+};
+
 template <std::size_t N>
 class DeflectorFieldN {
  public:
   static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  // 20 million pairs: 160 MB of lists. A million scattered fields meeting ten
+  // others each stay well within it.
+  static constexpr std::size_t kMaxOverlaps = 20'000'000;
 
   DeflectorFieldN() = default;
-  explicit DeflectorFieldN(std::vector<DeflectorN<N>> deflectors);
+  // Throws TooManyOverlaps past max_overlaps overlapping pairs.
+  explicit DeflectorFieldN(std::vector<DeflectorN<N>> deflectors, std::size_t max_overlaps = kMaxOverlaps);
 
   const std::vector<DeflectorN<N>>& deflectors() const { return deflectors_; }
   std::size_t size() const { return deflectors_.size(); }

@@ -182,7 +182,11 @@ LoadedScene build(JsonDocument& doc, const std::filesystem::path& base_dir, cons
   s.camera = read_camera(doc);
   s.film = read_film(doc, options.max_memory);
   s.lights = read_lights(doc, s.camera);
-  s.field = DeflectorField(read_deflectors(doc, options, loaded.warnings));
+  try {
+    s.field = DeflectorField(read_deflectors(doc, options, loaded.warnings));
+  } catch (const TooManyOverlaps& e) {
+    fail_at(doc.location("/deflectors"), std::string("/deflectors: ") + e.what());
+  }
   s.objects = read_objects(doc, base_dir, &s.volumes, options.max_memory);
   loaded.json = doc.json().dump();
   return loaded;
