@@ -41,6 +41,8 @@ Camera read_camera(const JsonDocument& doc) {
   r.finish();
   const Vec3 f = c.look_at - c.position;
   if (!(length(f) > 0)) fail_at(r.loc("look_at"), "/camera: position and look_at coincide");
+  if (!std::isfinite(length(f)))
+    fail_at(r.loc("position"), "/camera: position and look_at are too far apart (their distance overflows)");
   if (!(length(cross(normalize(f), normalize(c.up))) > 1e-9))
     fail_at(r.loc("up"), "/camera/up: must not be parallel to the viewing direction");
   return c;

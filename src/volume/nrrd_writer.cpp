@@ -7,6 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "core/located_error.h"
 #include "image/temporary_file.h"
 #include "volume/scalar_type.h"
 
@@ -14,25 +15,28 @@ namespace deflect {
 
 void write_nrrd(const VolumeGrid& grid, const std::filesystem::path& target, const std::string& content) {
   const Affine3& m = grid.index_to_world();
-  const auto axis = [&](int c) { return fmt::format("({:.17g},{:.17g},{:.17g})", m.linear(0, c), m.linear(1, c), m.linear(2, c)); };
+  const auto axis = [&](int c) {
+    return fmt::format("({:.17g},{:.17g},{:.17g})", m.linear(0, c), m.linear(1, c), m.linear(2, c));
+  };
   std::string header = "NRRD0004\n# written by deflect\n";
   if (!content.empty()) header += "content: " + content + "\n";
   header += fmt::format("type: float\ndimension: 3\nspace: 3D-right-handed\nsizes: {} {} {}\n", grid.size()[0],
                         grid.size()[1], grid.size()[2]);
-  header += fmt::format("space directions: {} {} {}\nspace origin: ({:.17g},{:.17g},{:.17g})\n", axis(0), axis(1), axis(2),
-                        m.offset[0], m.offset[1], m.offset[2]);
+  header += fmt::format("space directions: {} {} {}\nspace origin: ({:.17g},{:.17g},{:.17g})\n", axis(0), axis(1),
+                        axis(2), m.offset[0], m.offset[1], m.offset[2]);
   header += "kinds: domain domain domain\nendian: little\nencoding: gzip\n\n";
 
   TemporaryFile out(target);
   {
     std::FILE* f = std::fopen(out.path().c_str(), "wb");
-    if (!f) throw std::runtime_error(fmt::format("{}: cannot write: {}", target.string(), std::strerror(errno)));
+    if (!f) throw LocatedError(fmt::format("{}: error: cannot write: {}", target.string(), std::strerror(errno)));
     const bool ok = std::fwrite(header.data(), 1, header.size(), f) == header.size();
-    if (std::fclose(f) != 0 || !ok) throw std::runtime_error(fmt::format("{}: cannot write the header", target.string()));
+    if (std::fclose(f) != 0 || !ok)
+      throw LocatedError(fmt::format("{}: error: cannot write the header", target.string()));
   }
   // A gzip member appended after the text header, as NRRD's "encoding: gzip" expects.
   gzFile gz = gzopen(out.path().c_str(), "ab");
-  if (!gz) throw std::runtime_error(fmt::format("{}: cannot write the data", target.string()));
+  if (!gz) throw LocatedError(fmt::format("{}: error: cannot write the data", target.string()));
   const std::vector<float>& values = grid.values();
   std::vector<unsigned char> chunk;
   bool ok = true;
@@ -47,7 +51,7 @@ void write_nrrd(const VolumeGrid& grid, const std::filesystem::path& target, con
     }
     ok = gzwrite(gz, chunk.data(), static_cast<unsigned>(chunk.size())) == static_cast<int>(chunk.size());
   }
-  if (gzclose(gz) != Z_OK || !ok) throw std::runtime_error(fmt::format("{}: cannot write the data", target.string()));
+  if (gzclose(gz) != Z_OK || !ok) throw LocatedError(fmt::format("{}: error: cannot write the data", target.string()));
   out.commit();
 }
 

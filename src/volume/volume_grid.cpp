@@ -18,7 +18,10 @@ Affine3 Affine3::inverse() const {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) scale = std::max(scale, std::abs(linear(r, c)));
   if (!(std::abs(det) > 1e-12 * scale * scale * scale) || !std::isfinite(det))
-    throw std::invalid_argument("the voxel-to-world matrix is singular");
+    throw std::invalid_argument(
+        std::isfinite(det) ? "the voxel-to-world matrix is singular or too badly conditioned to invert (its columns, "
+                             "the voxel axes, are parallel or differ in length by a factor of a million or more)"
+                           : "the voxel-to-world matrix is too large to invert (its spacing or axes overflow)");
   const Mat3& m = linear;
   Affine3 inv;
   inv.linear(0, 0) = (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) / det;
@@ -39,7 +42,8 @@ VolumeGrid::VolumeGrid(GridSize size, std::vector<float> values, const Affine3& 
   for (std::int64_t n : size_)
     if (n < 2 || n > std::numeric_limits<int>::max()) throw std::invalid_argument("every side needs 2 or more voxels");
   if (static_cast<std::uint64_t>(size_[0]) * static_cast<std::uint64_t>(size_[1]) *
-          static_cast<std::uint64_t>(size_[2]) != values_.size())
+          static_cast<std::uint64_t>(size_[2]) !=
+      values_.size())
     throw std::invalid_argument("the voxel count does not match the grid size");
   world_to_index_ = index_to_world_.inverse();
   voxel_length_ = std::cbrt(std::abs(index_to_world_.determinant()));

@@ -218,7 +218,7 @@ SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, 
   options.max_bytes = max_memory;
   if (r.has("max_memory_mb")) {
     const double memory_mb = r.number("max_memory_mb", 0);
-    if (!(memory_mb > 0) || memory_mb > 1e12) r.fail("max_memory_mb", "must be a positive number of MiB");
+    if (!(memory_mb > 0) || memory_mb > 1e12) r.fail("max_memory_mb", "must be a positive number of MiB, at most 1e12");
     options.max_bytes = static_cast<std::uint64_t>(memory_mb * (1 << 20));
   }
 
