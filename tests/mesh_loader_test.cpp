@@ -242,6 +242,15 @@ TEST_F(MeshLoader, TruncatedAsciiPlyAndOffAndStrayOffIndicesAreRefused) {
   write("short.ply", ply_header + ply_vertices + "3 0 1 2\n");
   write("stray.ply", ply_header + ply_vertices + "3 0 1 2\n3 0 2 4\n");
   write("cut.ply", ply_header + ply_vertices + "3 0 1\n3 0 2 3\n");
+  // Headers assimp misreported ("Vertices should be declared before faces", "mIndices[0] is out of range").
+  const auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string h = ply_header;
+    h.replace(h.find(from), from.size(), to);
+    return h + ply_vertices + "3 0 1 2\n3 0 2 3\n";
+  };
+  write("middle.ply", replaced("format ascii", "format binary_middle_endian"));
+  write("quad.ply", replaced("property float y", "property quad y"));
+  write("minus.ply", replaced("element vertex 4", "element vertex -4"));
   // Two vertex elements: assimp wrote the second into the first one's arrays.
   write("twice.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nelement vertex 4\nproperty float x\n"
                      "property float y\nproperty float z\nelement face 2\nproperty list uchar int vertex_indices\n"
@@ -263,6 +272,9 @@ TEST_F(MeshLoader, TruncatedAsciiPlyAndOffAndStrayOffIndicesAreRefused) {
       {"stray.ply", "': face 2 refers to vertex 4, but the file has 4 vertices (0 to 3)"},
       {"cut.ply", "': face element 1 is cut short (it reads \"3 0 1\")"},
       {"twice.ply", "' is a PLY file whose header declares element \"vertex\" twice"},
+      {"middle.ply", "' is a PLY file of format \"binary_middle_endian\", which PLY does not have"},
+      {"quad.ply", "' is a PLY file whose property \"y\" of element \"vertex\" has a type PLY does not have"},
+      {"minus.ply", "' is a PLY file whose element \"vertex\" has a count of \"-4\", which is not a whole number"},
       {"short.off", "' declares 4 vertices and 2 faces but holds only 3 lines of data (truncated)"},
       {"stray.off", "': face 2 refers to vertex 4, but the file has 4 vertices (0 to 3)"},
       {"text.off", "': face 2 is not a vertex count and that many vertex indices (it reads \"    <library_cameras>\")"},
@@ -458,6 +470,7 @@ TEST_F(MeshLoader, GltfDataMustHoldWhatTheJsonDeclares) {
       {R"({"mode": 5, "attributes": {"POSITION": 0}})",
        "': mesh 0 (primitive 0): its 1 vertices are too few for a triangle strip (3 at least)"},
       {R"({"attributes": {"NORMAL": 0}})", "': mesh 0 (primitive 0) has no POSITION attribute"},
+      {R"({"mode": 99, "attributes": {"POSITION": 0}})", "': mesh 0 (primitive 0): mode 99 is not a glTF primitive mode"},
   };
   for (const auto& [primitive, what] : lines) {
     SCOPED_TRACE(primitive);

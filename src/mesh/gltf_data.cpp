@@ -152,7 +152,7 @@ class GltfWalk {
     // Points and lines are dropped after reading, but assimp reads them
     // first: a line strip of no vertices made it ask for 64 GB (0 - 1 lines).
     const u64 mode = count_at(primitive, "mode", 4);
-    if (mode > 6) return;
+    if (mode > 6) refuse(fmt::format("{}: mode {} is not a glTF primitive mode (0 to 6)", where, mode));
     if (primitive.contains("extensions")) return;  // compressed (Draco) data are not read here
     const auto attributes = primitive.find("attributes");
     if (attributes == primitive.end() || !attributes->is_object()) refuse(fmt::format("{} has no attributes", where));
@@ -210,11 +210,16 @@ class GltfWalk {
     static const std::map<u64, u64> kComponentBytes{{5120, 1}, {5121, 1}, {5122, 2}, {5123, 2}, {5125, 4}, {5126, 4}};
     static const std::map<std::string, u64> kComponents{{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4},
                                                         {"MAT2", 4},   {"MAT3", 9}, {"MAT4", 16}};
-    const auto component = kComponentBytes.find(count_at(accessor, "componentType"));
+    const u64 component_type = count_at(accessor, "componentType");
+    const auto component = kComponentBytes.find(component_type);
+    if (component == kComponentBytes.end())
+      refuse(fmt::format("{}: accessor {} has componentType {}, which glTF does not have", where, a, component_type));
     const auto type = accessor.find("type");
-    if (component == kComponentBytes.end() || type == accessor.end() || !type->is_string()) throw LeaveToAssimp{};
+    if (type == accessor.end() || !type->is_string()) throw LeaveToAssimp{};
     const auto components = kComponents.find(type->get<std::string>());
-    if (components == kComponents.end()) throw LeaveToAssimp{};
+    if (components == kComponents.end())
+      refuse(fmt::format("{}: accessor {} has type \"{}\", which glTF does not have", where, a,
+                         type->get<std::string>()));
     const u64 bytes_per_element = component->second * components->second;
     const u64 count = count_at(accessor, "count");
     const u64 accessor_offset = count_at(accessor, "byteOffset", 0);

@@ -36,6 +36,14 @@ std::optional<unsigned long long> parse_count(const std::string& token, bool& ov
   return value;
 }
 
+// A header line for an error message: 80 characters at most, bytes that are
+// not printable ASCII as '?'.
+std::string printable(const std::string& line) {
+  std::string out;
+  for (const char c : line.substr(0, 80)) out += c >= ' ' && c <= '~' ? c : '?';
+  return line.size() > 80 ? out + "..." : out;
+}
+
 [[noreturn]] void refuse(const std::filesystem::path& file, const std::string& what, std::uintmax_t size) {
   throw MeshImportError(fmt::format("mesh file '{}' declares {} but is only {} bytes long (a broken header)",
                                     file.string(), what, size));
@@ -99,8 +107,12 @@ void check_ply(const std::filesystem::path& file, const std::string& start, std:
       std::string f;
       words >> f;
       if (f == "ascii") format = PlyFormat::Ascii;
-      if (f == "binary_little_endian") format = PlyFormat::BinaryLittleEndian;
-      if (f == "binary_big_endian") format = PlyFormat::BinaryBigEndian;
+      else if (f == "binary_little_endian") format = PlyFormat::BinaryLittleEndian;
+      else if (f == "binary_big_endian") format = PlyFormat::BinaryBigEndian;
+      else  // assimp said "Validation failed: aiMesh::mFaces[0]::mIndices[0] is out of range"
+        throw MeshImportError(fmt::format("mesh file '{}' is a PLY file of format \"{}\", which PLY does not have "
+                                          "(ascii, binary_little_endian or binary_big_endian)",
+                                          file.string(), f));
     } else if (word == "element") {
       Element e;
       words >> e.name >> e.count;
@@ -127,6 +139,12 @@ void check_ply(const std::filesystem::path& file, const std::string& start, std:
         p.type = PlyType::named(type);
       }
       words >> p.name;
+      // Types PLY does not have: assimp said "Vertices should be declared before faces".
+      for (const PlyType* t : {&p.type, p.list ? &p.count_type : &p.type})
+        if (t->bytes == 0)
+          throw MeshImportError(fmt::format("mesh file '{}' is a PLY file whose property \"{}\" of element \"{}\" has "
+                                            "a type PLY does not have (it reads \"{}\")",
+                                            file.string(), p.name, elements.back().name, printable(line)));
       const unsigned bytes = p.list ? p.count_type.bytes : p.type.bytes;
       elements.back().min_bytes += format == PlyFormat::Ascii ? 2 : (bytes > 0 ? bytes : 1);
       elements.back().properties.push_back(p);
@@ -144,6 +162,10 @@ void check_ply(const std::filesystem::path& file, const std::string& start, std:
   for (const Element& e : elements) {
     bool overflow = false;
     const auto count = parse_count(e.count, overflow);
+    if (!count && !overflow)  // assimp said "Vertices should be declared before faces"
+      throw MeshImportError(fmt::format("mesh file '{}' is a PLY file whose element \"{}\" has a count of \"{}\", "
+                                        "which is not a whole number",
+                                        file.string(), e.name, e.count));
     if (overflow || (count && e.min_bytes > 0 && *count > size / e.min_bytes))
       refuse(file, fmt::format("{} {} elements", e.count, e.name), size);
     if (count) needed += *count * e.min_bytes;
