@@ -131,6 +131,9 @@ TEST(JsonDocument, SyntaxErrorsGiveLineAndColumn) {
   // Unterminated comment.
   EXPECT_NE(error_of([] { JsonDocument::parse("{ /* no end", "x.json"); }).find("x.json:1:"),
             std::string::npos);
+  // The reader stopped at a NUL as at the end: what followed it was never read.
+  EXPECT_EQ(error_of([] { JsonDocument::parse(std::string("{}\n \0garbage", 12), "x.json"); }),
+            "x.json:2:2: error: a NUL byte: a scene is JSON text");
 }
 
 TEST(JsonDocument, LoadReadsFileAndReportsMissingFile) {

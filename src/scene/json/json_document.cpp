@@ -116,6 +116,12 @@ JsonDocument JsonDocument::parse(std::string text, std::string file_name) {
   doc.file_name_ = std::move(file_name);
   doc.origins_.push_back(doc.file_name_);
 
+  // The JSON reader stops at a NUL byte as at the end of the text, so a
+  // scene followed by a NUL and anything at all was accepted.
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos) {
+    const TextPos at = position_at(text, nul);
+    fail_at({doc.file_name_, at.line, at.column}, "a NUL byte: a scene is JSON text");
+  }
   if (const std::size_t deep = too_deep_at(text); deep != std::string_view::npos) {
     const TextPos at = position_at(text, deep);
     fail_at({doc.file_name_, at.line, at.column}, kTooDeep);
