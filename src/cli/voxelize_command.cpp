@@ -3,10 +3,12 @@
 // as gzip NRRD for a "volume" object's "file" or for other tools.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
 #include "cli/command.h"
+#include "core/ascii_lower.h"
 #include "scene/json/input_error.h"
 #include "scene/scene_loader.h"
 #include "volume/nrrd_writer.h"
@@ -30,7 +32,11 @@ int run_voxelize(const VoxelizeArgs& args) {
     std::cerr << fmt::format("{}: error: the output is the scene file itself; choose another output\n", args.output);
     return kExitUsage;
   }
-  if (output.extension() != ".nrrd") {
+  if (!std::isfinite(args.softness) || args.softness > 1e6) {
+    std::cerr << fmt::format("--softness: must be a finite number of voxels, at most 1e6, got {}\n", args.softness);
+    return kExitUsage;
+  }
+  if (ascii_lower(output.extension().string()) != ".nrrd") {  // any case, as render takes .PNG
     std::cerr << fmt::format("{}: error: the output must be a .nrrd file\n", args.output);
     return kExitUsage;
   }
@@ -43,6 +49,11 @@ int run_voxelize(const VoxelizeArgs& args) {
     const Shape& shape = *objects[static_cast<std::size_t>(args.object)].shape;
     if (!shape.has_signed_distance())
       throw InputError(fmt::format("{}: error: object {} has no inside (an open mesh?): it cannot be voxelized",
+                                   args.scene.scene, args.object));
+    const Bounds bounds = shape.bounds();
+    if (bounds.is_empty() || !std::isfinite(length(bounds.hi - bounds.lo)))
+      throw InputError(fmt::format("{}: error: object {} is unbounded (a plane?): the voxelize command needs a bounded "
+                                   "shape (a scene's voxelize source can cut one to a region, with \"min\" and \"max\")",
                                    args.scene.scene, args.object));
     VoxelizeSpec spec;
     spec.resolution = args.resolution;
