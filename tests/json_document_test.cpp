@@ -131,6 +131,9 @@ TEST(JsonDocument, SyntaxErrorsGiveLineAndColumn) {
   // Unterminated comment.
   EXPECT_NE(error_of([] { JsonDocument::parse("{ /* no end", "x.json"); }).find("x.json:1:"),
             std::string::npos);
+  // A pointer's '~' escapes only 0 and 1 (RFC 6901).
+  EXPECT_EQ(error_of([] { JsonDocument::parse("{}", "x.json").apply_override("camera/~2=1"); }),
+            "--set camera/~2=1: error: 'camera/~2': '~' must be followed by 0 (for a ~ in a key) or 1 (for a /)");
   // The reader stopped at a NUL as at the end: what followed it was never read.
   EXPECT_EQ(error_of([] { JsonDocument::parse(std::string("{}\n \0garbage", 12), "x.json"); }),
             "x.json:2:2: error: a NUL byte: a scene is JSON text");

@@ -221,6 +221,9 @@ void JsonDocument::apply_override(const std::string& assignment) {
       fail_at(here, path.size() == begin ? std::string("missing path before '='")
                                          : "'" + path + "': empty path segment");
     }
+    for (std::size_t t = path.find('~', start); t < end; t = path.find('~', t + 2))
+      if (t + 1 >= end || (path[t + 1] != '0' && path[t + 1] != '1'))
+        fail_at(here, "'" + path + "': '~' must be followed by 0 (for a ~ in a key) or 1 (for a /)");
     tokens.push_back(unescape_pointer_token(std::string_view(path).substr(start, end - start)));
     ends.push_back(end);
     if (slash == std::string::npos) break;
