@@ -263,6 +263,8 @@ TEST_F(MeshLoader, TruncatedAsciiPlyAndOffAndStrayOffIndicesAreRefused) {
   write("empty_face.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n0\n");
   write("cut_face.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2\n");
   write("flat_vertex.off", "OFF\n4 2 0\n0 0 0\n1 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n");
+  // A counts line of one number: assimp crashed (SEGV) reading on.
+  write("one_count.off", "OFF\n4 \n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n");
   for (const char* file : {"whole.ply", "whole.off"}) {
     SCOPED_TRACE(file);
     EXPECT_EQ(mesh_of(load(std::string(R"({"type": "mesh", "file": ")") + file + "\"}")).mesh().triangle_count(), 2u);
@@ -281,6 +283,7 @@ TEST_F(MeshLoader, TruncatedAsciiPlyAndOffAndStrayOffIndicesAreRefused) {
       {"empty_face.off", "': face 2 is not a vertex count and that many vertex indices (it reads \"0\")"},
       {"cut_face.off", "': face 2 is not a vertex count and that many vertex indices (it reads \"3 0 2\")"},
       {"flat_vertex.off", "': vertex 2 is not three coordinates (it reads \"1 0\")"},
+      {"one_count.off", "': line 2 is not the OFF counts line \"vertices faces edges\" (it reads \"4\")"},
   };
   for (const auto& [file, what] : refused) {
     SCOPED_TRACE(file);

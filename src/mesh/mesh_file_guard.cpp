@@ -54,13 +54,14 @@ std::string printable(const std::string& line) {
 // the data of ASCII files are walked against the counts (off_body.h).
 void check_off(const std::filesystem::path& file, const std::string& start, std::uintmax_t size) {
   std::vector<std::string> tokens;
+  std::vector<std::size_t> line_of;  // the line each token is on
   std::size_t body = 0;  // where the line after the counts starts
   std::size_t k = 1;     // the token holding the vertex count
-  while (body < start.size()) {
+  for (std::size_t number = 1; body < start.size(); ++number) {
     const std::size_t end = std::min(start.find('\n', body), start.size());
     const std::string line = start.substr(body, end - body);
     std::istringstream words(line.substr(0, line.find('#')));
-    for (std::string w; words >> w;) tokens.push_back(w);
+    for (std::string w; words >> w;) tokens.push_back(w), line_of.push_back(number);
     body = end + 1;
     if (!tokens.empty()) {
       if (tokens[0].size() < 3 || tokens[0].compare(tokens[0].size() - 3, 3, "OFF") != 0) return;
@@ -72,6 +73,16 @@ void check_off(const std::filesystem::path& file, const std::string& start, std:
   if (tokens.size() < k + 2) return;
   bool overflow_v = false, overflow_f = false;
   const auto vertices = parse_count(tokens[k], overflow_v), faces = parse_count(tokens[k + 1], overflow_f);
+  // assimp reads the counts from one line and, when they are not counts,
+  // reads on regardless: the mesh fuzzer found a counts line of "8" alone
+  // that crashed it (SEGV).
+  if (line_of[k] != line_of[k + 1] || (!vertices && !overflow_v) || (!faces && !overflow_f)) {
+    std::string counts;
+    for (std::size_t t = k; t < tokens.size() && line_of[t] == line_of[k]; ++t) counts += (t > k ? " " : "") + tokens[t];
+    throw MeshImportError(fmt::format("mesh file '{}': line {} is not the OFF counts line \"vertices faces edges\" "
+                                      "(it reads \"{}\")",
+                                      file.string(), line_of[k], printable(counts)));
+  }
   if (overflow_v || (vertices && *vertices > size / 6)) refuse(file, tokens[k] + " vertices", size);
   if (overflow_f || (faces && *faces > size / 2)) refuse(file, tokens[k + 1] + " faces", size);
   if (!vertices || !faces || body > start.size()) return;
