@@ -12,7 +12,11 @@ namespace deflect::fuzz {
 Outcome scene(Input data) {
   const Split parts = split_at_nul(data);
   LoadOptions options;
-  options.max_memory = kMemoryBudget;
+  // Smaller than the other targets' budget: the seeds include the examples,
+  // and the MRI head's real volume (150 MB with its shading volume) took 86 s
+  // to load under ASan, past the 10 s timeout. Volume files have targets of
+  // their own; here it is refused by the budget, which is itself under test.
+  options.max_memory = kMemoryBudget / 8;
   std::string line;
   for (const std::uint8_t c : parts.tail) {
     if (c == '\n') {
