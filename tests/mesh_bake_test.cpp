@@ -127,6 +127,21 @@ TEST(MeshBake, StaysWithinTheToleranceOfTheTrueDeformedSurface) {
   }
 }
 
+// The teapot example and its bake, made once for the tests that check the
+// bake against the true deformed surface (the bake takes a good part of a second).
+struct BakedTeapot {
+  LoadedScene loaded;
+  std::vector<NamedMesh> baked;
+};
+const BakedTeapot& baked_teapot() {
+  static const BakedTeapot teapot = [] {
+    BakedTeapot t{load_scene(std::filesystem::path(DEFLECT_SOURCE_DIR) / "examples/teapot.json"), {}};
+    t.baked = bake_scene(t.loaded.scene, 4'000'000);
+    return t;
+  }();
+  return teapot;
+}
+
 // Every baked triangle faces the way the true deformed surface does at the
 // point it stands for: its corners map back (T_all) onto one source triangle,
 // found here by brute force from the centre of those points, and the deformed
@@ -135,13 +150,11 @@ TEST(MeshBake, StaysWithinTheToleranceOfTheTrueDeformedSurface) {
 // example's chains stretch the spout's tip so unevenly that a flat triangle
 // within the tolerance everywhere could still lie face down (93 did).
 TEST(MeshBake, BakedTrianglesFaceLikeTheDeformedSurface) {
-  const std::filesystem::path file = std::filesystem::path(DEFLECT_SOURCE_DIR) / "examples/teapot.json";
   if (!std::filesystem::exists("/usr/share/assimp/models/Collada/teapots.DAE")) GTEST_SKIP() << "no assimp-testmodels";
-  const LoadedScene loaded = load_scene(file);
-  const Scene& scene = loaded.scene;
-  const std::vector<NamedMesh> baked = bake_scene(scene, 4'000'000);
-  ASSERT_EQ(baked.size(), 1u);
-  const TriangleMesh& out = baked[0].mesh;
+  const BakedTeapot& teapot = baked_teapot();
+  const Scene& scene = teapot.loaded.scene;
+  ASSERT_EQ(teapot.baked.size(), 1u);
+  const TriangleMesh& out = teapot.baked[0].mesh;
   const TriangleMesh& source = dynamic_cast<const MeshShape&>(*scene.objects.at(0).shape).mesh();
   const auto flat_normal = [](const TriangleMesh& m, const std::array<std::uint32_t, 3>& t) {
     return cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
@@ -182,13 +195,11 @@ TEST(MeshBake, BakedTrianglesFaceLikeTheDeformedSurface) {
 // baker samples mid-edges, quarter points and centroids; between them the
 // teapot's spout reached 1.13 times the tolerance (15 of 61,856 random points).
 TEST(MeshBake, RandomInteriorPointsStayWithinTheTolerance) {
-  const std::filesystem::path file = std::filesystem::path(DEFLECT_SOURCE_DIR) / "examples/teapot.json";
   if (!std::filesystem::exists("/usr/share/assimp/models/Collada/teapots.DAE")) GTEST_SKIP() << "no assimp-testmodels";
-  const LoadedScene loaded = load_scene(file);
-  const Scene& scene = loaded.scene;
-  const std::vector<NamedMesh> baked = bake_scene(scene, 4'000'000);
-  ASSERT_EQ(baked.size(), 1u);
-  const TriangleMesh& out = baked[0].mesh;
+  const BakedTeapot& teapot = baked_teapot();
+  const Scene& scene = teapot.loaded.scene;
+  ASSERT_EQ(teapot.baked.size(), 1u);
+  const TriangleMesh& out = teapot.baked[0].mesh;
   const Tolerance tolerance = scene.flattening_tolerance();
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0, 1);
