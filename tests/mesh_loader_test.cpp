@@ -123,15 +123,18 @@ TEST_F(MeshLoader, NormalsFollowUnevenScaleByTheInverseTranspose) {
 TEST_F(MeshLoader, FileColourUnlessTheSceneGivesOne) {
   write("c.mtl", "newmtl paint\nKd 0.2 0.4 0.6\n");
   write("c.obj", std::string("mtllib c.mtl\nusemtl paint\n") + kSquareObj);
-  const LoadedScene a = load(R"({"type": "mesh", "file": "c.obj"})");
-  EXPECT_EQ(a.scene.objects[0].material.color, (Vec3{{0.2f, 0.4f, 0.6f}}));
-  const LoadedScene b = load(R"({"type": "mesh", "file": "c.obj", "material": {"specular": 0.5}})");
-  EXPECT_EQ(b.scene.objects[0].material.color, (Vec3{{0.2f, 0.4f, 0.6f}}));
+  const auto color_of = [](const LoadedScene& s) { return mesh_of(s).color_for(HitDetail{0, 0.2, 0.2}, {}); };
+  EXPECT_EQ(color_of(load(R"({"type": "mesh", "file": "c.obj"})")), (Vec3{{0.2f, 0.4f, 0.6f}}));
+  EXPECT_EQ(color_of(load(R"({"type": "mesh", "file": "c.obj", "material": {"specular": 0.5}})")),
+            (Vec3{{0.2f, 0.4f, 0.6f}}));
   const LoadedScene c = load(R"({"type": "mesh", "file": "c.obj", "material": {"color": [1, 0, 0]}})");
+  EXPECT_EQ(color_of(c), std::nullopt);
   EXPECT_EQ(c.scene.objects[0].material.color, (Vec3{{1, 0, 0}}));
   // No material in the file: the scene's default colour, not assimp's made-up grey.
   write("plain.obj", kSquareObj);
-  EXPECT_EQ(load(R"({"type": "mesh", "file": "plain.obj"})").scene.objects[0].material.color, Material{}.color);
+  const LoadedScene plain = load(R"({"type": "mesh", "file": "plain.obj"})");
+  EXPECT_EQ(color_of(plain), std::nullopt);
+  EXPECT_EQ(plain.scene.objects[0].material.color, Material{}.color);
 }
 
 TEST_F(MeshLoader, RelativeFilesResolveAgainstTheSceneFolder) {

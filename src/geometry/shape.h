@@ -82,6 +82,11 @@ class Shape {
   // order: barycentrics (u, v) weight the second and third), for shapes made
   // of triangles: the tracer refines a curved hit onto that triangle's plane.
   virtual std::optional<std::array<Vec3, 3>> hit_triangle(const HitDetail& /*detail*/) const { return std::nullopt; }
+  // The surface's own colour at a hit, for shapes that carry one (a mesh
+  // file's materials); otherwise the object's material colour applies.
+  virtual std::optional<Vec3> color_for(const HitDetail& /*detail*/, const Vec3& /*object_point*/) const {
+    return std::nullopt;
+  }
 };
 
 // The segment from a to b as the unit ray along it and its length, for

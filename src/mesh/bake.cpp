@@ -24,6 +24,7 @@ class Baker {
  public:
   Baker(const TriangleMesh& mesh, const DeflectorField& field, const BakeSettings& settings)
       : field_(field), error_(field, settings), original_(mesh.positions), normals_(mesh.normals) {
+    vertex_color_ = mesh.vertex_color;
     baked_.reserve(original_.size());
     for (const Vec3& p : original_) baked_.push_back(field_.inverse(p));
     // Vertices at one position (split along a crease for their normals) share
@@ -59,7 +60,8 @@ class Baker {
 
   TriangleMesh result(const TriangleMesh& input) const {
     TriangleMesh out;
-    out.base_color = input.base_color;
+    out.colors = input.colors;
+    out.vertex_color = vertex_color_;
     out.positions = baked_;
     out.normals.resize(baked_.size());
     for (std::size_t i = 0; i < baked_.size(); ++i) {
@@ -215,6 +217,7 @@ class Baker {
     const Vec3 n = normalize(normals_[a] + normals_[b]);
     original_.push_back(p);
     normals_.push_back(length(n) > 0 ? n : normals_[a]);
+    if (!vertex_color_.empty()) vertex_color_.push_back(vertex_color_[a]);  // a and b share a material
     baked_.push_back(field_.inverse(p));
     point_.push_back(static_cast<std::uint32_t>(point));
     return it->second;
@@ -256,6 +259,7 @@ class Baker {
   DeformationError error_;
   std::vector<Vec3> original_, normals_, baked_;  // per vertex: on the undeformed mesh, and T^-1 of it
   std::vector<std::uint32_t> point_;              // per vertex: its position's id
+  std::vector<std::uint32_t> vertex_color_;       // per vertex: its colour (TriangleMesh::vertex_color)
   std::uint32_t points_ = 0;
   std::vector<Tri> tris_;                             // the triangles refinement works on
   ParkedTriangles parked_;                            // the triangles set aside

@@ -31,7 +31,8 @@ std::vector<NamedMesh> bake_scene(const Scene& scene, std::size_t max_triangles,
         budget >= static_cast<double>(max_triangles) ? max_triangles : static_cast<std::size_t>(budget);
     settings.max_triangles = std::max(mesh.triangle_count(), shared);
     BakeStats s;
-    out.push_back({fmt::format("object_{}", index), bake_mesh(mesh, scene.field, settings, &s)});
+    out.push_back({fmt::format("object_{}", index), bake_mesh(mesh, scene.field, settings, &s),
+                   scene.objects[index].material.color});
     ++local.meshes;
     local.input_triangles += s.input_triangles;
     local.output_triangles += s.output_triangles;

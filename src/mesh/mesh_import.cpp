@@ -177,12 +177,21 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
   const bool trust_normals = ext != ".stl";  // STL stores one normal per facet, not per vertex
   TriangleMesh mesh;
   bool all_normals = true;
-  std::map<unsigned, std::size_t> triangles_per_material;
+  // Each material's colour once, in the order the meshes first use them.
+  std::map<unsigned, std::uint32_t> color_of_material;
+  std::vector<std::uint32_t> vertex_color;
   std::size_t flat = 0;  // triangles dropped for having no area
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh& in = *scene->mMeshes[m];
     if (!(in.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
     const auto base = static_cast<std::uint32_t>(mesh.positions.size());
+    const auto [known, fresh] = color_of_material.try_emplace(in.mMaterialIndex, TriangleMesh::kNoColor);
+    if (fresh && in.mMaterialIndex < scene->mNumMaterials)
+      if (const auto c = file_color(*scene->mMaterials[in.mMaterialIndex], ext)) {
+        known->second = static_cast<std::uint32_t>(mesh.colors.size());
+        mesh.colors.push_back(*c);
+      }
+    vertex_color.insert(vertex_color.end(), in.mNumVertices, known->second);
     for (unsigned v = 0; v < in.mNumVertices; ++v) {
       const aiVector3D& p = in.mVertices[v];
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
@@ -191,7 +200,6 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
       if (in.HasNormals()) mesh.normals.push_back(Vec3{{in.mNormals[v].x, in.mNormals[v].y, in.mNormals[v].z}});
     }
     all_normals = all_normals && in.HasNormals();
-    std::size_t count = 0;
     for (unsigned f = 0; f < in.mNumFaces; ++f) {
       const aiFace& face = in.mFaces[f];
       if (face.mNumIndices != 3) continue;
@@ -204,10 +212,9 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
         continue;
       }
       mesh.triangles.push_back(t);
-      ++count;
     }
-    triangles_per_material[in.mMaterialIndex] += count;
   }
+  if (mesh.has_colors()) mesh.vertex_color = std::move(vertex_color);
   if (mesh.triangles.empty()) {
     if (flat == 0) throw MeshImportError(empty_mesh_message(name, why_no_triangles(name)));
     throw MeshImportError(empty_mesh_message(name, flat == 1 ? "its one triangle has no area (its corners lie on one line)"
@@ -218,9 +225,6 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
     mesh.normals.clear();
     generate_normals(mesh);
   }
-  const auto most = std::max_element(triangles_per_material.begin(), triangles_per_material.end(),
-                                     [](const auto& a, const auto& b) { return a.second < b.second; });
-  if (most->first < scene->mNumMaterials) mesh.base_color = file_color(*scene->mMaterials[most->first], ext);
   return mesh;
 }
 

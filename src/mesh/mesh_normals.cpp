@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <tuple>
 #include <unordered_map>
 
 #include "mesh/position_key.h"
@@ -58,11 +59,11 @@ void generate_normals(TriangleMesh& mesh, double crease_degrees) {
 
   const double cos_crease = std::cos(crease_degrees * std::numbers::pi / 180.0);
   TriangleMesh out;
-  out.base_color = mesh.base_color;
+  out.colors = mesh.colors;
   out.triangles.resize(nt);
-  // Corners at one position with bit-identical normals share a vertex: the same
-  // faces summed in the same order give the same bits.
-  std::map<std::pair<std::uint32_t, std::array<double, 3>>, std::uint32_t> vertex_of;
+  // Corners at one position with bit-identical normals and one colour share a
+  // vertex: the same faces summed in the same order give the same bits.
+  std::map<std::tuple<std::uint32_t, std::array<double, 3>, std::uint32_t>, std::uint32_t> vertex_of;
   // Each corner's weight once, and each normal once per position and face
   // normal: a corner's normal depends on nothing else. The sum over a
   // position's corners is quadratic in how many meet there; a fan of 20,000
@@ -88,12 +89,14 @@ void generate_normals(TriangleMesh& mesh, double crease_degrees) {
       n = length(n) > 0 ? normalize(n) : face[t];
       if (!(length(n) > 0)) n = Vec3{{0, 0, 1}};  // a degenerate face alone at its position
     }
-    const Vec3& p = mesh.positions[mesh.triangles[t][c % 3]];
+    const std::uint32_t corner = mesh.triangles[t][c % 3];
+    const std::uint32_t color = mesh.has_colors() ? mesh.vertex_color[corner] : TriangleMesh::kNoColor;
     const auto [it, inserted] =
-        vertex_of.try_emplace({g, n.v}, static_cast<std::uint32_t>(out.positions.size()));
+        vertex_of.try_emplace({g, n.v, color}, static_cast<std::uint32_t>(out.positions.size()));
     if (inserted) {
-      out.positions.push_back(p);
+      out.positions.push_back(mesh.positions[corner]);
       out.normals.push_back(n);
+      if (mesh.has_colors()) out.vertex_color.push_back(color);
     }
     out.triangles[t][c % 3] = it->second;
   }

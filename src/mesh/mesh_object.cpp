@@ -38,7 +38,7 @@ MeshTransform read_transform(ObjectReader& r) {
 
 }  // namespace
 
-MeshObject read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir, std::uint64_t max_memory) {
+ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir, std::uint64_t max_memory) {
   (void)r.required_string("type");
   const std::string file = r.required_string("file");
   if (file.empty()) r.fail("file", "must name a mesh file");
@@ -78,14 +78,13 @@ MeshObject read_mesh_object(ObjectReader& r, const std::filesystem::path& base_d
            fmt::format("after the transform the mesh spans only {:g} world units; deflect traces meshes of {:g} "
                        "units or more: scale it up",
                        span, kSmallest));
-  MeshObject out;
-  out.file_color = mesh.base_color;
+  if (const nlohmann::json* material = r.find("material"); material && material->is_object() && material->contains("color"))
+    mesh.drop_colors();
   try {
-    out.shape = std::make_unique<MeshShape>(std::move(mesh));
+    return std::make_unique<MeshShape>(std::move(mesh));
   } catch (const std::exception& e) {
     r.fail("file", fmt::format("mesh file '{}': {}", path.string(), e.what()));
   }
-  return out;
 }
 
 }  // namespace deflect

@@ -3,29 +3,25 @@
 // {...}, "subdivide": n} -> a MeshShape (docs/meshes.md has the format).
 #include <cstdint>
 #include <filesystem>
-#include <optional>
 
 #include "geometry/shape.h"
 #include "scene/json/json_reader.h"
 
 namespace deflect {
 
-struct MeshObject {
-  ShapePtr shape;
-  std::optional<Vec3> file_color;  // the file's base colour; the scene's material colour wins
-};
-
 // Reads the mesh keys of the object `r` reads ("type", "file", "transform",
 // "subdivide"); the caller reads "material" and "name" and calls finish().
 // "file" resolves against `base_dir` (the scene file's folder) unless absolute.
+// The file's material colours stay on the mesh unless the object's
+// "material" names a "color", which then wins everywhere.
 // Throws InputError naming the scene location and the mesh file.
 // The mesh, subdivided, must fit in `max_memory` bytes (kMeshBytesPer*).
-MeshObject read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir, std::uint64_t max_memory);
+ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir, std::uint64_t max_memory);
 
-// What a mesh costs once loaded: our double positions and normals plus
-// Embree's float copy per vertex; indices plus Embree's BVH (about 64 bytes
-// a triangle for its build) per triangle.
-inline constexpr double kMeshBytesPerVertex = 2 * 24 + 16;
+// What a mesh costs once loaded: our double positions and normals, a colour
+// index and Embree's float copy per vertex; indices plus Embree's BVH (about
+// 64 bytes a triangle for its build) per triangle.
+inline constexpr double kMeshBytesPerVertex = 2 * 24 + 4 + 16;
 inline constexpr double kMeshBytesPerTriangle = 12 + 64;
 
 }  // namespace deflect

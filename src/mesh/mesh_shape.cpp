@@ -218,6 +218,12 @@ std::optional<std::array<Vec3, 3>> MeshShape::hit_triangle(const HitDetail& deta
   return std::array<Vec3, 3>{mesh_.positions[tri[0]], mesh_.positions[tri[1]], mesh_.positions[tri[2]]};
 }
 
+std::optional<Vec3> MeshShape::color_for(const HitDetail& detail, const Vec3& object_point) const {
+  if (!mesh_.has_colors()) return std::nullopt;
+  return mesh_.triangle_color(detail.primitive < mesh_.triangles.size() ? detail.primitive
+                                                                         : closest(object_point).triangle);
+}
+
 bool MeshShape::inside(const Vec3& p) const {
   // Directions that no axis-aligned or diagonal edge lies along.
   static const Vec3 kDirections[3] = {normalize(Vec3{{0.5381, 0.6729, 0.5077}}),

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -22,13 +24,28 @@ std::string single_line(std::string s) {
   return s;
 }
 
+// Vertex i's colour in [0, 1]: its material's, as the file gave it, or the object's.
+Vec3 vertex_color(const NamedMesh& m, std::size_t i) {
+  const std::uint32_t c = m.mesh.has_colors() ? m.mesh.vertex_color[i] : TriangleMesh::kNoColor;
+  const Vec3 color = c == TriangleMesh::kNoColor ? m.color : m.mesh.colors[c];
+  return {{std::clamp(color[0], 0.0, 1.0), std::clamp(color[1], 0.0, 1.0), std::clamp(color[2], 0.0, 1.0)}};
+}
+
 void write_obj(std::ofstream& out, const std::vector<NamedMesh>& meshes, const std::vector<std::string>& comments) {
   for (const std::string& comment : comments) out << "# " << single_line(comment) << "\n";
   std::size_t base = 1;  // OBJ indices are 1-based and global across objects
   for (const NamedMesh& m : meshes) {
     out << "o " << single_line(m.name) << "\n";
     // %.9g keeps every float bit; the mesh was float in its file to begin with.
-    for (const Vec3& p : m.mesh.positions) out << fmt::format("v {:.9g} {:.9g} {:.9g}\n", p[0], p[1], p[2]);
+    for (std::size_t i = 0; i < m.mesh.positions.size(); ++i) {
+      const Vec3& p = m.mesh.positions[i];
+      out << fmt::format("v {:.9g} {:.9g} {:.9g}", p[0], p[1], p[2]);
+      if (m.mesh.has_colors()) {
+        const Vec3 c = vertex_color(m, i);
+        out << fmt::format(" {:.6g} {:.6g} {:.6g}", c[0], c[1], c[2]);
+      }
+      out << "\n";
+    }
     for (const Vec3& n : m.mesh.normals) out << fmt::format("vn {:.6f} {:.6f} {:.6f}\n", n[0], n[1], n[2]);
     for (const auto& t : m.mesh.triangles)
       out << fmt::format("f {0}//{0} {1}//{1} {2}//{2}\n", t[0] + base, t[1] + base, t[2] + base);
@@ -48,18 +65,24 @@ void put_le(std::ofstream& out, T value) {
 
 void write_ply(std::ofstream& out, const std::vector<NamedMesh>& meshes, const std::vector<std::string>& comments) {
   std::size_t vertices = 0, faces = 0;
-  for (const NamedMesh& m : meshes) vertices += m.mesh.positions.size(), faces += m.mesh.triangles.size();
+  bool colors = false;  // one vertex layout for the whole file: colours for all if any mesh has them
+  for (const NamedMesh& m : meshes)
+    vertices += m.mesh.positions.size(), faces += m.mesh.triangles.size(), colors = colors || m.mesh.has_colors();
   if (vertices > UINT32_MAX) throw std::runtime_error("too many vertices for a PLY file");
   out << "ply\nformat binary_little_endian 1.0\n";
   for (const std::string& comment : comments) out << "comment " << single_line(comment) << "\n";
   out << "element vertex " << vertices << "\n"
       << "property float x\nproperty float y\nproperty float z\n"
       << "property float nx\nproperty float ny\nproperty float nz\n"
+      << (colors ? "property uchar red\nproperty uchar green\nproperty uchar blue\n" : "")
       << "element face " << faces << "\nproperty list uchar uint vertex_indices\nend_header\n";
   for (const NamedMesh& m : meshes)
     for (std::size_t i = 0; i < m.mesh.positions.size(); ++i) {
       for (int k = 0; k < 3; ++k) put_le(out, static_cast<float>(m.mesh.positions[i][k]));
       for (int k = 0; k < 3; ++k) put_le(out, static_cast<float>(m.mesh.normals[i][k]));
+      if (!colors) continue;
+      const Vec3 c = vertex_color(m, i);
+      for (int k = 0; k < 3; ++k) put_le(out, static_cast<std::uint8_t>(std::lround(255.0 * c[k])));
     }
   std::uint32_t base = 0;
   for (const NamedMesh& m : meshes) {

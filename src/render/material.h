@@ -28,8 +28,10 @@ struct Material {
   double shininess = 32.0;
   std::optional<SolidChecker> checker;
 
-  Vec3 albedo(const Vec3& object_point) const {
-    return checker && checker->odd(object_point) ? checker->other_color : color;
+  // `surface`: the colour the shape itself gives the point (a mesh file's
+  // material), which stands in for `color`.
+  Vec3 albedo(const Vec3& object_point, const std::optional<Vec3>& surface = std::nullopt) const {
+    return checker && checker->odd(object_point) ? checker->other_color : surface.value_or(color);
   }
 };
 

@@ -27,7 +27,9 @@ Vec3 shade(const Scene& scene, const Tracer& tracer, const SurfaceHit& hit, cons
   const Vec3 n = apparent_normal(scene, hit, n_object, view_direction);
   // Look the solid texture up a hair inside the surface: faces that lie on a
   // checker boundary (a box face at y = 1) would otherwise flicker cell to cell.
-  const Vec3 albedo = m.albedo(hit.object_point - n_object * (1e-7 * (1.0 + length(hit.object_point))));
+  const Shape& shape = *scene.objects[hit.object].shape;
+  const Vec3 albedo = m.albedo(hit.object_point - n_object * (1e-7 * (1.0 + length(hit.object_point))),
+                               shape.color_for(hit.detail, hit.object_point));
   // Shadow rays leave from just above the apparent surface, scaled to the scene's size.
   // Shadow rays need the accuracy of the pixel they shade, not more: their
   // tolerance starts at the sight ray's tolerance at the hit. They leave from

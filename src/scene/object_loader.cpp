@@ -160,17 +160,9 @@ std::vector<SceneObject> read_objects(const JsonDocument& doc, const std::filesy
           read_volume(r, base_dir, [&](ObjectReader& s) { return read_shape(doc, s, 0); }, max_memory));
       continue;
     }
-    std::optional<Vec3> file_color;  // a mesh file's own colour, unless the material names one
-    if (type && type->is_string() && *type == "mesh") {
-      MeshObject mesh = read_mesh_object(r, base_dir, max_memory);
-      o.shape = std::move(mesh.shape);
-      file_color = mesh.file_color;
-    } else {
-      o.shape = read_shape(doc, r, 0);
-    }
+    if (type && type->is_string() && *type == "mesh") o.shape = read_mesh_object(r, base_dir, max_memory);
+    else o.shape = read_shape(doc, r, 0);
     if (r.has("material")) o.material = read_material(doc, r.pointer("material"));
-    if (const nlohmann::json* m = r.find("material"); file_color && !(m && m->contains("color")))
-      o.material.color = *file_color;
     (void)r.string("name", "");
     r.finish();
     o.bounds = o.shape->bounds();

@@ -1,0 +1,250 @@
+// A mesh file's material colours: each material colours its own triangles
+// (through normal generation, subdivision and baking), the scene's material
+// colour wins over all of them, the renderer shows them, and baked files
+// carry them per vertex.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <map>
+#include <sstream>
+
+#include "mesh/bake_scene.h"
+#include "mesh/mesh_writer.h"
+#include "mesh_loader_fixture.h"
+#include "render/renderer.h"
+
+namespace deflect::testing_mesh {
+namespace {
+
+const Vec3 kRed{{0.9, 0.1, 0.1}}, kBlue{{0.1, 0.2, 0.9}}, kGreen{{0.2, 0.7, 0.3}};
+
+// Two unit squares side by side in z = 0: x in [0, 1] painted red, x in
+// [1, 2] blue (sharing the edge x = 1), and a green strip y in [1, 1.5]
+// along both (sharing their top edges).
+constexpr const char* kPaintMtl =
+    "newmtl red\nKd 0.9 0.1 0.1\nnewmtl blue\nKd 0.1 0.2 0.9\nnewmtl green\nKd 0.2 0.7 0.3\n";
+constexpr const char* kPaintObj =
+    "mtllib paint.mtl\n"
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\nv 0 1.5 0\nv 2 1.5 0\n"
+    "usemtl green\nf 4 3 8\nf 4 8 7\nf 3 6 8\n"
+    "usemtl red\nf 1 2 3\nf 1 3 4\n"
+    "usemtl blue\nf 2 5 6\nf 2 6 3\n";
+
+// Two triangles as two glTF primitives: the first with a red material, the
+// second with none (assimp gives it a made-up default, which is no colour).
+constexpr float kTwoTriangles[6][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {1, 0, 0}, {2, 0, 0}, {2, 1, 0}};
+constexpr const char* kTwoGltf = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+  "nodes": [{"mesh": 0}],
+  "materials": [{"name": "red", "pbrMetallicRoughness": {"baseColorFactor": [0.9, 0.1, 0.1, 1]}}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0}, {"attributes": {"POSITION": 1}}]}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+                {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3", "min": [1, 0, 0], "max": [2, 1, 0]}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 36}],
+  "buffers": [{"byteLength": 72, "uri": "two.bin"}]})";
+
+// What the file says a point of the squares or the strip shows.
+Vec3 expected_color(const Vec3& p) { return p[1] > 1 ? kGreen : p[0] < 1 ? kRed : kBlue; }
+Vec3 centroid(const TriangleMesh& m, std::size_t t) {
+  const auto& tri = m.triangles[t];
+  return (m.positions[tri[0]] + m.positions[tri[1]] + m.positions[tri[2]]) / 3.0;
+}
+
+class MeshColor : public MeshLoader {
+ protected:
+  void SetUp() override {
+    MeshLoader::SetUp();
+    write("paint.mtl", kPaintMtl);
+    write("paint.obj", kPaintObj);
+  }
+  // Every triangle's colour, through the shape as shading asks for it, against its place.
+  static void expect_colors_by_place(const MeshShape& shape) {
+    const TriangleMesh& m = shape.mesh();
+    std::map<std::array<double, 3>, int> seen;
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+      const Vec3 want = expected_color(centroid(m, t));
+      const std::optional<Vec3> got = shape.color_for(HitDetail{static_cast<std::uint32_t>(t), 0.3, 0.3}, {});
+      ASSERT_TRUE(got.has_value()) << "triangle " << t;
+      for (int i = 0; i < 3; ++i) ASSERT_NEAR((*got)[i], want[i], 1e-6) << "triangle " << t;
+      ++seen[want.v];
+    }
+    EXPECT_EQ(seen.size(), 3u) << "red, blue and green triangles";
+  }
+};
+
+TEST_F(MeshColor, EachMaterialColoursItsOwnTriangles) {
+  const LoadedScene s = load(R"({"type": "mesh", "file": "paint.obj"})");
+  const MeshShape& shape = mesh_of(s);
+  ASSERT_EQ(shape.mesh().triangle_count(), 7u);
+  expect_colors_by_place(shape);
+  EXPECT_EQ(shape.mesh().colors.size(), 3u);
+  EXPECT_EQ(s.scene.objects[0].material.color, Material{}.color);
+  // A hit without a triangle (none recorded) takes the closest one's colour.
+  const std::optional<Vec3> near_blue = shape.color_for(HitDetail{}, Vec3{{1.8, 0.5, 0.01}});
+  ASSERT_TRUE(near_blue.has_value());
+  EXPECT_NEAR((*near_blue)[2], 0.9, 1e-6);
+}
+
+TEST_F(MeshColor, ColoursSurviveNormalsSubdivisionAndTheTransform) {
+  // OBJ without normals: generated, and vertices at one position with one
+  // normal are merged, but never across the red / blue edge at x = 1.
+  const LoadedScene s = load(R"({"type": "mesh", "file": "paint.obj", "subdivide": 2,
+                                 "transform": {"translate": [0, 0, 0]}})");
+  ASSERT_EQ(mesh_of(s).mesh().triangle_count(), 7u * 16u);
+  expect_colors_by_place(mesh_of(s));
+}
+
+TEST_F(MeshColor, TheScenesMaterialColourWinsEverywhere) {
+  const LoadedScene s = load(R"({"type": "mesh", "file": "paint.obj", "material": {"color": [0, 1, 0]}})");
+  const MeshShape& shape = mesh_of(s);
+  EXPECT_FALSE(shape.mesh().has_colors());
+  for (std::uint32_t t = 0; t < shape.mesh().triangle_count(); ++t)
+    EXPECT_FALSE(shape.color_for(HitDetail{t, 0.3, 0.3}, {}).has_value());
+  EXPECT_EQ(s.scene.objects[0].material.color, (Vec3{{0, 1, 0}}));
+  // Other material keys leave the file's colours alone.
+  EXPECT_TRUE(mesh_of(load(R"({"type": "mesh", "file": "paint.obj", "material": {"specular": 0.5}})")).mesh().has_colors());
+}
+
+// Looking straight down -z at `object` (x in [0, 2], y in [0, 1.5]), lit from
+// the camera: a pixel's colour is the albedo times (ambient + diffuse).
+// Returns the pixel that sees (x, y).
+std::function<Vec3(double, double)> top_view(const std::string& object, const fs::path& dir) {
+  const LoadedScene s = load_scene_text(
+      R"({"camera": {"type": "orthographic", "position": [1, 0.75, 5], "look_at": [1, 0.75, 0], "height": 2},
+          "film": {"width": 64, "height": 64, "spp": 1},
+          "lights": [{"type": "directional", "direction": [0, 0, -1], "intensity": [1, 1, 1]}],
+          "objects": [)" + object + "]}",
+      "scene.json", dir);
+  const auto image = std::make_shared<Image>(render(s.scene, {}));
+  // Pixel (i, j) sees x = i / 32 (from 0 to 2) and y = 1.75 - j / 32.
+  return [image](double x, double y) {
+    const int i = static_cast<int>(x * 32), j = static_cast<int>((1.75 - y) * 32);
+    const float* p = &image->rgba[4 * (static_cast<std::size_t>(j) * 64 + static_cast<std::size_t>(i))];
+    return Vec3{{p[0], p[1], p[2]}};
+  };
+}
+
+TEST_F(MeshColor, TheRendererShowsEachTrianglesColour) {
+  const Material m;  // the mesh's material: the defaults
+  const double light = m.ambient + m.diffuse;
+  const auto painted = top_view(R"({"type": "mesh", "file": "paint.obj"})", dir_);
+  for (const auto& [x, y] : {std::pair{0.3, 0.5}, {0.7, 0.2}, {1.3, 0.5}, {1.8, 0.8}, {0.5, 1.25}, {1.5, 1.4}}) {
+    const Vec3 got = painted(x, y), want = expected_color({{x, y, 0}});
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c] * light, 1e-4) << "at x = " << x << ", y = " << y;
+  }
+  // A primitive without a material shows the object's colour.
+  write("two.bin", std::string(reinterpret_cast<const char*>(kTwoTriangles), sizeof kTwoTriangles));
+  write("two.gltf", kTwoGltf);
+  const auto two = top_view(R"({"type": "mesh", "file": "two.gltf"})", dir_);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(two(0.8, 0.3)[c], kRed[c] * light, 1e-4);
+    EXPECT_NEAR(two(1.8, 0.3)[c], m.color[c] * light, 1e-4);
+  }
+  // The scene's colour, on both.
+  const auto green = top_view(R"({"type": "mesh", "file": "two.gltf", "material": {"color": [0, 1, 0]}})", dir_);
+  EXPECT_NEAR(green(0.8, 0.3)[1], light, 1e-4);
+  EXPECT_NEAR(green(1.8, 0.3)[1], light, 1e-4);
+  EXPECT_NEAR(green(0.8, 0.3)[0], 0, 1e-4);
+}
+
+TEST_F(MeshColor, BakingKeepsEachTrianglesColour) {
+  // A deflector across the red / blue / green corner: the bake splits
+  // triangles of all three colours there; every baked triangle keeps the
+  // colour of the file's triangle it came from, found through T_all (baked
+  // points map back onto it).
+  LoadedScene s = load_scene_text(
+      R"({"objects": [{"type": "mesh", "file": "paint.obj"}],
+          "deflectors": [{"center": [1, 0.9, 0.3], "gravity": [0, 0, -0.25], "radius": 0.5}]})",
+      "scene.json", dir_);
+  const std::vector<NamedMesh> baked = bake_scene(s.scene, 1'000'000, nullptr);
+  ASSERT_EQ(baked.size(), 1u);
+  const TriangleMesh& m = baked[0].mesh;
+  ASSERT_GT(m.triangle_count(), 7u * 4u);
+  ASSERT_TRUE(m.has_colors());
+  ASSERT_EQ(m.vertex_color.size(), m.positions.size());
+  std::map<std::array<double, 3>, int> seen;
+  for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+    const auto& tri = m.triangles[t];
+    for (int k = 1; k < 3; ++k) ASSERT_EQ(m.vertex_color[tri[k]], m.vertex_color[tri[0]]) << "one material a triangle";
+    const Vec3 want = expected_color(s.scene.field.transform(centroid(m, t)));
+    const std::optional<Vec3> got = m.triangle_color(t);
+    ASSERT_TRUE(got.has_value()) << "baked triangle " << t;
+    for (int i = 0; i < 3; ++i) ASSERT_NEAR((*got)[i], want[i], 1e-6) << "baked triangle " << t;
+    ++seen[want.v];
+  }
+  EXPECT_EQ(seen.size(), 3u);
+}
+
+TEST_F(MeshColor, BakedFilesCarryTheColoursPerVertex) {
+  // The glTF pair: a red triangle, and one without a material, which takes the object's colour.
+  write("two.bin", std::string(reinterpret_cast<const char*>(kTwoTriangles), sizeof kTwoTriangles));
+  write("two.gltf", kTwoGltf);
+  const LoadedScene s = load(R"({"type": "mesh", "file": "two.gltf"})");
+  const NamedMesh named{"two", mesh_of(s).mesh(), {{0.5, 0.25, 1.0}}};
+  const TriangleMesh& m = named.mesh;
+  ASSERT_EQ(m.triangle_count(), 2u);
+  // What vertex v should carry: the colour of the triangle that uses it (each vertex has one).
+  const auto want = [&](std::size_t v) {
+    for (std::size_t t = 0; t < m.triangle_count(); ++t)
+      for (std::uint32_t corner : m.triangles[t])
+        if (corner == v) return centroid(m, t)[0] < 1 ? kRed : named.color;
+    ADD_FAILURE() << "vertex " << v << " is in no triangle";
+    return Vec3{};
+  };
+
+  // PLY: float x y z nx ny nz, then uchar red green blue per vertex.
+  write_meshes_atomically({named}, dir_ / "out.ply", {});
+  std::ifstream ply(dir_ / "out.ply", std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(ply), {}};
+  const std::size_t body = bytes.find("end_header\n");
+  ASSERT_NE(body, std::string::npos);
+  EXPECT_NE(bytes.substr(0, body).find("property float nz\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"),
+            std::string::npos);
+  const std::size_t n = m.positions.size();
+  ASSERT_EQ(n, 6u);
+  ASSERT_GE(bytes.size(), body + 11 + n * 27);
+  for (std::size_t v = 0; v < n; ++v) {
+    const auto* rgb = reinterpret_cast<const unsigned char*>(bytes.data() + body + 11 + v * 27 + 24);
+    const Vec3 w = want(v);
+    // The nearest 8-bit value (the file's colours are floats: 0.9 is a hair below it).
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(rgb[c], 255 * w[c], 0.5 + 1e-4) << "vertex " << v;
+  }
+
+  // OBJ: "v x y z r g b", colours as the file gave them.
+  write_meshes_atomically({named}, dir_ / "out.obj", {});
+  std::ifstream obj(dir_ / "out.obj");
+  std::size_t v = 0;
+  for (std::string line; std::getline(obj, line);) {
+    if (line.rfind("v ", 0) != 0) continue;
+    std::istringstream in(line.substr(2));
+    double x, y, z, r, g, b;
+    ASSERT_TRUE(in >> x >> y >> z >> r >> g >> b) << line;
+    const Vec3 w = want(v++);
+    EXPECT_NEAR(r, w[0], 1e-6);
+    EXPECT_NEAR(g, w[1], 1e-6);
+    EXPECT_NEAR(b, w[2], 1e-6);
+  }
+  EXPECT_EQ(v, n);
+}
+
+TEST_F(MeshColor, MeshesWithoutColoursWriteNone) {
+  write("plain.obj", kSquareObj);
+  const LoadedScene s = load(R"({"type": "mesh", "file": "plain.obj"})");
+  EXPECT_FALSE(mesh_of(s).mesh().has_colors());
+  write_meshes_atomically({NamedMesh{"plain", mesh_of(s).mesh()}}, dir_ / "out.ply", {});
+  std::ifstream ply(dir_ / "out.ply", std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(ply), {}};
+  EXPECT_EQ(bytes.find("uchar red"), std::string::npos);
+  write_meshes_atomically({NamedMesh{"plain", mesh_of(s).mesh()}}, dir_ / "out.obj", {});
+  std::ifstream obj(dir_ / "out.obj");
+  for (std::string line; std::getline(obj, line);)
+    if (line.rfind("v ", 0) == 0) {
+      EXPECT_EQ(std::count(line.begin(), line.end(), ' '), 3) << line;
+    }
+}
+
+}  // namespace
+}  // namespace deflect::testing_mesh
