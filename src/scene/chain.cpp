@@ -8,14 +8,15 @@
 
 namespace deflect {
 
-std::vector<Deflector> build_chain(const ChainSpec& spec) {
+template <std::size_t N>
+std::vector<DeflectorN<N>> build_chain(const ChainSpecN<N>& spec) {
   if (spec.points.size() < 2) throw std::invalid_argument("a chain needs at least two points");
   if (!(spec.radius > 0)) throw std::invalid_argument("a chain's radius must be positive");
   if (!(spec.spacing > 0 && spec.spacing < kFoldoverBound))
     throw std::invalid_argument("a chain's spacing must lie in (0, 0.6495) of its radius");
 
   // Walk the polyline from the tip back to the attachment point.
-  std::vector<Vec3> path(spec.points.rbegin(), spec.points.rend());
+  std::vector<Vec<N>> path(spec.points.rbegin(), spec.points.rend());
   double total = 0;
   for (std::size_t k = 0; k + 1 < path.size(); ++k) total += length(path[k + 1] - path[k]);
   if (!(total > 0)) throw std::invalid_argument("a chain's points must not all coincide");
@@ -27,7 +28,7 @@ std::vector<Deflector> build_chain(const ChainSpec& spec) {
                     spec.max_deflectors));
   const auto steps = static_cast<std::size_t>(count);
   const double step = total / static_cast<double>(steps);
-  std::vector<Vec3> centers;
+  std::vector<Vec<N>> centers;
   std::size_t segment = 0;
   double segment_start = 0;  // arc length where `segment` begins
   for (std::size_t k = 0; k <= steps; ++k) {
@@ -37,22 +38,25 @@ std::vector<Deflector> build_chain(const ChainSpec& spec) {
       segment_start += length(path[segment + 1] - path[segment]);
       ++segment;
     }
-    const Vec3 a = path[segment], b = path[segment + 1];
+    const Vec<N> a = path[segment], b = path[segment + 1];
     const double len = length(b - a);
     const double f = len > 0 ? std::clamp((s - segment_start) / len, 0.0, 1.0) : 0.0;
     centers.push_back(a + (b - a) * f);
   }
 
-  std::vector<Deflector> chain;
+  std::vector<DeflectorN<N>> chain;
   for (std::size_t k = 0; k < centers.size(); ++k) {
     // The last deflector sits at the attachment point and points into the object,
     // continuing the chain's final direction.
-    const Vec3 gravity = k + 1 < centers.size()
+    const Vec<N> gravity = k + 1 < centers.size()
                              ? centers[k + 1] - centers[k]
                              : normalize(centers[k] - centers[k - 1]) * step;
     chain.push_back({centers[k], gravity, spec.radius});
   }
   return chain;
 }
+
+template std::vector<DeflectorN<2>> build_chain(const ChainSpecN<2>&);
+template std::vector<DeflectorN<3>> build_chain(const ChainSpecN<3>&);
 
 }  // namespace deflect

@@ -39,7 +39,7 @@ inline void check_film_limits(const Film& f, const ObjectReader& r, std::uint64_
     fail_at(r.loc("spp"), fmt::format("/film/spp: {} is outside 1..{}", f.spp, kMaxSpp));
 }
 
-// A required array of numbers or of 3-vectors, each element checked.
+// A required array of numbers, each element checked.
 inline std::vector<double> read_number_list(ObjectReader& r, const std::string& key) {
   (void)r.required(key);
   std::vector<double> out;
@@ -48,15 +48,6 @@ inline std::vector<double> read_number_list(ObjectReader& r, const std::string& 
     out.push_back(read_number(r.document(), at + "/" + std::to_string(k)));
   return out;
 }
-inline std::vector<Vec3> read_vec3_list(ObjectReader& r, const std::string& key) {
-  (void)r.required(key);
-  std::vector<Vec3> out;
-  const std::string at = r.pointer(key);
-  for (std::size_t k = 0, n = read_array_size(r.document(), at); k < n; ++k)
-    out.push_back(read_vec3(r.document(), at + "/" + std::to_string(k)));
-  return out;
-}
-
 inline void check_deflector_count(std::size_t n, const ObjectReader& r) {
   if (n > kMaxDeflectors)
     fail_at(r.loc(""), fmt::format("/deflectors: more than {} deflectors", kMaxDeflectors));

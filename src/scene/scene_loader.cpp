@@ -5,7 +5,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "scene/chain.h"
+#include "scene/chain_reader.h"
 #include "scene/deflector_bounds.h"
 #include "scene/json/input_error.h"
 #include "scene/json/json_document.h"
@@ -113,27 +113,8 @@ std::vector<Deflector> read_deflectors(const JsonDocument& doc, const LoadOption
     ObjectReader r(doc, where);
     const std::string type = r.string("type", "deflector");
     if (type == "chain") {
-      ChainSpec spec;
-      spec.points = read_vec3_list(r, "points");
-      spec.radius = r.required_number("radius");
-      spec.spacing = r.number("spacing", spec.spacing);
-      spec.max_deflectors = kMaxDeflectors - std::min(kMaxDeflectors, out.size());
-      r.finish();
-      if (spec.points.size() < 2) fail_at(r.loc("points"), where + "/points: a chain needs at least two points");
-      if (!(spec.radius > 0)) fail_at(r.loc("radius"), where + "/radius: must be positive");
-      if (!(spec.spacing > 0 && spec.spacing < kFoldoverBound))
-        fail_at(r.loc("spacing"), fmt::format("{}/spacing: must lie in (0, {:.4f}) of the radius", where,
-                                              kFoldoverBound));
-      try {
-        for (const Deflector& d : build_chain(spec)) {
-          if (const auto problem = deflector_bounds_problem(d))
-            fail_at(r.loc(problem->key == std::string("radius") ? "radius" : "points"),
-                    where + ": a deflector of the chain has a " + problem->what);
-          out.push_back(d);
-        }
-      } catch (const std::invalid_argument& e) {
-        fail_at(r.loc("points"), where + ": " + e.what());
-      }
+      for (const Deflector& d : read_chain<3>(r, where, kMaxDeflectors - std::min(kMaxDeflectors, out.size())))
+        out.push_back(d);
     } else if (type == "deflector") {
       Deflector d;
       d.center = r.required_vec3("center");

@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
+#include "scene/chain_reader.h"
 #include "scene/json/input_error.h"
 #include "scene/json/json_document.h"
 #include "scene/deflector_bounds.h"
@@ -68,16 +70,26 @@ std::vector<WarpDeflector> load_warp_scene(const std::filesystem::path& file) {
   for (std::size_t k = 0; k < n; ++k) {
     const std::string where = fmt::format("/deflectors/{}", k);
     ObjectReader r(doc, where);
-    WarpDeflector d;
-    d.deflector.center = r.required_vec2("center");
-    d.deflector.gravity = r.required_vec2("gravity");
-    d.deflector.radius = r.required_number("radius");
-    r.finish();
-    if (!(d.deflector.radius > 0)) r.fail("radius", "must be positive");
-    if (const auto problem = deflector_bounds_problem(d.deflector)) r.fail(problem->key, problem->what);
-    d.name = where;
-    d.location = r.loc("gravity").str();
-    out.push_back(d);
+    const std::string type = r.string("type", "deflector");
+    if (type == "chain") {
+      const std::vector<Deflector2> chain = read_chain<2>(r, where, kMaxDeflectors - std::min(kMaxDeflectors, out.size()));
+      for (std::size_t j = 0; j < chain.size(); ++j)
+        out.push_back({chain[j], fmt::format("{} (deflector {} of the chain)", where, j), r.loc("points").str()});
+    } else if (type == "deflector") {
+      WarpDeflector d;
+      d.deflector.center = r.required_vec2("center");
+      d.deflector.gravity = r.required_vec2("gravity");
+      d.deflector.radius = r.required_number("radius");
+      r.finish();
+      if (!(d.deflector.radius > 0)) r.fail("radius", "must be positive");
+      if (const auto problem = deflector_bounds_problem(d.deflector)) r.fail(problem->key, problem->what);
+      d.name = where;
+      d.location = r.loc("gravity").str();
+      out.push_back(d);
+    } else {
+      r.fail("type", fmt::format("unknown deflector type \"{}\" (use \"deflector\" or \"chain\")", type));
+    }
+    check_deflector_count(out.size(), r);
   }
   return out;
 }

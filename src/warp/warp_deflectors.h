@@ -1,7 +1,8 @@
 #pragma once
 // Where a warp's deflectors come from: `--deflector CX,CY,GX,GY,R` texts and
 // scene files {"deflectors": [{"center": [x, y], "gravity": [gx, gy],
-// "radius": r}]}, both in pixels (origin at the image's top-left corner, y
+// "radius": r}, {"type": "chain", "points": [[x, y], ...], "radius": r}]},
+// both in pixels (origin at the image's top-left corner, y
 // down). Errors in a --deflector text are usage errors (exit 2); errors in a
 // scene file are input errors naming file:line:col (exit 1), as is breaking
 // the foldover bound from either source.
