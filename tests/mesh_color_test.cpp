@@ -80,7 +80,6 @@ TEST_F(MeshColor, EachMaterialColoursItsOwnTriangles) {
   const MeshShape& shape = mesh_of(s);
   ASSERT_EQ(shape.mesh().triangle_count(), 7u);
   expect_colors_by_place(shape);
-  EXPECT_EQ(shape.mesh().colors.size(), 3u);
   EXPECT_EQ(s.scene.objects[0].material.color, Material{}.color);
   // A hit without a triangle (none recorded) takes the closest one's colour.
   const std::optional<Vec3> near_blue = shape.color_for(HitDetail{}, Vec3{{1.8, 0.5, 0.01}});
@@ -164,13 +163,13 @@ TEST_F(MeshColor, BakingKeepsEachTrianglesColour) {
   const TriangleMesh& m = baked[0].mesh;
   ASSERT_GT(m.triangle_count(), 7u * 4u);
   ASSERT_TRUE(m.has_colors());
-  ASSERT_EQ(m.vertex_color.size(), m.positions.size());
+  ASSERT_EQ(m.colors.size(), m.positions.size());
   std::map<std::array<double, 3>, int> seen;
   for (std::size_t t = 0; t < m.triangle_count(); ++t) {
     const auto& tri = m.triangles[t];
-    for (int k = 1; k < 3; ++k) ASSERT_EQ(m.vertex_color[tri[k]], m.vertex_color[tri[0]]) << "one material a triangle";
+    for (int k = 1; k < 3; ++k) ASSERT_EQ(m.colors[tri[k]], m.colors[tri[0]]) << "one material a triangle";
     const Vec3 want = expected_color(s.scene.field.transform(centroid(m, t)));
-    const std::optional<Vec3> got = m.triangle_color(t);
+    const std::optional<Vec3> got = m.color_at(t, 0.2, 0.3);
     ASSERT_TRUE(got.has_value()) << "baked triangle " << t;
     for (int i = 0; i < 3; ++i) ASSERT_NEAR((*got)[i], want[i], 1e-6) << "baked triangle " << t;
     ++seen[want.v];
@@ -228,6 +227,98 @@ TEST_F(MeshColor, BakedFilesCarryTheColoursPerVertex) {
     EXPECT_NEAR(b, w[2], 1e-6);
   }
   EXPECT_EQ(v, n);
+}
+
+// The colour the shape gives the surface point above (x, y) in z = 0, seen
+// from above: the hit's triangle and barycentrics, as shading gets them.
+std::optional<Vec3> color_seen_at(const MeshShape& shape, double x, double y) {
+  const std::optional<ShapeHit> hit = shape.intersect_hit(Ray{{{x, y, 1}}, {{0, 0, -1}}}, {0.0, 2.0});
+  if (!hit) {
+    ADD_FAILURE() << "nothing at " << x << ", " << y;
+    return std::nullopt;
+  }
+  return shape.color_for(hit->detail, {{x, y, 0}});
+}
+
+// Linear interpolation of corner colours over the triangle (a, b, c) of the plane z = 0, at (x, y).
+Vec3 interpolate(const std::array<Vec2, 3>& p, const std::array<Vec3, 3>& c, double x, double y) {
+  const double det = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1]);
+  const double wb = ((x - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (y - p[0][1])) / det;
+  const double wc = ((p[1][0] - p[0][0]) * (y - p[0][1]) - (x - p[0][0]) * (p[1][1] - p[0][1])) / det;
+  return c[0] * (1 - wb - wc) + c[1] * wb + c[2] * wc;
+}
+
+void expect_near(const std::optional<Vec3>& got, const Vec3& want, double tolerance, const std::string& where) {
+  ASSERT_TRUE(got.has_value()) << where;
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR((*got)[k], want[k], tolerance) << where << ", channel " << k;
+}
+
+TEST_F(MeshColor, VertexColoursAreReadAndInterpolated) {
+  // PLY: a unit square of two triangles, a colour at each corner (bytes: 0..255 is 0..1).
+  write("quad.ply",
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+        "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face 2\n"
+        "property list uchar int vertex_indices\nend_header\n"
+        "0 0 0 255 0 0\n1 0 0 0 255 0\n1 1 0 0 0 255\n0 1 0 255 255 51\n3 0 1 2\n3 0 2 3\n");
+  const LoadedScene ply = load(R"({"type": "mesh", "file": "quad.ply"})");
+  const std::array<Vec2, 4> corner{{{{0, 0}}, {{1, 0}}, {{1, 1}}, {{0, 1}}}};
+  const std::array<Vec3, 4> color{{{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}, {{1, 1, 0.2}}}};
+  for (const auto& [x, y] : {std::pair{0.7, 0.2}, {0.9, 0.6}, {0.2, 0.7}, {0.4, 0.5}, {0.05, 0.01}}) {
+    const bool lower = y < x;  // triangle 0 1 2 below the diagonal, 0 2 3 above it
+    const Vec3 want = lower ? interpolate({corner[0], corner[1], corner[2]}, {color[0], color[1], color[2]}, x, y)
+                            : interpolate({corner[0], corner[2], corner[3]}, {color[0], color[2], color[3]}, x, y);
+    expect_near(color_seen_at(mesh_of(ply), x, y), want, 1e-5, "PLY at " + std::to_string(x) + ", " + std::to_string(y));
+  }
+
+  // OBJ's "v x y z r g b".
+  write("tri.obj", "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 0.5\nf 1 2 3\n");
+  const LoadedScene obj = load(R"({"type": "mesh", "file": "tri.obj"})");
+  expect_near(color_seen_at(mesh_of(obj), 0.25, 0.5), interpolate({corner[0], corner[1], corner[3]},
+                                                                   {{{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 0.5}}}}, 0.25, 0.5),
+              1e-6, "OBJ");
+
+  // glTF: COLOR_0 times the material's base colour.
+  const float data[6][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 1}, {0.5f, 0.5f, 0.5f}, {0, 1, 0}};
+  write("col.bin", std::string(reinterpret_cast<const char*>(data), sizeof data));
+  write("col.gltf", R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+    "materials": [{"name": "tint", "pbrMetallicRoughness": {"baseColorFactor": [0.5, 1, 0.8, 1]}}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "COLOR_0": 1}, "material": 0}]}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+                  {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 36}],
+    "buffers": [{"byteLength": 72, "uri": "col.bin"}]})");
+  const LoadedScene gltf = load(R"({"type": "mesh", "file": "col.gltf"})");
+  const Vec3 tint{{0.5, 1, 0.8}};
+  const std::array<Vec3, 3> tinted{hadamard(Vec3{{1, 1, 1}}, tint), hadamard(Vec3{{0.5, 0.5, 0.5}}, tint),
+                                   hadamard(Vec3{{0, 1, 0}}, tint)};
+  expect_near(color_seen_at(mesh_of(gltf), 0.3, 0.3), interpolate({corner[0], corner[1], corner[3]}, tinted, 0.3, 0.3),
+              1e-6, "glTF");
+}
+
+TEST_F(MeshColor, BakedFilesReadBackWithTheirColours) {
+  // Bake the painted squares through a deflector, write PLY and OBJ, read
+  // them back: the colours at points of the baked surface are the same.
+  LoadedScene s = load_scene_text(
+      R"({"objects": [{"type": "mesh", "file": "paint.obj"}],
+          "deflectors": [{"center": [1, 0.9, 0.3], "gravity": [0, 0, -0.25], "radius": 0.5}]})",
+      "scene.json", dir_);
+  std::vector<NamedMesh> baked = bake_scene(s.scene, 1'000'000, nullptr);
+  ASSERT_EQ(baked.size(), 1u);
+  const MeshShape original(baked[0].mesh);
+  for (const char* name : {"baked.ply", "baked.obj"}) {
+    write_meshes_atomically(baked, dir_ / name, {});
+    const LoadedScene back = load(std::string(R"({"type": "mesh", "file": ")") + name + "\"}");
+    const double tolerance = std::string(name).ends_with(".ply") ? 0.5 / 255 + 1e-6 : 1e-5;  // 8 bits / %.6g
+    for (double x = 0.05; x < 2; x += 0.1)
+      for (double y = 0.05; y < 1.5; y += 0.1) {
+        // Away from the bump, where both are flat at z = 0.
+        if (std::hypot(x - 1, y - 0.9) < 0.6) continue;
+        const std::optional<Vec3> want = color_seen_at(original, x, y);
+        ASSERT_TRUE(want.has_value());
+        expect_near(color_seen_at(mesh_of(back), x, y), *want, tolerance,
+                    std::string(name) + " at " + std::to_string(x) + ", " + std::to_string(y));
+      }
+  }
 }
 
 TEST_F(MeshColor, MeshesWithoutColoursWriteNone) {

@@ -24,7 +24,7 @@ class Baker {
  public:
   Baker(const TriangleMesh& mesh, const DeflectorField& field, const BakeSettings& settings)
       : field_(field), error_(field, settings), original_(mesh.positions), normals_(mesh.normals) {
-    vertex_color_ = mesh.vertex_color;
+    colors_ = mesh.colors;
     baked_.reserve(original_.size());
     for (const Vec3& p : original_) baked_.push_back(field_.inverse(p));
     // Vertices at one position (split along a crease for their normals) share
@@ -58,10 +58,9 @@ class Baker {
     }
   }
 
-  TriangleMesh result(const TriangleMesh& input) const {
+  TriangleMesh result() const {
     TriangleMesh out;
-    out.colors = input.colors;
-    out.vertex_color = vertex_color_;
+    out.colors = colors_;
     out.positions = baked_;
     out.normals.resize(baked_.size());
     for (std::size_t i = 0; i < baked_.size(); ++i) {
@@ -217,7 +216,7 @@ class Baker {
     const Vec3 n = normalize(normals_[a] + normals_[b]);
     original_.push_back(p);
     normals_.push_back(length(n) > 0 ? n : normals_[a]);
-    if (!vertex_color_.empty()) vertex_color_.push_back(vertex_color_[a]);  // a and b share a material
+    if (!colors_.empty()) colors_.push_back((colors_[a] + colors_[b]) * 0.5);
     baked_.push_back(field_.inverse(p));
     point_.push_back(static_cast<std::uint32_t>(point));
     return it->second;
@@ -259,7 +258,7 @@ class Baker {
   DeformationError error_;
   std::vector<Vec3> original_, normals_, baked_;  // per vertex: on the undeformed mesh, and T^-1 of it
   std::vector<std::uint32_t> point_;              // per vertex: its position's id
-  std::vector<std::uint32_t> vertex_color_;       // per vertex: its colour (TriangleMesh::vertex_color)
+  std::vector<Vec3> colors_;                      // per vertex: its colour (TriangleMesh::colors), or none
   std::uint32_t points_ = 0;
   std::vector<Tri> tris_;                             // the triangles refinement works on
   ParkedTriangles parked_;                            // the triangles set aside
@@ -276,7 +275,7 @@ TriangleMesh bake_mesh(const TriangleMesh& mesh, const DeflectorField& field, co
   local.input_triangles = mesh.triangle_count();
   Baker baker(mesh, field, settings);
   baker.run(local, settings.max_triangles);
-  TriangleMesh out = baker.result(mesh);
+  TriangleMesh out = baker.result();
   local.output_triangles = out.triangle_count();
   if (stats) *stats = local;
   return out;

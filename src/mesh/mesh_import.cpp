@@ -96,6 +96,12 @@ std::optional<std::string> why_no_triangles(const std::string& name) {
 // Whether a polygon of the file, as read, has a corner with a non-finite
 // coordinate. Points and lines do not count: a point cloud is refused for
 // holding no surface, whatever its points are.
+bool has_vertex_colors(const aiScene& scene) {
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m)
+    if (scene.mMeshes[m]->HasVertexColors(0)) return true;
+  return false;
+}
+
 bool has_non_finite_vertex(const aiScene& scene) {
   for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
     const aiMesh& mesh = *scene.mMeshes[m];
@@ -155,7 +161,12 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
     scene = importer.ReadFile(name, 0);
     if (scene && has_non_finite_vertex(*scene))
       throw MeshImportError(fmt::format("mesh file '{}' has a vertex with non-finite coordinates", name));
-    if (scene) scene = importer.ApplyPostProcessing(kSteps);
+    // assimp 5.2's JoinIdenticalVertices ignores vertex colours: it merged
+    // two triangles' corners of different colours into one. Files with them
+    // keep their vertices as they are (the mesh only takes more memory).
+    if (scene)
+      scene = importer.ApplyPostProcessing(has_vertex_colors(*scene) ? kSteps & ~aiProcess_JoinIdenticalVertices
+                                                                     : kSteps);
   } catch (const MeshImportError&) {
     throw;
   } catch (const std::exception& e) {  // assimp normally catches its own, but not always bad_alloc
@@ -177,21 +188,30 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
   const bool trust_normals = ext != ".stl";  // STL stores one normal per facet, not per vertex
   TriangleMesh mesh;
   bool all_normals = true;
-  // Each material's colour once, in the order the meshes first use them.
-  std::map<unsigned, std::uint32_t> color_of_material;
-  std::vector<std::uint32_t> vertex_color;
+  std::vector<Vec3> colors;  // per vertex (TriangleMesh::colors), kept if any vertex has one
+  bool any_color = false;
   std::size_t flat = 0;  // triangles dropped for having no area
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh& in = *scene->mMeshes[m];
     if (!(in.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
     const auto base = static_cast<std::uint32_t>(mesh.positions.size());
-    const auto [known, fresh] = color_of_material.try_emplace(in.mMaterialIndex, TriangleMesh::kNoColor);
-    if (fresh && in.mMaterialIndex < scene->mNumMaterials)
-      if (const auto c = file_color(*scene->mMaterials[in.mMaterialIndex], ext)) {
-        known->second = static_cast<std::uint32_t>(mesh.colors.size());
-        mesh.colors.push_back(*c);
+    const std::optional<Vec3> material =
+        in.mMaterialIndex < scene->mNumMaterials ? file_color(*scene->mMaterials[in.mMaterialIndex], ext) : std::nullopt;
+    if (in.HasVertexColors(0)) {
+      // As glTF defines COLOR_0: the vertex colour times the material's. A
+      // component that is not a finite number counts as 0.
+      const Vec3 scale = material.value_or(Vec3{{1, 1, 1}});
+      for (unsigned v = 0; v < in.mNumVertices; ++v) {
+        const aiColor4D& c = in.mColors[0][v];
+        Vec3 color{{c.r, c.g, c.b}};
+        for (int k = 0; k < 3; ++k) color[k] = std::isfinite(color[k]) ? std::max(0.0, color[k]) * scale[k] : 0.0;
+        colors.push_back(color);
       }
-    vertex_color.insert(vertex_color.end(), in.mNumVertices, known->second);
+      any_color = true;
+    } else {
+      colors.insert(colors.end(), in.mNumVertices, material.value_or(TriangleMesh::kNoColor));
+      any_color = any_color || material.has_value();
+    }
     for (unsigned v = 0; v < in.mNumVertices; ++v) {
       const aiVector3D& p = in.mVertices[v];
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
@@ -214,7 +234,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
       mesh.triangles.push_back(t);
     }
   }
-  if (mesh.has_colors()) mesh.vertex_color = std::move(vertex_color);
+  if (any_color) mesh.colors = std::move(colors);
   if (mesh.triangles.empty()) {
     if (flat == 0) throw MeshImportError(empty_mesh_message(name, why_no_triangles(name)));
     throw MeshImportError(empty_mesh_message(name, flat == 1 ? "its one triangle has no area (its corners lie on one line)"

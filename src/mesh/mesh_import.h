@@ -24,9 +24,10 @@ MeshImportError stray_vertex_error(const std::filesystem::path& file, unsigned l
 
 // Normals: the file's own where it has vertex normals (STL's are facet
 // normals, so STL files count as having none); otherwise generated with
-// generate_normals (mesh_normals.h). Colours: each material's diffuse (glTF:
-// base) colour, on the triangles it covers, except for materials assimp made
-// up (formats without materials, files naming none).
+// generate_normals (mesh_normals.h). Colours (TriangleMesh::colors): vertex
+// colours, and each material's diffuse (glTF: base) colour on the triangles
+// it covers, except for materials assimp made up (formats without
+// materials, files naming none).
 TriangleMesh import_mesh(const std::filesystem::path& file);
 
 }  // namespace deflect

@@ -59,11 +59,10 @@ void generate_normals(TriangleMesh& mesh, double crease_degrees) {
 
   const double cos_crease = std::cos(crease_degrees * std::numbers::pi / 180.0);
   TriangleMesh out;
-  out.colors = mesh.colors;
   out.triangles.resize(nt);
   // Corners at one position with bit-identical normals and one colour share a
   // vertex: the same faces summed in the same order give the same bits.
-  std::map<std::tuple<std::uint32_t, std::array<double, 3>, std::uint32_t>, std::uint32_t> vertex_of;
+  std::map<std::tuple<std::uint32_t, std::array<double, 3>, std::array<std::uint64_t, 3>>, std::uint32_t> vertex_of;
   // Each corner's weight once, and each normal once per position and face
   // normal: a corner's normal depends on nothing else. The sum over a
   // position's corners is quadratic in how many meet there; a fan of 20,000
@@ -90,13 +89,17 @@ void generate_normals(TriangleMesh& mesh, double crease_degrees) {
       if (!(length(n) > 0)) n = Vec3{{0, 0, 1}};  // a degenerate face alone at its position
     }
     const std::uint32_t corner = mesh.triangles[t][c % 3];
-    const std::uint32_t color = mesh.has_colors() ? mesh.vertex_color[corner] : TriangleMesh::kNoColor;
+    const Vec3 color = mesh.has_colors() ? mesh.colors[corner] : TriangleMesh::kNoColor;
+    // By its bits: kNoColor's NaN must match itself.
+    const std::array<std::uint64_t, 3> color_bits{std::bit_cast<std::uint64_t>(color[0]),
+                                                  std::bit_cast<std::uint64_t>(color[1]),
+                                                  std::bit_cast<std::uint64_t>(color[2])};
     const auto [it, inserted] =
-        vertex_of.try_emplace({g, n.v, color}, static_cast<std::uint32_t>(out.positions.size()));
+        vertex_of.try_emplace({g, n.v, color_bits}, static_cast<std::uint32_t>(out.positions.size()));
     if (inserted) {
       out.positions.push_back(mesh.positions[corner]);
       out.normals.push_back(n);
-      if (mesh.has_colors()) out.vertex_color.push_back(color);
+      if (mesh.has_colors()) out.colors.push_back(color);
     }
     out.triangles[t][c % 3] = it->second;
   }

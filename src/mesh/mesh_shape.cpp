@@ -220,8 +220,9 @@ std::optional<std::array<Vec3, 3>> MeshShape::hit_triangle(const HitDetail& deta
 
 std::optional<Vec3> MeshShape::color_for(const HitDetail& detail, const Vec3& object_point) const {
   if (!mesh_.has_colors()) return std::nullopt;
-  return mesh_.triangle_color(detail.primitive < mesh_.triangles.size() ? detail.primitive
-                                                                         : closest(object_point).triangle);
+  if (detail.primitive < mesh_.triangles.size()) return mesh_.color_at(detail.primitive, detail.u, detail.v);
+  const Closest c = closest(object_point);
+  return mesh_.color_at(c.triangle, c.u, c.v);
 }
 
 bool MeshShape::inside(const Vec3& p) const {

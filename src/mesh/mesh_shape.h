@@ -44,7 +44,7 @@ class MeshShape final : public Shape {
   Vec3 normal_for(const HitDetail& detail, const Ray& ray, double t) const override;
   // The detail's triangle, in the double-precision mesh.
   std::optional<std::array<Vec3, 3>> hit_triangle(const HitDetail& detail) const override;
-  // The colour of the detail's triangle (of the closest one, if the detail names none).
+  // The file's colour at the detail's triangle and barycentrics (at the closest point, if the detail names none).
   std::optional<Vec3> color_for(const HitDetail& detail, const Vec3& object_point) const override;
   // Ray-crossing parity (majority of three directions); meaningful for closed meshes.
   bool inside(const Vec3& p) const override;

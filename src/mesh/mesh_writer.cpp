@@ -26,8 +26,7 @@ std::string single_line(std::string s) {
 
 // Vertex i's colour in [0, 1]: its material's, as the file gave it, or the object's.
 Vec3 vertex_color(const NamedMesh& m, std::size_t i) {
-  const std::uint32_t c = m.mesh.has_colors() ? m.mesh.vertex_color[i] : TriangleMesh::kNoColor;
-  const Vec3 color = c == TriangleMesh::kNoColor ? m.color : m.mesh.colors[c];
+  const Vec3 color = m.mesh.has_colors() && TriangleMesh::is_color(m.mesh.colors[i]) ? m.mesh.colors[i] : m.color;
   return {{std::clamp(color[0], 0.0, 1.0), std::clamp(color[1], 0.0, 1.0), std::clamp(color[2], 0.0, 1.0)}};
 }
 

@@ -3,9 +3,11 @@
 // produces, what the transform and subdivision edit, what the Embree shape
 // traces and what the baker deforms. Every vertex has a unit normal (the
 // importer generates them where the file has none), so shading never needs
-// to guess. Colours come from the file's materials, one per material.
+// to guess.
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -18,32 +20,31 @@ struct TriangleMesh {
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;  // one per position, unit length
   std::vector<std::array<std::uint32_t, 3>> triangles;
-  // The file's material colours (diffuse, glTF: base), and for each vertex
-  // the index of its material's colour, or kNoColor where the material gives
-  // none. The three corners of a triangle share one material: the importer
-  // keeps each material's vertices apart, and a vertex made on an edge takes
-  // its ends' colour. Both empty when the file gives no colour at all.
-  static constexpr std::uint32_t kNoColor = 0xffffffffu;
+  // Per vertex, the colour the file gives the surface there: the vertex's own
+  // colour (PLY red/green/blue, glTF COLOR_0, OBJ "v x y z r g b"), times its
+  // material's (diffuse, glTF: base) where it has both; or kNoColor (NaN)
+  // where neither gives one, and the object's material colour shows. Empty
+  // when no vertex has one. The importer keeps each material's vertices
+  // apart, so a triangle never mixes colour and no colour.
+  static constexpr Vec3 kNoColor{{std::numeric_limits<double>::quiet_NaN(), 0, 0}};
   std::vector<Vec3> colors;
-  std::vector<std::uint32_t> vertex_color;
 
   std::size_t triangle_count() const { return triangles.size(); }
   bool has_colors() const { return !colors.empty(); }
-  // The colour of triangle t, if its material gives one.
-  std::optional<Vec3> triangle_color(std::size_t t) const {
+  static bool is_color(const Vec3& c) { return !std::isnan(c[0]); }
+  // The colour of triangle t at barycentrics (u, v) (Embree's: they weight
+  // the second and third corners), if the file gives one there.
+  std::optional<Vec3> color_at(std::size_t t, double u, double v) const {
     if (!has_colors()) return std::nullopt;
-    const std::uint32_t c = vertex_color[triangles[t][0]];
-    if (c == kNoColor) return std::nullopt;
-    return colors[c];
+    const auto& [a, b, c] = triangles[t];
+    if (!is_color(colors[a])) return std::nullopt;
+    return colors[a] * (1 - u - v) + colors[b] * u + colors[c] * v;
   }
-  // A vertex made from vertex `from` (a midpoint, a copy) takes its colour.
-  void inherit_color(std::uint32_t from) {
-    if (has_colors()) vertex_color.push_back(vertex_color[from]);
+  // The colour of a vertex made halfway between vertices a and b (an edge's midpoint).
+  void add_midpoint_color(std::uint32_t a, std::uint32_t b) {
+    if (has_colors()) colors.push_back((colors[a] + colors[b]) * 0.5);
   }
-  void drop_colors() {
-    colors.clear();
-    vertex_color.clear();
-  }
+  void drop_colors() { colors.clear(); }
 
   Bounds bounds() const {
     Bounds b;
