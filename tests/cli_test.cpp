@@ -353,6 +353,18 @@ TEST_F(Cli, ValidatePrintsASummary) {
   const Result v = run("validate " + with_volume.string());
   EXPECT_EQ(v.code, 0) << v.err;
   EXPECT_NE(v.out.find("objects     0\n  volumes     1\n"), std::string::npos) << v.out;
+  // A mesh: its size, and whose colour it shows.
+  write("m.mtl", "newmtl paint\nKd 0.2 0.4 0.6\n");
+  write("m.obj", "mtllib m.mtl\nusemtl paint\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
+  const auto with_mesh = write("m.json", R"({"objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1},
+      {"type": "mesh", "file": "m.obj"}, {"type": "mesh", "file": "m.obj", "material": {"color": [1, 0, 0]}}]})");
+  const Result m = run("validate " + with_mesh.string());
+  EXPECT_EQ(m.code, 0) << m.err;
+  EXPECT_NE(m.out.find("objects     3\n"
+                       "  mesh        /objects/1: 2 triangles, 4 vertices, the file's colours\n"
+                       "  mesh        /objects/2: 2 triangles, 4 vertices, the material's colour\n"),
+            std::string::npos)
+      << m.out;
 }
 
 }  // namespace

@@ -4,12 +4,27 @@
 #include <algorithm>
 #include <iostream>
 #include <memory>
+#include <string>
 
 #include "cli/command.h"
+#include "mesh/mesh_shape.h"
 #include "scene/scene_loader.h"
 
 namespace deflect::cli {
 namespace {
+
+// One line per mesh object: what was read, and whether the file's colours show.
+std::string mesh_lines(const Scene& s) {
+  std::string out;
+  for (std::size_t k = 0; k < s.objects.size(); ++k) {
+    const auto* shape = dynamic_cast<const MeshShape*>(s.objects[k].shape.get());
+    if (!shape) continue;
+    const TriangleMesh& m = shape->mesh();
+    out += fmt::format("  mesh        /objects/{}: {} triangles, {} vertices, {}\n", k, m.triangle_count(),
+                       m.positions.size(), m.has_colors() ? "the file's colours" : "the material's colour");
+  }
+  return out;
+}
 
 int run_validate(const SceneArgs& args) {
   return report_errors([&] {
@@ -23,7 +38,7 @@ int run_validate(const SceneArgs& args) {
                              s.camera.type == Camera::Type::Perspective ? "perspective" : "orthographic",
                              s.camera.position[0], s.camera.position[1], s.camera.position[2])
               << fmt::format("  film        {}x{}, {} spp\n", s.film.width, s.film.height, s.film.spp)
-              << fmt::format("  objects     {}\n", s.objects.size())
+              << fmt::format("  objects     {}\n", s.objects.size()) << mesh_lines(s)
               << (s.volumes.empty() ? std::string() : fmt::format("  volumes     {}\n", s.volumes.size()))
               << fmt::format("  lights      {}\n", s.lights.size())
               << fmt::format("  deflectors  {} (strongest |G|/R = {:.4f}, bound {:.4f})\n", s.field.size(),
