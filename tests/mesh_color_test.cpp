@@ -2,6 +2,7 @@
 // (through normal generation, subdivision and baking), the scene's material
 // colour wins over all of them, the renderer shows them, and baked files
 // carry them per vertex.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -319,6 +320,77 @@ TEST_F(MeshColor, BakedFilesReadBackWithTheirColours) {
                     std::string(name) + " at " + std::to_string(x) + ", " + std::to_string(y));
       }
   }
+}
+
+TEST_F(MeshColor, FilesMixingColouredAndPlainMeshesWriteAColourForEveryVertex) {
+  // Two objects in one baked file, one with colours and one without (its
+  // object's colour is the scene's): read back, each shows its own.
+  LoadedScene s = load_scene_text(
+      R"({"objects": [{"type": "mesh", "file": "paint.obj", "material": {"color": [0.1, 0.9, 0.9]}},
+                      {"type": "mesh", "file": "paint.obj", "transform": {"translate": [0, 3, 0]}}]})",
+      "scene.json", dir_);
+  const std::vector<NamedMesh> baked = bake_scene(s.scene, 1'000'000, nullptr);
+  ASSERT_EQ(baked.size(), 2u);
+  EXPECT_FALSE(baked[0].mesh.has_colors());
+  EXPECT_TRUE(baked[1].mesh.has_colors());
+  for (const char* name : {"two.obj", "two.ply"}) {
+    write_meshes_atomically(baked, dir_ / name, {});
+    const LoadedScene back = load(std::string(R"({"type": "mesh", "file": ")") + name + "\"}");
+    const double tolerance = std::string(name).ends_with(".ply") ? 0.5 / 255 + 1e-6 : 1e-5;
+    for (const auto& [x, y] : {std::pair{0.3, 0.5}, {1.5, 0.5}, {1.0, 1.3}}) {
+      expect_near(color_seen_at(mesh_of(back), x, y), Vec3{{0.1, 0.9, 0.9}}, tolerance, std::string(name) + " plain");
+      expect_near(color_seen_at(mesh_of(back), x, y + 3), expected_color({{x, y, 0}}), tolerance,
+                  std::string(name) + " painted");
+    }
+  }
+}
+
+TEST_F(MeshColor, UntrustworthyVertexColoursAreIgnored) {
+  // OBJ with colours on some "v" lines only: assimp would give them to the
+  // wrong vertices and paint the rest black.
+  write("mixed.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0 0 1 0\nf 1 2 3\nf 2 4 3\n");
+  EXPECT_FALSE(mesh_of(load(R"({"type": "mesh", "file": "mixed.obj"})")).mesh().has_colors());
+  // Binary STL: assimp reads facet attribute words with bit 15 set as colours
+  // ("use the object's colour" comes out black). STL gives no colours.
+  std::string stl(80, ' ');
+  const auto u32 = [&](std::uint32_t v) { stl.append(reinterpret_cast<const char*>(&v), 4); };
+  const auto f32 = [&](float v) { stl.append(reinterpret_cast<const char*>(&v), 4); };
+  u32(2);
+  for (const std::uint16_t attribute : {std::uint16_t{0x8000}, std::uint16_t{0x801f}}) {
+    for (float v : {0.f, 0.f, 1.f}) f32(v);
+    const float y = attribute == 0x8000 ? 0.f : 2.f;
+    for (float v : {0.f, y, 0.f, 1.f, y, 0.f, 0.f, y + 1, 0.f}) f32(v);
+    stl.append(reinterpret_cast<const char*>(&attribute), 2);
+  }
+  write("attributes.stl", stl);
+  const LoadedScene s = load(R"({"type": "mesh", "file": "attributes.stl"})");
+  EXPECT_EQ(mesh_of(s).mesh().triangle_count(), 2u);
+  EXPECT_FALSE(mesh_of(s).mesh().has_colors());
+}
+
+TEST_F(MeshColor, VertexColouredFilesShareTheirVerticesAsOthersDo) {
+  // A 3 x 3 grid of quads with one normal and a colour per grid point: 16
+  // vertices, whatever copies of them the reader makes per face (assimp's
+  // own join, skipped for such files, would also merge the colours).
+  std::string plain = "vn 0 0 1\n", painted = "vn 0 0 1\n", faces;
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) {
+      plain += fmt::format("v {} {} 0\n", i, j);
+      painted += fmt::format("v {} {} 0 {} {} 0.5\n", i, j, i / 3.0, j / 3.0);
+    }
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) {
+      const int a = 1 + i + 4 * j;
+      faces += fmt::format("f {0}//1 {1}//1 {2}//1\nf {0}//1 {2}//1 {3}//1\n", a, a + 1, a + 5, a + 4);
+    }
+  write("plain.obj", plain + faces);
+  write("painted.obj", painted + faces);
+  const LoadedScene p = load(R"({"type": "mesh", "file": "plain.obj"})");
+  const LoadedScene c = load(R"({"type": "mesh", "file": "painted.obj"})");
+  EXPECT_EQ(mesh_of(p).mesh().positions.size(), 16u);
+  EXPECT_EQ(mesh_of(c).mesh().positions.size(), 16u);
+  ASSERT_TRUE(mesh_of(c).mesh().has_colors());
+  expect_near(color_seen_at(mesh_of(c), 1.5, 2.25), Vec3{{0.5, 0.75, 0.5}}, 1e-6, "grid");
 }
 
 TEST_F(MeshColor, MeshesWithoutColoursWriteNone) {

@@ -124,9 +124,13 @@ TEST_F(MeshLoader, FileColourUnlessTheSceneGivesOne) {
   write("c.mtl", "newmtl paint\nKd 0.2 0.4 0.6\n");
   write("c.obj", std::string("mtllib c.mtl\nusemtl paint\n") + kSquareObj);
   const auto color_of = [](const LoadedScene& s) { return mesh_of(s).color_for(HitDetail{0, 0.2, 0.2}, {}); };
-  EXPECT_EQ(color_of(load(R"({"type": "mesh", "file": "c.obj"})")), (Vec3{{0.2f, 0.4f, 0.6f}}));
-  EXPECT_EQ(color_of(load(R"({"type": "mesh", "file": "c.obj", "material": {"specular": 0.5}})")),
-            (Vec3{{0.2f, 0.4f, 0.6f}}));
+  const auto expect_file_color = [](const std::optional<Vec3>& c) {
+    ASSERT_TRUE(c.has_value());
+    const Vec3 want{{0.2f, 0.4f, 0.6f}};  // as the file's floats
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR((*c)[k], want[k], 1e-12);
+  };
+  expect_file_color(color_of(load(R"({"type": "mesh", "file": "c.obj"})")));
+  expect_file_color(color_of(load(R"({"type": "mesh", "file": "c.obj", "material": {"specular": 0.5}})")));
   const LoadedScene c = load(R"({"type": "mesh", "file": "c.obj", "material": {"color": [1, 0, 0]}})");
   EXPECT_EQ(color_of(c), std::nullopt);
   EXPECT_EQ(c.scene.objects[0].material.color, (Vec3{{1, 0, 0}}));

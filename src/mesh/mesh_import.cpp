@@ -18,8 +18,10 @@
 
 #include "core/ascii_lower.h"
 #include "mesh/gltf_data.h"
+#include "mesh/join_vertices.h"
 #include "mesh/mesh_file_guard.h"
 #include "mesh/mesh_normals.h"
+#include "mesh/obj_vertex_colors.h"
 #include "mesh/text_encoding.h"
 
 namespace deflect {
@@ -96,12 +98,6 @@ std::optional<std::string> why_no_triangles(const std::string& name) {
 // Whether a polygon of the file, as read, has a corner with a non-finite
 // coordinate. Points and lines do not count: a point cloud is refused for
 // holding no surface, whatever its points are.
-bool has_vertex_colors(const aiScene& scene) {
-  for (unsigned m = 0; m < scene.mNumMeshes; ++m)
-    if (scene.mMeshes[m]->HasVertexColors(0)) return true;
-  return false;
-}
-
 bool has_non_finite_vertex(const aiScene& scene) {
   for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
     const aiMesh& mesh = *scene.mMeshes[m];
@@ -118,9 +114,37 @@ bool has_non_finite_vertex(const aiScene& scene) {
   return false;
 }
 
+bool has_vertex_colors(const aiScene& scene) {
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m)
+    if (scene.mMeshes[m]->HasVertexColors(0)) return true;
+  return false;
+}
+
 std::string empty_mesh_message(const std::string& name, const std::optional<std::string>& why) {
   return why ? fmt::format("mesh file '{}' holds no triangles (an empty mesh: {})", name, *why)
              : fmt::format("mesh file '{}' holds no triangles (an empty mesh)", name);
+}
+
+// Appends the colours of `in`'s vertices to mesh.colors (TriangleMesh::colors):
+// its vertex colours (when `vertex_colors` allows them) times its material's,
+// as glTF defines COLOR_0, else its material's colour, else none. The list is
+// made at the first colour, with no colour for the vertices before.
+void append_colors(TriangleMesh& mesh, const aiMesh& in, const std::optional<Vec3>& material, bool vertex_colors) {
+  const bool own = vertex_colors && in.HasVertexColors(0);
+  if (!own && !material && !mesh.has_colors()) return;
+  if (!mesh.has_colors()) mesh.colors.assign(mesh.positions.size(), TriangleMesh::kNoColor);
+  if (!own) {
+    mesh.colors.insert(mesh.colors.end(), in.mNumVertices, material.value_or(TriangleMesh::kNoColor));
+    return;
+  }
+  const Vec3 scale = material.value_or(Vec3{{1, 1, 1}});
+  for (unsigned v = 0; v < in.mNumVertices; ++v) {
+    const aiColor4D& c = in.mColors[0][v];
+    Vec3 color{{c.r, c.g, c.b}};
+    // A component that is not a finite number counts as 0.
+    for (int k = 0; k < 3; ++k) color[k] = std::isfinite(color[k]) ? std::max(0.0, color[k]) * scale[k] : 0.0;
+    mesh.colors.push_back(color);
+  }
 }
 
 }  // namespace
@@ -154,6 +178,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
                               aiProcess_PreTransformVertices | aiProcess_SortByPType |
                               aiProcess_ValidateDataStructure;
   const aiScene* scene = nullptr;
+  bool colors_skip_join = false;  // the file has vertex colours, so assimp's join is skipped
   try {
     // Read first, post-process after the check of the file's own vertices:
     // JoinIdenticalVertices merges a vertex with a NaN coordinate into a
@@ -163,10 +188,10 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
       throw MeshImportError(fmt::format("mesh file '{}' has a vertex with non-finite coordinates", name));
     // assimp 5.2's JoinIdenticalVertices ignores vertex colours: it merged
     // two triangles' corners of different colours into one. Files with them
-    // keep their vertices as they are (the mesh only takes more memory).
+    // skip it, and join_identical_vertices does the same with colours.
+    colors_skip_join = scene && ext != ".stl" && has_vertex_colors(*scene);
     if (scene)
-      scene = importer.ApplyPostProcessing(has_vertex_colors(*scene) ? kSteps & ~aiProcess_JoinIdenticalVertices
-                                                                     : kSteps);
+      scene = importer.ApplyPostProcessing(colors_skip_join ? kSteps & ~aiProcess_JoinIdenticalVertices : kSteps);
   } catch (const MeshImportError&) {
     throw;
   } catch (const std::exception& e) {  // assimp normally catches its own, but not always bad_alloc
@@ -188,8 +213,10 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
   const bool trust_normals = ext != ".stl";  // STL stores one normal per facet, not per vertex
   TriangleMesh mesh;
   bool all_normals = true;
-  std::vector<Vec3> colors;  // per vertex (TriangleMesh::colors), kept if any vertex has one
-  bool any_color = false;
+  // Not STL's: its facet attribute words are no colours assimp decodes
+  // faithfully (it turns "use the object's colour" into black). OBJ's only
+  // when every vertex has one.
+  const bool vertex_colors = colors_skip_join && (ext != ".obj" || obj_colors_every_vertex(file));
   std::size_t flat = 0;  // triangles dropped for having no area
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh& in = *scene->mMeshes[m];
@@ -197,21 +224,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
     const auto base = static_cast<std::uint32_t>(mesh.positions.size());
     const std::optional<Vec3> material =
         in.mMaterialIndex < scene->mNumMaterials ? file_color(*scene->mMaterials[in.mMaterialIndex], ext) : std::nullopt;
-    if (in.HasVertexColors(0)) {
-      // As glTF defines COLOR_0: the vertex colour times the material's. A
-      // component that is not a finite number counts as 0.
-      const Vec3 scale = material.value_or(Vec3{{1, 1, 1}});
-      for (unsigned v = 0; v < in.mNumVertices; ++v) {
-        const aiColor4D& c = in.mColors[0][v];
-        Vec3 color{{c.r, c.g, c.b}};
-        for (int k = 0; k < 3; ++k) color[k] = std::isfinite(color[k]) ? std::max(0.0, color[k]) * scale[k] : 0.0;
-        colors.push_back(color);
-      }
-      any_color = true;
-    } else {
-      colors.insert(colors.end(), in.mNumVertices, material.value_or(TriangleMesh::kNoColor));
-      any_color = any_color || material.has_value();
-    }
+    append_colors(mesh, in, material, vertex_colors);
     for (unsigned v = 0; v < in.mNumVertices; ++v) {
       const aiVector3D& p = in.mVertices[v];
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
@@ -234,7 +247,6 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
       mesh.triangles.push_back(t);
     }
   }
-  if (any_color) mesh.colors = std::move(colors);
   if (mesh.triangles.empty()) {
     if (flat == 0) throw MeshImportError(empty_mesh_message(name, why_no_triangles(name)));
     throw MeshImportError(empty_mesh_message(name, flat == 1 ? "its one triangle has no area (its corners lie on one line)"
@@ -243,7 +255,9 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
 
   if (!(trust_normals && all_normals && normalize_normals(mesh))) {
     mesh.normals.clear();
-    generate_normals(mesh);
+    generate_normals(mesh);  // which merges corners only where their normals and colours agree
+  } else if (colors_skip_join) {
+    join_identical_vertices(mesh);
   }
   return mesh;
 }

@@ -54,12 +54,16 @@ ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir
   } catch (const MeshImportError& e) {
     r.fail("file", e.what());
   }
+  // The scene's colour wins over the file's: theirs are not kept at all.
+  if (const nlohmann::json* material = r.find("material"); material && material->is_object() && material->contains("color"))
+    mesh.drop_colors();
   // Each midpoint subdivision makes 4 triangles of one and, in a closed mesh,
   // about 3 new vertices per 2 old triangles; bound both before subdividing.
   const double growth = std::pow(4.0, subdivide);
   const double triangles = static_cast<double>(mesh.triangle_count()) * growth;
   const double vertices = static_cast<double>(mesh.positions.size()) + 1.5 * triangles;
-  const double bytes = triangles * kMeshBytesPerTriangle + vertices * kMeshBytesPerVertex;
+  const double bytes = triangles * kMeshBytesPerTriangle +
+                       vertices * (kMeshBytesPerVertex + (mesh.has_colors() ? kMeshBytesPerColor : 0.0));
   const std::string what =
       subdivide == 0 ? fmt::format("mesh '{}' ({} triangles)", path.string(), mesh.triangle_count())
                      : fmt::format("mesh '{}' ({} triangles, subdivided {} times)", path.string(),
@@ -78,8 +82,6 @@ ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir
            fmt::format("after the transform the mesh spans only {:g} world units; deflect traces meshes of {:g} "
                        "units or more: scale it up",
                        span, kSmallest));
-  if (const nlohmann::json* material = r.find("material"); material && material->is_object() && material->contains("color"))
-    mesh.drop_colors();
   try {
     return std::make_unique<MeshShape>(std::move(mesh));
   } catch (const std::exception& e) {

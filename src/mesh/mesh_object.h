@@ -18,10 +18,11 @@ namespace deflect {
 // The mesh, subdivided, must fit in `max_memory` bytes (kMeshBytesPer*).
 ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir, std::uint64_t max_memory);
 
-// What a mesh costs once loaded: our double positions, normals and colours,
-// and Embree's float copy per vertex; indices plus Embree's BVH (about 64
-// bytes a triangle for its build) per triangle.
-inline constexpr double kMeshBytesPerVertex = 3 * 24 + 16;
+// What a mesh costs once loaded: our double positions and normals plus
+// Embree's float copy per vertex, and a colour where the file gives them;
+// indices plus Embree's BVH (about 64 bytes a triangle for its build) per triangle.
+inline constexpr double kMeshBytesPerVertex = 2 * 24 + 16;
+inline constexpr double kMeshBytesPerColor = 24;
 inline constexpr double kMeshBytesPerTriangle = 12 + 64;
 
 }  // namespace deflect

@@ -71,6 +71,8 @@ MeshShape::MeshShape(TriangleMesh mesh) : mesh_(std::move(mesh)) {
   if (mesh_.triangles.empty()) throw std::invalid_argument("a mesh needs at least one triangle");
   if (mesh_.normals.size() != mesh_.positions.size())
     throw std::invalid_argument("a mesh needs one normal per vertex");
+  if (mesh_.has_colors() && mesh_.colors.size() != mesh_.positions.size())
+    throw std::invalid_argument("a mesh with colours needs one per vertex");
   // Embree skips, without a word, every triangle with a coordinate at or
   // beyond its FLT_LARGE (1.844e18): such a mesh would load and never be hit.
   // Beyond float range the conversion below would be undefined, too.

@@ -30,8 +30,16 @@ Vec3 vertex_color(const NamedMesh& m, std::size_t i) {
   return {{std::clamp(color[0], 0.0, 1.0), std::clamp(color[1], 0.0, 1.0), std::clamp(color[2], 0.0, 1.0)}};
 }
 
+// Whether any mesh has colours: then every vertex of the file carries one
+// (readers match OBJ vertex colours to vertices by number, and a PLY has one
+// vertex layout), meshes without colours giving their object's.
+bool any_colors(const std::vector<NamedMesh>& meshes) {
+  return std::any_of(meshes.begin(), meshes.end(), [](const NamedMesh& m) { return m.mesh.has_colors(); });
+}
+
 void write_obj(std::ofstream& out, const std::vector<NamedMesh>& meshes, const std::vector<std::string>& comments) {
   for (const std::string& comment : comments) out << "# " << single_line(comment) << "\n";
+  const bool colors = any_colors(meshes);
   std::size_t base = 1;  // OBJ indices are 1-based and global across objects
   for (const NamedMesh& m : meshes) {
     out << "o " << single_line(m.name) << "\n";
@@ -39,7 +47,7 @@ void write_obj(std::ofstream& out, const std::vector<NamedMesh>& meshes, const s
     for (std::size_t i = 0; i < m.mesh.positions.size(); ++i) {
       const Vec3& p = m.mesh.positions[i];
       out << fmt::format("v {:.9g} {:.9g} {:.9g}", p[0], p[1], p[2]);
-      if (m.mesh.has_colors()) {
+      if (colors) {
         const Vec3 c = vertex_color(m, i);
         out << fmt::format(" {:.6g} {:.6g} {:.6g}", c[0], c[1], c[2]);
       }
@@ -64,9 +72,8 @@ void put_le(std::ofstream& out, T value) {
 
 void write_ply(std::ofstream& out, const std::vector<NamedMesh>& meshes, const std::vector<std::string>& comments) {
   std::size_t vertices = 0, faces = 0;
-  bool colors = false;  // one vertex layout for the whole file: colours for all if any mesh has them
-  for (const NamedMesh& m : meshes)
-    vertices += m.mesh.positions.size(), faces += m.mesh.triangles.size(), colors = colors || m.mesh.has_colors();
+  for (const NamedMesh& m : meshes) vertices += m.mesh.positions.size(), faces += m.mesh.triangles.size();
+  const bool colors = any_colors(meshes);
   if (vertices > UINT32_MAX) throw std::runtime_error("too many vertices for a PLY file");
   out << "ply\nformat binary_little_endian 1.0\n";
   for (const std::string& comment : comments) out << "comment " << single_line(comment) << "\n";

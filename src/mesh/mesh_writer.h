@@ -1,14 +1,16 @@
 #pragma once
 // Writing baked meshes: Wavefront OBJ (text: v, vn, f v//vn, one "o" per mesh)
 // or PLY (binary little-endian: float x y z nx ny nz, uint triangle lists, all
-// meshes merged). A mesh with material colours writes them per vertex (OBJ:
-// "v x y z r g b", as MeshLab and Blender read it; PLY: uchar red green blue). Hand-written rather than assimp's exporter: both are a few
-// lines, and we control precision, names and atomicity.
+// meshes merged). When any mesh has file colours, every vertex carries one
+// (OBJ: "v x y z r g b", as MeshLab and Blender read it; PLY: uchar red green
+// blue). Hand-written rather than assimp's exporter: both are a few lines,
+// and we control precision, names and atomicity.
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "mesh/triangle_mesh.h"
+#include "render/material.h"
 
 namespace deflect {
 
@@ -22,7 +24,7 @@ MeshFormat mesh_format_for(const std::filesystem::path& path);
 struct NamedMesh {
   std::string name;
   TriangleMesh mesh;
-  Vec3 color{{0.8, 0.8, 0.8}};  // for vertices whose material gives no colour: the object's material colour
+  Vec3 color = Material{}.color;  // for vertices without a file colour: the object's material colour
 };
 
 // `comments` go in the header, one line each (OBJ "#", PLY "comment").

@@ -37,14 +37,14 @@ struct TriangleMesh {
   std::optional<Vec3> color_at(std::size_t t, double u, double v) const {
     if (!has_colors()) return std::nullopt;
     const auto& [a, b, c] = triangles[t];
-    if (!is_color(colors[a])) return std::nullopt;
+    if (!is_color(colors[a]) || !is_color(colors[b]) || !is_color(colors[c])) return std::nullopt;
     return colors[a] * (1 - u - v) + colors[b] * u + colors[c] * v;
   }
   // The colour of a vertex made halfway between vertices a and b (an edge's midpoint).
   void add_midpoint_color(std::uint32_t a, std::uint32_t b) {
     if (has_colors()) colors.push_back((colors[a] + colors[b]) * 0.5);
   }
-  void drop_colors() { colors.clear(); }
+  void drop_colors() { colors = {}; }  // and their memory
 
   Bounds bounds() const {
     Bounds b;

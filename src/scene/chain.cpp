@@ -22,7 +22,7 @@ std::vector<DeflectorN<N>> build_chain(const ChainSpecN<N>& spec) {
   if (!(total > 0)) throw std::invalid_argument("a chain's points must not all coincide");
 
   const double count = std::ceil(total / (spec.spacing * spec.radius));
-  if (!(count <= static_cast<double>(spec.max_deflectors)))
+  if (!(count + 1 <= static_cast<double>(spec.max_deflectors)))  // steps + 1 centres
     throw std::invalid_argument(
         fmt::format("the chain would need more than {} deflectors; enlarge its radius or shorten it",
                     spec.max_deflectors));

@@ -1,0 +1,24 @@
+#include "mesh/obj_vertex_colors.h"
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace deflect {
+
+bool obj_colors_every_vertex(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  bool any = false;
+  while (std::getline(in, line)) {
+    if (line.size() < 2 || line[0] != 'v' || (line[1] != ' ' && line[1] != '\t')) continue;
+    std::istringstream numbers(line.substr(2));
+    int count = 0;
+    for (double x; count < 6 && numbers >> x;) ++count;
+    if (count < 6) return false;
+    any = true;
+  }
+  return any;
+}
+
+}  // namespace deflect
