@@ -151,6 +151,10 @@ TEST_F(ChainFiles, BadWarpChainsSayWhereAndWhat) {
                R"("spacing")", "/deflectors/0/spacing: must lie in (0, 0.6495) of the radius");
   expect_error(R"({"deflectors": [{"type": "chain", "points": [[1, 2, 3], [3, 4, 5]], "radius": 2}]})", "[1, 2, 3]",
                "/deflectors/0/points/0: expected an array of 2 numbers, got an array of 3");
+  expect_error(R"({"deflectors": [{"type": "chain", "points": [[1000000005, 2], [1000000010, 2]], "radius": 2}]})",
+               R"("points")",
+               "/deflectors/0: a deflector of the chain is out of bounds: its center coordinate 1000000010 lies "
+               "outside -1e+09..1e+09");
   expect_error(R"({"deflectors": [{"type": "spring", "center": [1, 2], "gravity": [0, 0], "radius": 2}]})",
                R"("spring")", "/deflectors/0/type: unknown deflector type \"spring\" (use \"deflector\" or \"chain\")");
 }

@@ -368,6 +368,32 @@ TEST_F(MeshColor, UntrustworthyVertexColoursAreIgnored) {
   EXPECT_FALSE(mesh_of(s).mesh().has_colors());
 }
 
+TEST_F(MeshColor, UnnamedGltfMaterialsAreTheFilesOwn) {
+  // glTF materials need no name; assimp's made-up one is "DefaultMaterial".
+  std::string unnamed = kTwoGltf;
+  const std::string name = R"("name": "red", )";
+  unnamed.erase(unnamed.find(name), name.size());
+  write("two.bin", std::string(reinterpret_cast<const char*>(kTwoTriangles), sizeof kTwoTriangles));
+  write("unnamed.gltf", unnamed);
+  const LoadedScene s = load(R"({"type": "mesh", "file": "unnamed.gltf"})");
+  const MeshShape& shape = mesh_of(s);
+  expect_near(color_seen_at(shape, 0.8, 0.3), kRed, 1e-6, "the unnamed material");
+  EXPECT_FALSE(color_seen_at(shape, 1.8, 0.3).has_value()) << "the primitive without one";
+}
+
+TEST_F(MeshColor, NonFiniteVertexColoursAreRefused) {
+  write("nan.ply",
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+        "property float red\nproperty float green\nproperty float blue\nelement face 1\n"
+        "property list uchar int vertex_indices\nend_header\n0 0 0 nan 0 0\n1 0 0 0 1 0\n0 1 0 0 0 1\n3 0 1 2\n");
+  write("nan.obj", "v 0 0 0 nan 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nf 1 2 3\n");
+  for (const char* file : {"nan.ply", "nan.obj"}) {
+    const std::string e = error_of(std::string(R"({"type": "mesh", "file": ")") + file + "\"}");
+    EXPECT_NE(e.find("has a vertex colour that is not a finite number"), std::string::npos) << file << ": " << e;
+    EXPECT_NE(e.find(file), std::string::npos) << e;
+  }
+}
+
 TEST_F(MeshColor, VertexColouredFilesShareTheirVerticesAsOthersDo) {
   // A 3 x 3 grid of quads with one normal and a colour per grid point: 16
   // vertices, whatever copies of them the reader makes per face (assimp's

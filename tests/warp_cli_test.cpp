@@ -143,6 +143,16 @@ TEST_F(WarpCli, BadInputExitsOneWithItsLocation) {
   r = run("bad.ppm -o out.png --deflector 12,8,2,0,6");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("bad.ppm: error:"), std::string::npos) << r.err;
+  // A chain of about 280,000 deflectors, all within reach of one another:
+  // past the cap on overlapping pairs, refused naming the scene file.
+  write("pile.json", R"({"deflectors": [{"type": "chain", "points": [[12, 8], [84, 8]], "radius": 26, "spacing": 1e-5}]})");
+  const auto with_pile = files();
+  r = run("in.ppm -o out.png --scene pile.json");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("pile.json: error: /deflectors: the deflectors' fields overlap in more than"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(files(), with_pile) << "no output, no temporary file";
+  std::filesystem::remove(dir_ / "pile.json");
   EXPECT_EQ(files(), before) << "no output, no temporary file";
 }
 

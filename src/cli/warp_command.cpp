@@ -106,6 +106,9 @@ int run_warp(const WarpArgs& args, const std::string& command_line) {
       report = run_warp_job(job);
     } catch (const std::bad_alloc&) {
       throw InputError(args.input + ": error: not enough memory to warp this image");
+    } catch (const TooManyOverlaps& e) {
+      throw InputError(fmt::format("{}: error: /deflectors: {}", args.scene.empty() ? "--deflector" : args.scene,
+                                   e.what()));
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (report.alpha_added && !args.quiet)

@@ -299,15 +299,15 @@ class GltfWalk {
 
 }  // namespace
 
-void check_gltf_data(const std::filesystem::path& file) {
+std::optional<std::size_t> check_gltf_data(const std::filesystem::path& file) {
   std::ifstream probe(file, std::ios::binary);
   char magic[4] = {};
   probe.read(magic, 4);
   const bool glb = probe.gcount() == 4 && little_endian(magic, 4) == kGlbMagic;
   probe.close();
-  if (!glb && ascii_lower(file.extension().string()) != ".gltf") return;
+  if (!glb && ascii_lower(file.extension().string()) != ".gltf") return std::nullopt;
   const auto data = read_all(file);
-  if (!data) return;  // assimp will say what is wrong
+  if (!data) return std::nullopt;  // assimp will say what is wrong
   const auto refuse = [&](const std::string& what) {
     throw MeshImportError(fmt::format("mesh file '{}': {}", file.string(), what));
   };
@@ -315,13 +315,13 @@ void check_gltf_data(const std::filesystem::path& file) {
   std::optional<std::string> bin;
   if (glb) {
     if (data->size() < 20 || little_endian(data->data() + 4, 4) != 2)
-      return;  // glTF 1.0's binary form, or too short for assimp too
+      return std::nullopt;  // glTF 1.0's binary form, or too short for assimp too
     const u64 length = little_endian(data->data() + 8, 4);
     if (length < 20) refuse(fmt::format("its header declares {} bytes, too few for a .glb (20 at least)", length));
     if (length > data->size())
       refuse(fmt::format("its header declares {} bytes, but the file is only {} bytes long", length, data->size()));
     const u64 json_length = little_endian(data->data() + 12, 4);
-    if (little_endian(data->data() + 16, 4) != kJsonChunk) return;
+    if (little_endian(data->data() + 16, 4) != kJsonChunk) return std::nullopt;
     if (json_length > length - 20)
       refuse(fmt::format("its JSON chunk ({} bytes) runs past the end of the file ({} bytes)", json_length, length));
     text = data->substr(20, json_length);
@@ -336,12 +336,16 @@ void check_gltf_data(const std::filesystem::path& file) {
     text = *data;
   }
   json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (!doc.is_object()) return;  // assimp will say what is wrong
+  if (!doc.is_object()) return std::nullopt;  // assimp will say what is wrong
   const auto asset = doc.find("asset");
-  if (asset == doc.end() || !asset->is_object()) return;
+  if (asset == doc.end() || !asset->is_object()) return std::nullopt;
   const auto version = asset->find("version");
-  if (version == asset->end() || !version->is_string() || version->get<std::string>().rfind("2", 0) != 0) return;
+  if (version == asset->end() || !version->is_string() || version->get<std::string>().rfind("2", 0) != 0)
+    return std::nullopt;
+  const auto materials = doc.find("materials");
+  const std::size_t material_count = materials != doc.end() && materials->is_array() ? materials->size() : 0;
   GltfWalk(file, std::move(doc), std::move(bin)).run();
+  return material_count;
 }
 
 }  // namespace deflect

@@ -11,11 +11,15 @@
 // vertex, and there must be whole elements of its mode (triangles, lines,
 // strips), at least one. Whatever this walk does not understand (glTF 1.0,
 // sparse or compressed data, JSON assimp itself will refuse) is left to assimp.
+#include <cstddef>
 #include <filesystem>
+#include <optional>
 
 namespace deflect {
 
 // Throws MeshImportError naming the file, the mesh and the primitive.
-void check_gltf_data(const std::filesystem::path& file);
+// Returns, for a glTF 2.0 file it walked, how many materials the file itself
+// has (assimp appends an unnamed default of its own for primitives without one).
+std::optional<std::size_t> check_gltf_data(const std::filesystem::path& file);
 
 }  // namespace deflect

@@ -38,7 +38,9 @@ std::optional<Vec3> file_color(const aiMaterial& material, const std::string& ex
   aiString name;
   material.Get(AI_MATKEY_NAME, name);
   const std::string n = name.C_Str();
-  if (n.empty() || n == AI_DEFAULT_MATERIAL_NAME) return std::nullopt;
+  // glTF materials need no name: there an unnamed one is the file's own.
+  const bool gltf = ext == ".gltf" || ext == ".glb";
+  if ((n.empty() && !gltf) || n == AI_DEFAULT_MATERIAL_NAME) return std::nullopt;
   aiColor4D c;
   if (aiGetMaterialColor(&material, AI_MATKEY_BASE_COLOR, &c) != AI_SUCCESS &&
       aiGetMaterialColor(&material, AI_MATKEY_COLOR_DIFFUSE, &c) != AI_SUCCESS)
@@ -129,7 +131,8 @@ std::string empty_mesh_message(const std::string& name, const std::optional<std:
 // its vertex colours (when `vertex_colors` allows them) times its material's,
 // as glTF defines COLOR_0, else its material's colour, else none. The list is
 // made at the first colour, with no colour for the vertices before.
-void append_colors(TriangleMesh& mesh, const aiMesh& in, const std::optional<Vec3>& material, bool vertex_colors) {
+void append_colors(TriangleMesh& mesh, const aiMesh& in, const std::optional<Vec3>& material, bool vertex_colors,
+                   const std::string& name) {
   const bool own = vertex_colors && in.HasVertexColors(0);
   if (!own && !material && !mesh.has_colors()) return;
   if (!mesh.has_colors()) mesh.colors.assign(mesh.positions.size(), TriangleMesh::kNoColor);
@@ -140,10 +143,10 @@ void append_colors(TriangleMesh& mesh, const aiMesh& in, const std::optional<Vec
   const Vec3 scale = material.value_or(Vec3{{1, 1, 1}});
   for (unsigned v = 0; v < in.mNumVertices; ++v) {
     const aiColor4D& c = in.mColors[0][v];
-    Vec3 color{{c.r, c.g, c.b}};
-    // A component that is not a finite number counts as 0.
-    for (int k = 0; k < 3; ++k) color[k] = std::isfinite(color[k]) ? std::max(0.0, color[k]) * scale[k] : 0.0;
-    mesh.colors.push_back(color);
+    if (!std::isfinite(c.r) || !std::isfinite(c.g) || !std::isfinite(c.b))
+      throw MeshImportError(fmt::format("mesh file '{}' has a vertex colour that is not a finite number", name));
+    mesh.colors.push_back(
+        Vec3{{std::max(0.0, double{c.r}) * scale[0], std::max(0.0, double{c.g}) * scale[1], std::max(0.0, double{c.b}) * scale[2]}});
   }
 }
 
@@ -166,7 +169,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
   const std::string ext = lower_extension(file);
   check_text_encoding(file);
   check_declared_counts(file);
-  check_gltf_data(file);
+  const std::optional<std::size_t> gltf_materials = check_gltf_data(file);
 
   Assimp::Importer importer;
   // Points and lines are not surfaces. Degenerate triangles are dropped below,
@@ -222,9 +225,12 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
     const aiMesh& in = *scene->mMeshes[m];
     if (!(in.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
     const auto base = static_cast<std::uint32_t>(mesh.positions.size());
+    // Not assimp's own default material, which it appends to a glTF file's.
+    const bool own_material =
+        in.mMaterialIndex < scene->mNumMaterials && !(gltf_materials && in.mMaterialIndex >= *gltf_materials);
     const std::optional<Vec3> material =
-        in.mMaterialIndex < scene->mNumMaterials ? file_color(*scene->mMaterials[in.mMaterialIndex], ext) : std::nullopt;
-    append_colors(mesh, in, material, vertex_colors);
+        own_material ? file_color(*scene->mMaterials[in.mMaterialIndex], ext) : std::nullopt;
+    append_colors(mesh, in, material, vertex_colors, name);
     for (unsigned v = 0; v < in.mNumVertices; ++v) {
       const aiVector3D& p = in.mVertices[v];
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))

@@ -12,9 +12,10 @@ bool obj_colors_every_vertex(const std::filesystem::path& file) {
   bool any = false;
   while (std::getline(in, line)) {
     if (line.size() < 2 || line[0] != 'v' || (line[1] != ' ' && line[1] != '\t')) continue;
-    std::istringstream numbers(line.substr(2));
+    // Fields, not numbers: a "nan" colour must reach the importer's check.
+    std::istringstream fields(line.substr(2));
     int count = 0;
-    for (double x; count < 6 && numbers >> x;) ++count;
+    for (std::string field; count < 6 && fields >> field;) ++count;
     if (count < 6) return false;
     any = true;
   }

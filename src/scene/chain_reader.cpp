@@ -47,7 +47,7 @@ std::vector<DeflectorN<N>> read_chain(ObjectReader& r, const std::string& where,
   for (const DeflectorN<N>& d : chain)
     if (const auto problem = deflector_bounds_problem(d))
       fail_at(r.loc(problem->key == std::string("radius") ? "radius" : "points"),
-              where + ": a deflector of the chain has a " + problem->what);
+              where + ": a deflector of the chain is out of bounds: its " + problem->what);
   return chain;
 }
 
