@@ -216,7 +216,7 @@ class Baker {
     const Vec3 n = normalize(normals_[a] + normals_[b]);
     original_.push_back(p);
     normals_.push_back(length(n) > 0 ? n : normals_[a]);
-    if (!colors_.empty()) colors_.push_back((colors_[a] + colors_[b]) * 0.5);
+    if (!colors_.empty()) colors_.push_back(TriangleMesh::midpoint_color(colors_[a], colors_[b]));
     baked_.push_back(field_.inverse(p));
     point_.push_back(static_cast<std::uint32_t>(point));
     return it->second;

@@ -1,9 +1,10 @@
 #include "mesh/join_vertices.h"
 
 #include <array>
-#include <bit>
 #include <cstdint>
 #include <unordered_map>
+
+#include "mesh/position_key.h"
 
 namespace deflect {
 namespace {
@@ -11,11 +12,7 @@ namespace {
 using VertexKey = std::array<std::uint64_t, 9>;  // position, normal and colour, as bits
 
 struct VertexHash {
-  std::size_t operator()(const VertexKey& k) const {
-    std::uint64_t h = 0x9e3779b97f4a7c15ull;
-    for (std::uint64_t b : k) h = (h ^ b) * 0xbf58476d1ce4e5b9ull;
-    return static_cast<std::size_t>(h ^ (h >> 31));
-  }
+  std::size_t operator()(const VertexKey& k) const { return hash_words(k); }
 };
 
 }  // namespace
@@ -27,12 +24,9 @@ void join_identical_vertices(TriangleMesh& mesh) {
   std::vector<std::uint32_t> target(mesh.positions.size());
   std::size_t kept = 0;
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
-    VertexKey key{};
-    for (int i = 0; i < 3; ++i) {
-      key[i] = std::bit_cast<std::uint64_t>(mesh.positions[v][i]);
-      key[3 + i] = std::bit_cast<std::uint64_t>(mesh.normals[v][i]);
-      key[6 + i] = colors ? std::bit_cast<std::uint64_t>(mesh.colors[v][i]) : 0;
-    }
+    const std::array<std::uint64_t, 3> p = bits_of(mesh.positions[v]), n = bits_of(mesh.normals[v]),
+                                        c = colors ? bits_of(mesh.colors[v]) : std::array<std::uint64_t, 3>{};
+    const VertexKey key{p[0], p[1], p[2], n[0], n[1], n[2], c[0], c[1], c[2]};
     const auto [it, fresh] = first.try_emplace(key, static_cast<std::uint32_t>(kept));
     if (fresh) {
       mesh.positions[kept] = mesh.positions[v];

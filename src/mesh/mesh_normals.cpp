@@ -1,7 +1,6 @@
 #include "mesh/mesh_normals.h"
 
 #include <algorithm>
-#include <bit>
 #include <cstdint>
 #include <cmath>
 #include <map>
@@ -74,9 +73,7 @@ void generate_normals(TriangleMesh& mesh, double crease_degrees) {
   for (std::size_t c = 0; c < nt * 3; ++c) {
     const std::size_t t = c / 3;
     const std::uint32_t g = corner_group[c];
-    const std::array<std::uint64_t, 3> bits{std::bit_cast<std::uint64_t>(face[t][0]),
-                                            std::bit_cast<std::uint64_t>(face[t][1]),
-                                            std::bit_cast<std::uint64_t>(face[t][2])};
+    const std::array<std::uint64_t, 3> bits = bits_of(face[t]);
     const auto [known, fresh] = normal_for.try_emplace({g, bits});
     Vec3& n = known->second;
     if (fresh) {
@@ -90,10 +87,7 @@ void generate_normals(TriangleMesh& mesh, double crease_degrees) {
     }
     const std::uint32_t corner = mesh.triangles[t][c % 3];
     const Vec3 color = mesh.has_colors() ? mesh.colors[corner] : TriangleMesh::kNoColor;
-    // By its bits: kNoColor's NaN must match itself.
-    const std::array<std::uint64_t, 3> color_bits{std::bit_cast<std::uint64_t>(color[0]),
-                                                  std::bit_cast<std::uint64_t>(color[1]),
-                                                  std::bit_cast<std::uint64_t>(color[2])};
+    const std::array<std::uint64_t, 3> color_bits = bits_of(color);  // kNoColor's NaN matches itself
     const auto [it, inserted] =
         vertex_of.try_emplace({g, n.v, color_bits}, static_cast<std::uint32_t>(out.positions.size()));
     if (inserted) {

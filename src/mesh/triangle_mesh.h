@@ -40,9 +40,11 @@ struct TriangleMesh {
     if (!is_color(colors[a]) || !is_color(colors[b]) || !is_color(colors[c])) return std::nullopt;
     return colors[a] * (1 - u - v) + colors[b] * u + colors[c] * v;
   }
-  // The colour of a vertex made halfway between vertices a and b (an edge's midpoint).
+  // The colour of a vertex made halfway between two (an edge's midpoint):
+  // their mean, which keeps a material's one colour and kNoColor alike.
+  static Vec3 midpoint_color(const Vec3& a, const Vec3& b) { return (a + b) * 0.5; }
   void add_midpoint_color(std::uint32_t a, std::uint32_t b) {
-    if (has_colors()) colors.push_back((colors[a] + colors[b]) * 0.5);
+    if (has_colors()) colors.push_back(midpoint_color(colors[a], colors[b]));
   }
   void drop_colors() { colors = {}; }  // and their memory
 
