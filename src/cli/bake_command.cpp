@@ -2,6 +2,7 @@
 // space (T_all^-1 of it), refined to the scene's tolerance, written atomically.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -45,6 +46,9 @@ int run_bake(const BakeArgs& args, const std::string& command_line) {
                             {fmt::format("deflect {}", DEFLECT_VERSION), "deflect:command " + command_line,
                              "deflect:scene " + loaded.json});
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (std::any_of(meshes.begin(), meshes.end(), [](const NamedMesh& m) { return m.mesh.has_textures(); }))
+      std::cerr << "deflect: warning: textures are not written (the baked file holds a colour per vertex, not "
+                   "texture coordinates); textured surfaces show their materials' colours\n";
     if (stats.budget_reached)
       std::cerr << fmt::format(
           "deflect: warning: refinement stopped at the budget of {} triangles (--max-triangles); the baked "

@@ -13,15 +13,20 @@
 namespace deflect::cli {
 namespace {
 
-// One line per mesh object: what was read, and whether the file's colours show.
+// One line per mesh object: what was read, and whether the file's colours and textures show.
 std::string mesh_lines(const Scene& s) {
   std::string out;
   for (std::size_t k = 0; k < s.objects.size(); ++k) {
     const auto* shape = dynamic_cast<const MeshShape*>(s.objects[k].shape.get());
     if (!shape) continue;
     const TriangleMesh& m = shape->mesh();
+    const std::string shows =
+        m.has_textures() ? fmt::format("{} texture{}{}", m.textures.size(), m.textures.size() == 1 ? "" : "s",
+                                       m.has_colors() ? " and the file's colours" : "")
+        : m.has_colors() ? "the file's colours"
+                         : "the material's colour";
     out += fmt::format("  mesh        /objects/{}: {} triangles, {} vertices, {}\n", k, m.triangle_count(),
-                       m.positions.size(), m.has_colors() ? "the file's colours" : "the material's colour");
+                       m.positions.size(), shows);
   }
   return out;
 }

@@ -25,6 +25,8 @@ class Baker {
   Baker(const TriangleMesh& mesh, const DeflectorField& field, const BakeSettings& settings)
       : field_(field), error_(field, settings), original_(mesh.positions), normals_(mesh.normals) {
     colors_ = mesh.colors;
+    texcoords_ = mesh.texcoords;
+    textures_ = mesh.textures;
     baked_.reserve(original_.size());
     for (const Vec3& p : original_) baked_.push_back(field_.inverse(p));
     // Vertices at one position (split along a crease for their normals) share
@@ -61,6 +63,8 @@ class Baker {
   TriangleMesh result() const {
     TriangleMesh out;
     out.colors = colors_;
+    out.texcoords = texcoords_;
+    out.textures = textures_;
     out.positions = baked_;
     out.normals.resize(baked_.size());
     for (std::size_t i = 0; i < baked_.size(); ++i) {
@@ -217,6 +221,7 @@ class Baker {
     original_.push_back(p);
     normals_.push_back(length(n) > 0 ? n : normals_[a]);
     if (!colors_.empty()) colors_.push_back(TriangleMesh::midpoint_color(colors_[a], colors_[b]));
+    if (!texcoords_.empty()) texcoords_.push_back(TriangleMesh::midpoint_color(texcoords_[a], texcoords_[b]));
     baked_.push_back(field_.inverse(p));
     point_.push_back(static_cast<std::uint32_t>(point));
     return it->second;
@@ -259,6 +264,8 @@ class Baker {
   std::vector<Vec3> original_, normals_, baked_;  // per vertex: on the undeformed mesh, and T^-1 of it
   std::vector<std::uint32_t> point_;              // per vertex: its position's id
   std::vector<Vec3> colors_;                      // per vertex: its colour (TriangleMesh::colors), or none
+  std::vector<Vec3> texcoords_;                   // per vertex: its place on a texture (TriangleMesh::texcoords)
+  std::vector<std::shared_ptr<const Texture>> textures_;
   std::uint32_t points_ = 0;
   std::vector<Tri> tris_;                             // the triangles refinement works on
   ParkedTriangles parked_;                            // the triangles set aside

@@ -11,6 +11,7 @@
 #include <cctype>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <system_error>
@@ -21,6 +22,7 @@
 #include "mesh/join_vertices.h"
 #include "mesh/mesh_file_guard.h"
 #include "mesh/mesh_normals.h"
+#include "mesh/mesh_texture.h"
 #include "mesh/obj_vertex_colors.h"
 #include "mesh/text_encoding.h"
 
@@ -150,6 +152,122 @@ void append_colors(TriangleMesh& mesh, const aiMesh& in, const std::optional<Vec
   }
 }
 
+// The material's colour texture, read once per material: its index in
+// mesh.textures, or nothing when it has none or it cannot be read.
+class TextureTable {
+ public:
+  TextureTable(const aiScene& scene, const std::filesystem::path& file, const MeshImportOptions& options)
+      : scene_(scene), file_(file), options_(options), index_(scene.mNumMaterials) {}
+
+  struct Use {
+    std::size_t texture;
+    unsigned uv_set;
+  };
+  std::optional<Use> for_material(unsigned material, TriangleMesh& mesh) {
+    if (material >= index_.size()) return std::nullopt;
+    if (!index_[material]) index_[material] = load(*scene_.mMaterials[material], mesh);
+    return *index_[material];
+  }
+
+ private:
+  std::optional<Use> load(const aiMaterial& material, TriangleMesh& mesh) const {
+    for (const aiTextureType type : {aiTextureType_BASE_COLOR, aiTextureType_DIFFUSE}) {
+      if (material.GetTextureCount(type) == 0) continue;
+      aiString where;
+      unsigned uv_set = 0;
+      aiTextureMapMode modes[3] = {aiTextureMapMode_Wrap, aiTextureMapMode_Wrap, aiTextureMapMode_Wrap};
+      if (material.GetTexture(type, 0, &where, nullptr, &uv_set, nullptr, nullptr, modes) != AI_SUCCESS) continue;
+      const std::string name = where.C_Str();
+      try {
+        Texture texture = read(name);
+        texture.wrap_u = wrap_of(modes[0]);
+        texture.wrap_v = wrap_of(modes[1]);
+        mesh.textures.push_back(std::make_shared<const Texture>(std::move(texture)));
+        return Use{mesh.textures.size() - 1, uv_set};
+      } catch (const std::exception& e) {
+        if (options_.warnings)
+          options_.warnings->push_back(fmt::format("texture '{}' of mesh file '{}' is left off ({}); its material's "
+                                                   "colour shows",
+                                                   name, file_.string(), e.what()));
+        return std::nullopt;
+      }
+    }
+    return std::nullopt;
+  }
+
+  Texture read(const std::string& name) const {
+    if (const aiTexture* embedded = scene_.GetEmbeddedTexture(name.c_str())) {
+      if (embedded->mHeight == 0)  // compressed: mWidth bytes of a PNG, JPEG...
+        return read_texture_bytes(embedded->pcData, embedded->mWidth, embedded->achFormatHint, options_.max_memory);
+      std::vector<std::uint8_t> rgba(std::size_t{embedded->mWidth} * embedded->mHeight * 4);
+      for (std::size_t k = 0; k < rgba.size() / 4; ++k) {
+        const aiTexel& t = embedded->pcData[k];
+        rgba[k * 4 + 0] = t.r, rgba[k * 4 + 1] = t.g, rgba[k * 4 + 2] = t.b, rgba[k * 4 + 3] = t.a;
+      }
+      return texture_from_rgba8(static_cast<int>(embedded->mWidth), static_cast<int>(embedded->mHeight), rgba.data());
+    }
+    if (!name.empty() && name[0] == '*') throw std::runtime_error("the file embeds no such texture");
+    // Relative to the mesh file; written on Windows, with backslashes. Failing
+    // that, by its name alone beside the mesh (an absolute path from the
+    // machine that made the file).
+    std::string portable = name;
+    std::replace(portable.begin(), portable.end(), '\\', '/');
+    const std::filesystem::path folder = file_.parent_path();
+    std::filesystem::path path = std::filesystem::path(portable).is_absolute() ? std::filesystem::path(portable) : folder / portable;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+      const std::filesystem::path beside = folder / std::filesystem::path(portable).filename();
+      if (std::filesystem::is_regular_file(beside, ec)) path = beside;
+      else throw std::runtime_error("no such file");
+    }
+    try {
+      return read_texture_file(path, options_.max_memory);
+    } catch (const std::exception& e) {
+      // The image reader's messages start with the path; say only why.
+      std::string what = e.what();
+      const std::string prefix = path.string() + ": error: ";
+      if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
+      throw std::runtime_error(what);
+    }
+  }
+
+  static Texture::Wrap wrap_of(aiTextureMapMode mode) {
+    switch (mode) {
+      case aiTextureMapMode_Clamp:
+      case aiTextureMapMode_Decal:
+        return Texture::Wrap::Clamp;
+      case aiTextureMapMode_Mirror:
+        return Texture::Wrap::Mirror;
+      default:
+        return Texture::Wrap::Repeat;
+    }
+  }
+
+  const aiScene& scene_;
+  const std::filesystem::path& file_;
+  const MeshImportOptions& options_;
+  std::vector<std::optional<std::optional<Use>>> index_;  // per material, once looked up
+};
+
+// Appends `in`'s texture coordinates to mesh.texcoords (TriangleMesh::texcoords),
+// on `use`'s texture, or none; the list is made at the first texture.
+void append_texcoords(TriangleMesh& mesh, const aiMesh& in, std::optional<TextureTable::Use> use) {
+  if (use && !in.HasTextureCoords(use->uv_set)) use = std::nullopt;  // nowhere to put it
+  if (!use && !mesh.has_textures()) return;
+  if (!mesh.has_textures()) mesh.texcoords.assign(mesh.positions.size(), TriangleMesh::kNoColor);
+  if (!use) {
+    mesh.texcoords.insert(mesh.texcoords.end(), in.mNumVertices, TriangleMesh::kNoColor);
+    return;
+  }
+  const auto index = static_cast<double>(use->texture);
+  for (unsigned v = 0; v < in.mNumVertices; ++v) {
+    const aiVector3D& uv = in.mTextureCoords[use->uv_set][v];
+    // A non-finite coordinate takes no texture there rather than a texel at random.
+    mesh.texcoords.push_back(std::isfinite(uv.x) && std::isfinite(uv.y) ? Vec3{{uv.x, uv.y, index}}
+                                                                        : TriangleMesh::kNoColor);
+  }
+}
+
 }  // namespace
 
 MeshImportError stray_vertex_error(const std::filesystem::path& file, unsigned long long face, double index,
@@ -159,7 +277,7 @@ MeshImportError stray_vertex_error(const std::filesystem::path& file, unsigned l
                                      vertices > 0 ? fmt::format(" (0 to {})", vertices - 1) : ""));
 }
 
-TriangleMesh import_mesh(const std::filesystem::path& file) {
+TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOptions& options) {
   const std::string name = file.string();
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) throw MeshImportError(fmt::format("mesh file '{}' does not exist", name));
@@ -221,6 +339,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
   // when every vertex has one.
   const bool vertex_colors = colors_skip_join && (ext != ".obj" || obj_colors_every_vertex(file));
   std::size_t flat = 0;  // triangles dropped for having no area
+  TextureTable textures(*scene, file, options);
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh& in = *scene->mMeshes[m];
     if (!(in.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
@@ -231,6 +350,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file) {
     const std::optional<Vec3> material =
         own_material ? file_color(*scene->mMaterials[in.mMaterialIndex], ext) : std::nullopt;
     append_colors(mesh, in, material, vertex_colors, name);
+    append_texcoords(mesh, in, own_material ? textures.for_material(in.mMaterialIndex, mesh) : std::nullopt);
     for (unsigned v = 0; v < in.mNumVertices; ++v) {
       const aiVector3D& p = in.mVertices[v];
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))

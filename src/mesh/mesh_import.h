@@ -3,8 +3,11 @@
 // Collada and the other formats assimp reads. The whole file becomes one
 // triangle mesh: node transforms are applied (instances duplicated), polygons
 // triangulated, points and lines dropped.
+#include <cstdint>
 #include <filesystem>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "mesh/triangle_mesh.h"
 
@@ -27,7 +30,15 @@ MeshImportError stray_vertex_error(const std::filesystem::path& file, unsigned l
 // generate_normals (mesh_normals.h). Colours (TriangleMesh::colors): vertex
 // colours, and each material's diffuse (glTF: base) colour on the triangles
 // it covers, except for materials assimp made up (formats without
-// materials, files naming none).
-TriangleMesh import_mesh(const std::filesystem::path& file);
+// materials, files naming none). Textures (TriangleMesh::textures): each
+// material's colour texture (glTF: base colour; others: diffuse), from a
+// file beside the mesh or embedded in it, on the UV set the material names.
+struct MeshImportOptions {
+  std::uint64_t max_memory = UINT64_MAX;  // for the textures' texels
+  // A texture that cannot be read is left off (the material's colour shows)
+  // with a line here, "texture 'x.png' of mesh file 'm.obj' ...".
+  std::vector<std::string>* warnings = nullptr;
+};
+TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOptions& options = {});
 
 }  // namespace deflect

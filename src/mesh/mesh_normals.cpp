@@ -59,9 +59,13 @@ void generate_normals(TriangleMesh& mesh, double crease_degrees) {
   const double cos_crease = std::cos(crease_degrees * std::numbers::pi / 180.0);
   TriangleMesh out;
   out.triangles.resize(nt);
-  // Corners at one position with bit-identical normals and one colour share a
+  out.textures = mesh.textures;
+  // Corners at one position with bit-identical normals, one colour and one
+  // place on one texture share a
   // vertex: the same faces summed in the same order give the same bits.
-  std::map<std::tuple<std::uint32_t, std::array<double, 3>, std::array<std::uint64_t, 3>>, std::uint32_t> vertex_of;
+  std::map<std::tuple<std::uint32_t, std::array<double, 3>, std::array<std::uint64_t, 3>, std::array<std::uint64_t, 3>>,
+           std::uint32_t>
+      vertex_of;
   // Each corner's weight once, and each normal once per position and face
   // normal: a corner's normal depends on nothing else. The sum over a
   // position's corners is quadratic in how many meet there; a fan of 20,000
@@ -87,13 +91,15 @@ void generate_normals(TriangleMesh& mesh, double crease_degrees) {
     }
     const std::uint32_t corner = mesh.triangles[t][c % 3];
     const Vec3 color = mesh.has_colors() ? mesh.colors[corner] : TriangleMesh::kNoColor;
-    const std::array<std::uint64_t, 3> color_bits = bits_of(color);  // kNoColor's NaN matches itself
-    const auto [it, inserted] =
-        vertex_of.try_emplace({g, n.v, color_bits}, static_cast<std::uint32_t>(out.positions.size()));
+    const Vec3 texcoord = mesh.has_textures() ? mesh.texcoords[corner] : TriangleMesh::kNoColor;
+    // kNoColor's NaN matches itself
+    const auto [it, inserted] = vertex_of.try_emplace({g, n.v, bits_of(color), bits_of(texcoord)},
+                                                      static_cast<std::uint32_t>(out.positions.size()));
     if (inserted) {
       out.positions.push_back(mesh.positions[corner]);
       out.normals.push_back(n);
       if (mesh.has_colors()) out.colors.push_back(color);
+      if (mesh.has_textures()) out.texcoords.push_back(texcoord);
     }
     out.triangles[t][c % 3] = it->second;
   }

@@ -38,7 +38,8 @@ MeshTransform read_transform(ObjectReader& r) {
 
 }  // namespace
 
-ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir, std::uint64_t max_memory) {
+ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir, std::uint64_t max_memory,
+                          std::vector<std::string>* warnings) {
   (void)r.required_string("type");
   const std::string file = r.required_string("file");
   if (file.empty()) r.fail("file", "must name a mesh file");
@@ -50,7 +51,11 @@ ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir
 
   TriangleMesh mesh;
   try {
-    mesh = import_mesh(path);
+    std::vector<std::string> texture_warnings;
+    mesh = import_mesh(path, {max_memory, &texture_warnings});
+    if (warnings)
+      for (const std::string& w : texture_warnings)
+        warnings->push_back(fmt::format("{}: warning: {}/file: {}", r.loc("file").str(), r.path(), w));
   } catch (const MeshImportError& e) {
     r.fail("file", e.what());
   }
@@ -62,8 +67,11 @@ ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir
   const double growth = std::pow(4.0, subdivide);
   const double triangles = static_cast<double>(mesh.triangle_count()) * growth;
   const double vertices = static_cast<double>(mesh.positions.size()) + 1.5 * triangles;
-  const double bytes = triangles * kMeshBytesPerTriangle +
-                       vertices * (kMeshBytesPerVertex + (mesh.has_colors() ? kMeshBytesPerColor : 0.0));
+  double texels = 0;
+  for (const auto& t : mesh.textures) texels += static_cast<double>(t->bytes());
+  const double per_vertex = kMeshBytesPerVertex + (mesh.has_colors() ? kMeshBytesPerColor : 0.0) +
+                            (mesh.has_textures() ? kMeshBytesPerColor : 0.0);  // texture coordinates: a Vec3 too
+  const double bytes = triangles * kMeshBytesPerTriangle + vertices * per_vertex + texels;
   const std::string what =
       subdivide == 0 ? fmt::format("mesh '{}' ({} triangles)", path.string(), mesh.triangle_count())
                      : fmt::format("mesh '{}' ({} triangles, subdivided {} times)", path.string(),

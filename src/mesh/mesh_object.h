@@ -3,6 +3,8 @@
 // {...}, "subdivide": n} -> a MeshShape (docs/meshes.md has the format).
 #include <cstdint>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "geometry/shape.h"
 #include "scene/json/json_reader.h"
@@ -16,10 +18,13 @@ namespace deflect {
 // "material" names a "color", which then wins everywhere.
 // Throws InputError naming the scene location and the mesh file.
 // The mesh, subdivided, must fit in `max_memory` bytes (kMeshBytesPer*).
-ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir, std::uint64_t max_memory);
+// A texture that cannot be read adds a line to `warnings` and is left off.
+ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir, std::uint64_t max_memory,
+                          std::vector<std::string>* warnings = nullptr);
 
 // What a mesh costs once loaded: our double positions and normals plus
-// Embree's float copy per vertex, and a colour where the file gives them;
+// Embree's float copy per vertex, a colour and texture coordinates where the
+// file gives them (each 24 bytes a vertex), and the textures' texels;
 // indices plus Embree's BVH (about 64 bytes a triangle for its build) per triangle.
 inline constexpr double kMeshBytesPerVertex = 2 * 24 + 16;
 inline constexpr double kMeshBytesPerColor = 24;

@@ -73,6 +73,13 @@ MeshShape::MeshShape(TriangleMesh mesh) : mesh_(std::move(mesh)) {
     throw std::invalid_argument("a mesh needs one normal per vertex");
   if (mesh_.has_colors() && mesh_.colors.size() != mesh_.positions.size())
     throw std::invalid_argument("a mesh with colours needs one per vertex");
+  if (mesh_.has_textures()) {
+    if (mesh_.texcoords.size() != mesh_.positions.size())
+      throw std::invalid_argument("a mesh with texture coordinates needs them for every vertex");
+    for (const Vec3& x : mesh_.texcoords)
+      if (TriangleMesh::is_color(x) && !(x[2] >= 0 && x[2] < static_cast<double>(mesh_.textures.size())))
+        throw std::invalid_argument("a texture coordinate names a texture the mesh does not have");
+  }
   // Embree skips, without a word, every triangle with a coordinate at or
   // beyond its FLT_LARGE (1.844e18): such a mesh would load and never be hit.
   // Beyond float range the conversion below would be undefined, too.
@@ -221,10 +228,10 @@ std::optional<std::array<Vec3, 3>> MeshShape::hit_triangle(const HitDetail& deta
 }
 
 std::optional<Vec3> MeshShape::color_for(const HitDetail& detail, const Vec3& object_point) const {
-  if (!mesh_.has_colors()) return std::nullopt;
-  if (detail.primitive < mesh_.triangles.size()) return mesh_.color_at(detail.primitive, detail.u, detail.v);
+  if (!mesh_.has_colors() && !mesh_.has_textures()) return std::nullopt;
+  if (detail.primitive < mesh_.triangles.size()) return mesh_.surface_color(detail.primitive, detail.u, detail.v);
   const Closest c = closest(object_point);
-  return mesh_.color_at(c.triangle, c.u, c.v);
+  return mesh_.surface_color(c.triangle, c.u, c.v);
 }
 
 bool MeshShape::inside(const Vec3& p) const {

@@ -15,7 +15,7 @@ void subdivide_midpoint(TriangleMesh& mesh, int levels) {
         mesh.positions.push_back((mesh.positions[a] + mesh.positions[b]) * 0.5);
         const Vec3 n = normalize(mesh.normals[a] + mesh.normals[b]);
         mesh.normals.push_back(length(n) > 0 ? n : mesh.normals[a]);  // opposite normals: keep one
-        mesh.add_midpoint_color(a, b);
+        mesh.add_midpoint_attributes(a, b);
       }
       return it->second;
     };

@@ -8,11 +8,13 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "core/vec.h"
 #include "geometry/bounds.h"
+#include "mesh/mesh_texture.h"
 
 namespace deflect {
 
@@ -28,6 +30,12 @@ struct TriangleMesh {
   // apart, so a triangle never mixes colour and no colour.
   static constexpr Vec3 kNoColor{{std::numeric_limits<double>::quiet_NaN(), 0, 0}};
   std::vector<Vec3> colors;
+  // Per vertex, where a texture lies on it: (u, v, index into `textures`),
+  // u and v as assimp gives them (v up: v = 0 is the image's bottom row), or
+  // kNoColor where its material has no texture. Empty when none has one.
+  // The texture's colour multiplies the vertex's colour (or stands alone).
+  std::vector<Vec3> texcoords;
+  std::vector<std::shared_ptr<const Texture>> textures;
 
   std::size_t triangle_count() const { return triangles.size(); }
   bool has_colors() const { return !colors.empty(); }
@@ -40,13 +48,40 @@ struct TriangleMesh {
     if (!is_color(colors[a]) || !is_color(colors[b]) || !is_color(colors[c])) return std::nullopt;
     return colors[a] * (1 - u - v) + colors[b] * u + colors[c] * v;
   }
-  // The colour of a vertex made halfway between two (an edge's midpoint):
-  // their mean, which keeps a material's one colour and kNoColor alike.
-  static Vec3 midpoint_color(const Vec3& a, const Vec3& b) { return (a + b) * 0.5; }
-  void add_midpoint_color(std::uint32_t a, std::uint32_t b) {
-    if (has_colors()) colors.push_back(midpoint_color(colors[a], colors[b]));
+  bool has_textures() const { return !texcoords.empty(); }
+  // The texture's colour on triangle t at barycentrics (u, v), if one lies
+  // there (the same texture at every corner).
+  std::optional<Vec3> texel_at(std::size_t t, double u, double v) const {
+    if (!has_textures()) return std::nullopt;
+    const auto& [a, b, c] = triangles[t];
+    const Vec3 &ta = texcoords[a], &tb = texcoords[b], &tc = texcoords[c];
+    if (!is_color(ta) || !is_color(tb) || !is_color(tc) || ta[2] != tb[2] || ta[2] != tc[2]) return std::nullopt;
+    const Vec3 at = ta * (1 - u - v) + tb * u + tc * v;
+    return textures[static_cast<std::size_t>(ta[2])]->sample(at[0], at[1]);
   }
-  void drop_colors() { colors = {}; }  // and their memory
+  // What the file shows at (t, u, v): its colour times its texture, either
+  // alone, or nothing (the object's material colour shows).
+  std::optional<Vec3> surface_color(std::size_t t, double u, double v) const {
+    const std::optional<Vec3> color = color_at(t, u, v), texel = texel_at(t, u, v);
+    if (color && texel) return hadamard(*color, *texel);
+    return texel ? texel : color;
+  }
+
+  // The colour (or texture coordinates) of a vertex made halfway between two
+  // (an edge's midpoint): their mean, which keeps a material's one colour,
+  // its texture's index and kNoColor alike.
+  static Vec3 midpoint_color(const Vec3& a, const Vec3& b) { return (a + b) * 0.5; }
+  // Gives the vertex just appended at the midpoint of a and b its colour and texture coordinates.
+  void add_midpoint_attributes(std::uint32_t a, std::uint32_t b) {
+    if (has_colors()) colors.push_back(midpoint_color(colors[a], colors[b]));
+    if (has_textures()) texcoords.push_back(midpoint_color(texcoords[a], texcoords[b]));
+  }
+  // The file's colours and textures, and their memory.
+  void drop_colors() {
+    colors = {};
+    texcoords = {};
+    textures = {};
+  }
 
   Bounds bounds() const {
     Bounds b;

@@ -1,5 +1,6 @@
 #pragma once
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "render/scene.h"
@@ -9,9 +10,11 @@
 namespace deflect {
 
 // Reads "/objects": shapes with their materials; "volume" objects go to
-// `volumes` (refused when it is null). Throws InputError.
+// `volumes` (refused when it is null). Throws InputError. What is left off
+// with a warning (a mesh's unreadable texture) adds a line to `warnings`.
 std::vector<SceneObject> read_objects(const JsonDocument& doc, const std::filesystem::path& base_dir,
                                       std::vector<SceneVolume>* volumes = nullptr,
-                                      std::uint64_t max_memory = default_memory_limit());
+                                      std::uint64_t max_memory = default_memory_limit(),
+                                      std::vector<std::string>* warnings = nullptr);
 
 }  // namespace deflect
