@@ -14,6 +14,7 @@
 #include "volume/cell_mask.h"
 #include "volume/specular_table.h"
 #include "volume/volume_lighting.h"
+#include "volume/transfer_table.h"
 #include "volume/volume_march.h"
 
 namespace deflect {
@@ -136,6 +137,29 @@ TEST(March, CeilingMatchesTheStandardOne) {
 TEST(March, ClampToExtentMatchesTheStandardOne) {
   const float values[] = {-1.0f, -0.0f, 0.0f, 1e-30f, 0.5f, 10.0f, 10.5f, 1e30f};
   for (const float v : values) EXPECT_EQ(clamp_to_extent(v, 10.0f), std::clamp(v, 0.0f, 10.0f)) << v;
+}
+
+TEST(TransferTable, FollowsASharpRampOverASixteenBitSpan) {
+  // Colours over 0..64000, opacity rising from 0 to 0.5 between 1000 and
+  // 1100: the table's nearest entry must follow the ramp, written out here,
+  // to a small part of its height (a 4096-entry table over the span has
+  // 15.6 values an entry, and missed it by up to 0.08).
+  const TransferFunction tf({{0.0, {{0, 0, 0}}}, {1000.0, {{0, 0, 0}}}, {1100.0, {{1, 1, 1}}}, {64000.0, {{1, 1, 1}}}},
+                            {{0.0, 0.0}, {1000.0, 0.0}, {1100.0, 0.5}, {64000.0, 0.5}});
+  const auto ramp = [](double v) { return v <= 1000 ? 0.0 : v >= 1100 ? 1.0 : (v - 1000) / 100; };
+  const double step = 0.5;
+  const TransferTable table(tf, step);
+  EXPECT_GT(table.size(), TransferTable::kMinSize);
+  EXPECT_LE(table.size(), TransferTable::kMaxSize);
+  for (double v = 900; v <= 1200; v += 0.37) {
+    const TransferTable::Entry& e = table.entry(table.index(static_cast<float>(v)));
+    const double alpha = 1 - std::pow(1 - 0.5 * ramp(v), step);
+    EXPECT_NEAR(e.alpha, alpha, 2e-3) << "at " << v;
+    EXPECT_NEAR(e.r, ramp(v), 4e-3) << "at " << v;
+  }
+  // The common 8-bit maps keep the small table (and their frames their bits).
+  const TransferFunction mri({{20.0, {{1, 1, 1}}}, {140.0, {{1, 1, 1}}}}, {{22.0, 0.0}, {34.0, 0.2}, {48.0, 0.0}, {120.0, 0.8}});
+  EXPECT_EQ(TransferTable(mri, step).size(), TransferTable::kMinSize);
 }
 
 }  // namespace

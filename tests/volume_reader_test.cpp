@@ -143,6 +143,9 @@ TEST(NiftiReader, RefusesBadFiles) {
   const Bytes gz = read_file(write_gzip("whole.nii.gz", good));
   expect_nifti_refusal(write_file("cut.nii.gz", Bytes(gz.begin(), gz.begin() + static_cast<long>(gz.size() / 2))),
                        "truncated");
+  // Cut just before the 8-byte trailer (CRC and length): every voxel inflates, but the stream has no end.
+  expect_nifti_refusal(write_file("trailer.nii.gz", Bytes(gz.begin(), gz.end() - 8)), "truncated: the gzip data stops");
+  expect_nifti_refusal(write_file("crc.nii.gz", Bytes(gz.begin(), gz.end() - 3)), "truncated: the gzip data stops");
   Bytes corrupt = gz;
   for (std::size_t k = 20; k < 40 && k < corrupt.size(); ++k) corrupt[k] ^= 0x5a;
   expect_nifti_refusal(write_file("corrupt.nii.gz", corrupt), "corrupt gzip data");
@@ -378,6 +381,8 @@ TEST(NrrdReader, RefusesBadHeadersAndData) {
   bad("cut.nrrd", nrrd_header("short", "raw", "endian: little\n\n"), Bytes(data.begin(), data.end() - 2), "truncated");
   bad("sizes.nrrd", "NRRD0004\ntype: short\ndimension: 3\nsizes: 3 4\nencoding: raw\nendian: little\n\n", data,
       "sizes: expected 3 values, got 2");
+  bad("kinds.nrrd", nrrd_header("short", "raw", "endian: little\nkinds: domain domain\n\n"), data,
+      "kinds: 2 entries for a 3-D volume");
   bad("dim4.nrrd", "NRRD0004\ntype: short\ndimension: 4\nsizes: 1 3 4 5\nencoding: raw\nendian: little\n\n", data,
       "dimension 4");
   bad("nosize.nrrd", "NRRD0004\ntype: short\ndimension: 3\nencoding: raw\nendian: little\n\n", data,

@@ -286,6 +286,9 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
                                    "supported (every axis \"domain\" or \"space\")",
                                    axis, kind));
     }
+    if (axis != 3)
+      r.fail(*kinds, fmt::format("kinds: {} entr{} for a 3-D volume, which needs one per axis (3)", axis,
+                                 axis == 1 ? "y" : "ies"));
   }
   const Field& type_field = r.required("type");
   const TypeName* type = nullptr;

@@ -5,15 +5,34 @@
 
 namespace deflect {
 
+namespace {
+
+// The shortest distance between two successive points of distinct values.
+template <typename Points>
+double shortest_segment(const Points& points, double shortest) {
+  for (std::size_t k = 1; k < points.size(); ++k)
+    if (const double gap = points[k].value - points[k - 1].value; gap > 0) shortest = std::min(shortest, gap);
+  return shortest;
+}
+
+}  // namespace
+
 TransferTable::TransferTable(const TransferFunction& tf, double step) {
   double lo = tf.lowest(), hi = tf.highest();
   if (!(hi > lo)) hi = lo + 1.0;  // a constant function: any span will do
+  const double segment = shortest_segment(tf.opacity_points(), shortest_segment(tf.color_points(), hi - lo));
+  const double wanted = std::ceil((hi - lo) / segment * kPerSegment);
+  const int size = static_cast<int>(std::clamp(wanted, double{kMinSize}, double{kMaxSize}));
+  entries_.assign(static_cast<std::size_t>(size), Entry{});
+  depth_.assign(static_cast<std::size_t>(size), 0.0f);
+  opaque_before_.assign(static_cast<std::size_t>(size) + 1, 0);
   lo_ = static_cast<float>(lo);
-  scale_ = static_cast<float>((kSize - 1) / (hi - lo));
+  last_ = static_cast<float>(size - 1);
+  scale_ = static_cast<float>((size - 1) / (hi - lo));
   // Capped just below 1 so the optical depth stays finite; 1 - 1e-6 is opaque to 8 bits.
   constexpr double kMaxAlpha = 1.0 - 1e-6;
-  for (int i = 0; i < kSize; ++i) {
-    const double v = lo + (hi - lo) * i / (kSize - 1);
+  for (int i = 0; i < size; ++i) {
+    const double v = lo + (hi - lo) * i / (size - 1);
     const Vec3 c = tf.color(v);
     const double a = std::min(tf.opacity(v), kMaxAlpha);
     const double depth = -std::log1p(-a) * step;

@@ -12,7 +12,14 @@ namespace deflect {
 
 class TransferTable {
  public:
-  static constexpr int kSize = 4096;
+  // Entries are looked up by the nearest one, so a segment of the function
+  // (between two of its points) must span many: at least kPerSegment entries
+  // for the shortest, with kMinSize entries over the points' whole span and
+  // at most kMaxSize. A colour map over a 16-bit range with a sharp opacity
+  // ramp gets the larger table it needs; the common 8-bit ones keep 4096.
+  static constexpr int kMinSize = 4096;
+  static constexpr int kMaxSize = 1 << 18;
+  static constexpr double kPerSegment = 256;
   struct Entry {
     float r = 0, g = 0, b = 0;
     float alpha = 0;  // opacity of one step
@@ -22,9 +29,10 @@ class TransferTable {
   // `step` in voxel lengths: alpha_step = 1 - (1 - alpha)^step.
   TransferTable(const TransferFunction& tf, double step);
 
+  int size() const { return static_cast<int>(entries_.size()); }
   int index(float value) const {
     float x = (value - lo_) * scale_;
-    x = x < 0.0f ? 0.0f : x > kSize - 1 ? static_cast<float>(kSize - 1) : x;
+    x = x < 0.0f ? 0.0f : x > last_ ? last_ : x;
     return static_cast<int>(x + 0.5f);
   }
   const Entry& entry(int i) const { return entries_[static_cast<std::size_t>(i)]; }
@@ -36,10 +44,10 @@ class TransferTable {
   }
 
  private:
-  float lo_ = 0, scale_ = 1;
-  std::vector<Entry> entries_ = std::vector<Entry>(kSize);
-  std::vector<float> depth_ = std::vector<float>(kSize);
-  std::vector<std::uint32_t> opaque_before_ = std::vector<std::uint32_t>(kSize + 1);
+  float lo_ = 0, scale_ = 1, last_ = kMinSize - 1;  // last_: the last entry's index
+  std::vector<Entry> entries_ = std::vector<Entry>(kMinSize);
+  std::vector<float> depth_ = std::vector<float>(kMinSize);
+  std::vector<std::uint32_t> opaque_before_ = std::vector<std::uint32_t>(kMinSize + 1);
 };
 
 }  // namespace deflect

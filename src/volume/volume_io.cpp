@@ -95,6 +95,8 @@ std::optional<std::uint64_t> ByteStream::plain_bytes_left() const {
   return plain_left_;
 }
 
+bool ByteStream::ended_cleanly() const { return !inflater_ || inflater_->ended; }
+
 std::size_t ByteStream::read(unsigned char* out, std::size_t n) {
   if (!inflater_) {
     const std::size_t got = std::fread(out, 1, n, in_);
@@ -179,6 +181,11 @@ void check_inflated_size(const std::filesystem::path& file, const VoxelLayout& l
     fail_volume(file, fmt::format("inconsistent: the data holds more than the {} bytes that {} {} voxels need; check "
                                   "the dimensions, type and header size",
                                   needed, size_text(layout.size), scalar_name(layout.type)));
+  // Whatever follows the voxels, to the stream's end: a file cut just before
+  // the gzip trailer inflates every voxel, but its CRC was never checked.
+  (void)probe.skip(std::numeric_limits<std::uint64_t>::max());
+  if (!probe.ended_cleanly())
+    fail_volume(file, "truncated: the gzip data stops before its end (the CRC and length that close it are missing)");
 }
 
 }  // namespace

@@ -53,6 +53,9 @@ class ByteStream {
   std::uint64_t skip(std::uint64_t n);
   // For uncompressed data: the bytes left in the file; unknown for gzip.
   std::optional<std::uint64_t> plain_bytes_left() const;
+  // For gzip data: whether the stream was read to its proper end (its CRC
+  // and length checked), not cut off by the end of the file. True for plain data.
+  bool ended_cleanly() const;
 
  private:
   struct Inflater;
