@@ -290,5 +290,55 @@ TEST_F(MeshLoader, GltfDataMustHoldWhatTheJsonDeclares) {
             std::string::npos) << e;
 }
 
+// A Collada square, with the index list and the coordinates' array as given.
+std::string collada_square(const std::string& p, const std::string& array_count = "12",
+                           const std::string& accessor = R"(count="4" stride="3")") {
+  return R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <library_geometries><geometry id="g"><mesh>
+    <source id="p"><float_array id="pa" count=")" + array_count + R"(">-1 -1 0 1 -1 0 1 1 0 -1 1 0</float_array>
+      <technique_common><accessor source="#pa" )" + accessor + R"(><param name="X" type="float"/>
+        <param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>
+    <vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
+    <!-- a comment <p>x</p> is not data -->
+    <triangles count="2"><input semantic="VERTEX" source="#v" offset="0"/><p>)" + p + R"(</p></triangles>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="s"><node id="n"><instance_geometry url="#g"/></node></visual_scene>
+  </library_visual_scenes><scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+)";
+}
+
+// assimp trusted a Collada file's number lists: a word among the indices
+// took minutes and 12 GB, a short float_array was read past its end (stray
+// memory as coordinates), a negative index dropped a triangle. Each is
+// refused, naming the file and the line; the whole file loads.
+TEST_F(MeshLoader, ColladaNumberListsMustHoldWhatTheyDeclare) {
+  write("whole.dae", collada_square("0 1 2 0 2 3"));
+  EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "whole.dae"})")).mesh().triangle_count(), 2u);
+  write("comma.dae", collada_square("0 1 2 0 2 3").replace(collada_square("").find("-1 -1 0"), 7, "-1,0 -1 0"));
+  EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "comma.dae"})")).mesh().triangle_count(), 2u)
+      << "a decimal comma, as assimp reads it";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {collada_square("0 1 2 e 2 3"), "line 9: <p> holds \"e\", which is not an index"},
+      {collada_square("0 1 2 0 2 -1"), "line 9: <p> holds \"-1\", which is not an index"},
+      {collada_square("0 1 2 0 2 1e9"), "<p> holds \"1e9\""},
+      {collada_square("0 1 2 0 2 4"), "<p> holds index 4, but no source of the file has that many elements (the largest has 4)"},
+      {collada_square("0 1 2 0 2 3", "9"), "line 4: <float_array id=\"pa\"> declares 9 numbers but holds 12"},
+      {collada_square("0 1 2 0 2 3", "twelve"), "has a count of \"twelve\""},
+      {collada_square("0 1 2 0 2 3", "12", R"(count="5" stride="3")"),
+       "line 5: <accessor> reads 5 elements of 3 numbers from array 'pa', which holds 12"},
+      {collada_square("0 1 2 0 2 3", "12", R"(count="4" stride="3" offset="1")"),
+       "reads 4 elements of 3 numbers from number 1 from array 'pa'"},
+  };
+  for (const auto& [text, what] : cases) {
+    write("bad.dae", text);
+    const std::string e = error_of(R"({"type": "mesh", "file": "bad.dae"})");
+    EXPECT_NE(e.find("mesh file '" + (dir_ / "bad.dae").string() + "': " + (what.rfind("line", 0) == 0 ? "" : "line ")),
+              std::string::npos) << e;
+    EXPECT_NE(e.find(what), std::string::npos) << e;
+  }
+}
+
 }  // namespace
 }  // namespace deflect

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/ascii_lower.h"
+#include "mesh/collada_data.h"
 #include "mesh/gltf_data.h"
 #include "mesh/join_vertices.h"
 #include "mesh/mesh_file_guard.h"
@@ -287,6 +288,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
   const std::string ext = lower_extension(file);
   check_text_encoding(file);
   check_declared_counts(file);
+  check_collada_data(file);
   const std::optional<std::size_t> gltf_materials = check_gltf_data(file);
 
   Assimp::Importer importer;

@@ -1,0 +1,205 @@
+#include "mesh/collada_data.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mesh/mesh_import.h"
+
+namespace deflect {
+namespace {
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+
+// The words of an element's text, each with its offset in the file.
+template <typename Visit>
+void for_each_word(std::string_view text, std::size_t at, Visit visit) {
+  std::size_t k = 0;
+  while (k < text.size()) {
+    while (k < text.size() && is_space(text[k])) ++k;
+    const std::size_t start = k;
+    while (k < text.size() && !is_space(text[k])) ++k;
+    if (k > start) visit(text.substr(start, k - start), at + start);
+  }
+}
+
+// The value of attribute `name` in a tag's attribute text, if present.
+std::optional<std::string> attribute(std::string_view attributes, std::string_view name) {
+  for (std::size_t k = attributes.find(name); k != std::string_view::npos; k = attributes.find(name, k + 1)) {
+    if (k > 0 && !is_space(attributes[k - 1])) continue;  // the end of another attribute's name
+    std::size_t e = k + name.size();
+    while (e < attributes.size() && is_space(attributes[e])) ++e;
+    if (e >= attributes.size() || attributes[e] != '=') continue;
+    ++e;
+    while (e < attributes.size() && is_space(attributes[e])) ++e;
+    if (e >= attributes.size() || (attributes[e] != '"' && attributes[e] != '\'')) return std::nullopt;
+    const std::size_t close = attributes.find(attributes[e], e + 1);
+    if (close == std::string_view::npos) return std::nullopt;
+    return std::string(attributes.substr(e + 1, close - e - 1));
+  }
+  return std::nullopt;
+}
+
+std::optional<unsigned long long> whole_number(std::string_view word) {
+  unsigned long long value = 0;
+  const auto [end, ec] = std::from_chars(word.data(), word.data() + word.size(), value);
+  if (ec != std::errc() || end != word.data() + word.size()) return std::nullopt;
+  return value;
+}
+
+// assimp reads a decimal comma as a point (files exported in some locales have them: teapots.DAE).
+bool is_number(std::string_view word) {
+  std::string w(word);
+  std::replace(w.begin(), w.end(), ',', '.');
+  char* end = nullptr;
+  (void)std::strtod(w.c_str(), &end);
+  return end == w.c_str() + w.size();
+}
+
+// A word for a message: 40 characters at most, bytes that are not printable ASCII as '?'.
+std::string shown(std::string_view word) {
+  std::string out;
+  for (const char c : word.substr(0, 40)) out += c >= ' ' && c <= '~' ? c : '?';
+  return word.size() > 40 ? out + "..." : out;
+}
+
+struct Accessor {
+  std::string source;  // the array's id, without '#'
+  unsigned long long count = 0, stride = 1, offset = 0;
+  std::size_t at = 0;
+};
+
+struct IndexWord {
+  unsigned long long value;
+  std::size_t at;
+  std::string element;
+};
+
+class ColladaCheck {
+ public:
+  ColladaCheck(const std::filesystem::path& file, std::string text) : file_(file), text_(std::move(text)) {}
+
+  void run() {
+    std::map<std::string, unsigned long long> array_size;  // float_array id -> numbers it holds
+    std::vector<Accessor> accessors;
+    std::vector<IndexWord> indices;
+    for (std::size_t k = text_.find('<'); k != std::string::npos; k = text_.find('<', k + 1)) {
+      if (text_.compare(k, 4, "<!--") == 0) {
+        k = text_.find("-->", k);
+        if (k == std::string::npos) break;
+        continue;
+      }
+      if (text_.compare(k, 9, "<![CDATA[") == 0) {
+        k = text_.find("]]>", k);
+        if (k == std::string::npos) break;
+        continue;
+      }
+      const std::size_t close = text_.find('>', k);
+      if (close == std::string::npos) break;
+      std::string_view tag(text_.data() + k + 1, close - k - 1);
+      if (tag.empty() || tag[0] == '/' || tag[0] == '?' || tag[0] == '!') continue;
+      std::size_t name_end = 0;
+      while (name_end < tag.size() && !is_space(tag[name_end]) && tag[name_end] != '/') ++name_end;
+      std::string_view name = tag.substr(0, name_end);
+      if (const std::size_t colon = name.find(':'); colon != std::string_view::npos) name = name.substr(colon + 1);
+      const std::string_view attributes = tag.substr(name_end);
+      const bool empty_element = tag.back() == '/';
+      const std::size_t body = close + 1;
+      const std::size_t body_end = empty_element ? body : std::min(text_.find('<', body), text_.size());
+      const std::string_view content(text_.data() + body, body_end - body);
+
+      if (name == "p" || name == "vcount" || name == "v" || name == "h") {
+        for_each_word(content, body, [&](std::string_view w, std::size_t at) {
+          const auto value = whole_number(w);
+          if (!value)
+            fail(at, fmt::format("<{}> holds \"{}\", which is not an index (a whole number, 0 or more)", name, shown(w)));
+          if (name != "vcount") indices.push_back({*value, at, std::string(name)});  // vcount: corners a polygon
+        });
+      } else if (name == "float_array") {
+        unsigned long long held = 0;
+        for_each_word(content, body, [&](std::string_view w, std::size_t at) {
+          if (!is_number(w)) fail(at, fmt::format("<float_array> holds \"{}\", which is not a number", shown(w)));
+          ++held;
+        });
+        if (const auto count = attribute(attributes, "count")) {
+          const auto declared = whole_number(*count);
+          if (!declared) fail(k, fmt::format("<float_array> has a count of \"{}\", which is not a whole number", shown(*count)));
+          if (*declared != held)
+            fail(k, fmt::format("<float_array{}> declares {} numbers but holds {}", id_text(attributes), *declared, held));
+        }
+        if (const auto id = attribute(attributes, "id")) array_size[*id] = held;
+      } else if (name == "accessor") {
+        Accessor a;
+        a.at = k;
+        a.source = attribute(attributes, "source").value_or("");
+        if (!a.source.empty() && a.source[0] == '#') a.source.erase(0, 1);
+        for (auto [key, field] : {std::pair{"count", &a.count}, {"stride", &a.stride}, {"offset", &a.offset}})
+          if (const auto value = attribute(attributes, key)) {
+            const auto n = whole_number(*value);
+            if (!n) fail(k, fmt::format("<accessor> has a {} of \"{}\", which is not a whole number", key, shown(*value)));
+            *field = *n;
+          }
+        accessors.push_back(a);
+      }
+    }
+    unsigned long long largest = 0;
+    for (const Accessor& a : accessors) {
+      largest = std::max(largest, a.count);
+      const auto array = array_size.find(a.source);
+      if (array == array_size.end() || a.count == 0) continue;
+      // The last element read starts at offset + (count - 1) * stride and takes at least one number.
+      const unsigned long long stride = std::max<unsigned long long>(a.stride, 1);
+      if (a.offset >= array->second || (array->second - a.offset - 1) / stride < a.count - 1 ||
+          (a.stride > 0 && (array->second - a.offset) / stride < a.count))
+        fail(a.at, fmt::format("<accessor> reads {} elements of {} numbers{} from array '{}', which holds {}", a.count,
+                               a.stride, a.offset ? fmt::format(" from number {}", a.offset) : "", shown(a.source),
+                               array->second));
+    }
+    if (accessors.empty()) return;
+    for (const IndexWord& i : indices)
+      if (i.value >= largest)
+        fail(i.at, fmt::format("<{}> holds index {}, but no source of the file has that many elements (the largest "
+                               "has {})",
+                               i.element, i.value, largest));
+  }
+
+ private:
+  static std::string id_text(std::string_view attributes) {
+    const auto id = attribute(attributes, "id");
+    return id ? fmt::format(" id=\"{}\"", shown(*id)) : "";
+  }
+
+  [[noreturn]] void fail(std::size_t at, const std::string& what) const {
+    const auto line = 1 + std::count(text_.begin(), text_.begin() + static_cast<std::ptrdiff_t>(std::min(at, text_.size())), '\n');
+    throw MeshImportError(fmt::format("mesh file '{}': line {}: {}", file_.string(), line, what));
+  }
+
+  const std::filesystem::path& file_;
+  std::string text_;
+};
+
+}  // namespace
+
+void check_collada_data(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string start(4096, '\0');
+  in.read(start.data(), static_cast<std::streamsize>(start.size()));
+  start.resize(static_cast<std::size_t>(in.gcount()));
+  std::string lower;
+  for (const char c : start) lower += static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+  if (lower.find("<collada") == std::string::npos) return;
+  in.clear();
+  in.seekg(0);
+  ColladaCheck(file, std::string(std::istreambuf_iterator<char>(in), {})).run();
+}
+
+}  // namespace deflect
