@@ -340,5 +340,31 @@ TEST_F(MeshLoader, ColladaNumberListsMustHoldWhatTheyDeclare) {
   }
 }
 
+// assimp passed over an OBJ face without corners and over normal and
+// texture indices naming no line (making the normal up); every corner must
+// name lines the file has, counted from 1 or back from -1.
+TEST_F(MeshLoader, ObjFaceCornersMustNameLinesTheFileHas) {
+  const std::string head = "v 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvn 0 0 1\n";
+  write("good.obj", head + "f 1/1/1 2//1 -1/-1/-1\nf 1 2 \\\n 3\n");
+  EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "good.obj"})")).mesh().triangle_count(), 2u);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {head + "f\n", "line 6: a face without corners (\"f\" alone)"},
+      {head + "f 1//1 2//1 3//9\n", "line 6: face corner \"3//9\" names normal 9, but the file has 1 (\"vn\" lines)"},
+      {head + "f 1/1 2/5 3/1\n", "face corner \"2/5\" names texture coordinate 5, but the file has 1"},
+      {head + "f 1 2 4\n", "names vertex 4, but the file has 3"},
+      {"v 0 0 0\nf 1 -2 -1\nv 1 0 0\nv 1 1 0\n", "line 2: face corner \"-2\" names vertex -2, counted back, but only 1 come"},
+      {head + "f 1 2 x\n", "face corner \"x\" is not \"v\""},
+      {head + "f 1 2 0\n", "face corner \"0\" is not"},
+      {head + "f 1 2 3/1/1/1\n", "has more than three indices"},
+      {head + "f 1 2 3 # why\n", "line 6: a comment after a face's corners, which assimp cannot read"},
+  };
+  for (const auto& [text, what] : cases) {
+    write("bad.obj", text);
+    const std::string e = error_of(R"({"type": "mesh", "file": "bad.obj"})");
+    EXPECT_NE(e.find("mesh file '" + (dir_ / "bad.obj").string() + "': line "), std::string::npos) << e;
+    EXPECT_NE(e.find(what), std::string::npos) << e;
+  }
+}
+
 }  // namespace
 }  // namespace deflect

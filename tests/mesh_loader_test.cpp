@@ -175,9 +175,9 @@ TEST_F(MeshLoader, BrokenAndEmptyFilesAreRefusedByName) {
       write("huge.off", "OFF\n4000000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
       write("notamesh.txt", "hello\n"),
   };
-  // assimp-testmodels' invalid files (malformed2.obj is not among them: it only names a
-  // missing material, and loads) and a glTF with infinite coordinates.
-  for (const char* f : {"invalid/empty.obj", "invalid/malformed.obj", "invalid/empty.off", "invalid/OutOfMemory.off",
+  // assimp-testmodels' invalid files and a glTF with infinite coordinates.
+  for (const char* f : {"invalid/empty.obj", "invalid/malformed.obj", "invalid/malformed2.obj", "invalid/empty.off",
+                        "invalid/OutOfMemory.off",
                         "invalid/empty.ply", "invalid/empty.3ds", "invalid/empty.x", "invalid/empty.smd",
                         "invalid/empty.ase", "invalid/empty.lwo", "invalid/empty.md5mesh", "invalid/empty.raw",
                         "invalid/emptyIrrMesh.xml", "invalid/readme.txt", "OFF/invalid.off",
@@ -230,11 +230,11 @@ TEST_F(MeshLoader, FilesWithoutTrianglesSayWhatTheyHold) {
       EXPECT_EQ(e.find(assimp), std::string::npos) << e;
   }
   // A real parse failure keeps assimp's own message.
-  if (fs::exists(kModels / "invalid/malformed.obj")) {
-    const fs::path file = kModels / "invalid/malformed.obj";
+  if (fs::exists(kModels / "Collada/library_animation_clips.dae")) {
+    const fs::path file = kModels / "Collada/library_animation_clips.dae";
     const std::string e = error_of(R"({"type": "mesh", "file": ")" + file.string() + "\"}");
     EXPECT_NE(e.find("cannot read mesh file"), std::string::npos) << e;
-    EXPECT_NE(e.find("OBJ: Invalid face index"), std::string::npos) << e;
+    EXPECT_NE(e.find("Cannot parse string"), std::string::npos) << e;
   }
   // Lines mixed with a triangle: the triangle loads, the lines are dropped.
   write("mixed.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nl 1 2\n");

@@ -24,6 +24,7 @@
 #include "mesh/mesh_file_guard.h"
 #include "mesh/mesh_normals.h"
 #include "mesh/mesh_texture.h"
+#include "mesh/obj_data.h"
 #include "mesh/obj_vertex_colors.h"
 #include "mesh/text_encoding.h"
 
@@ -289,6 +290,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
   check_text_encoding(file);
   check_declared_counts(file);
   check_collada_data(file);
+  check_obj_data(file);
   const std::optional<std::size_t> gltf_materials = check_gltf_data(file);
 
   Assimp::Importer importer;

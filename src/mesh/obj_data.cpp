@@ -1,0 +1,127 @@
+#include "mesh/obj_data.h"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <charconv>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <string_view>
+
+#include "core/ascii_lower.h"
+#include "mesh/mesh_import.h"
+
+namespace deflect {
+namespace {
+
+bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+// Calls visit(number, line) for each line of `text`, lines ending in a
+// backslash joined with the next (OBJ's continuation) and numbered by their first.
+template <typename Visit>
+void for_each_line(const std::string& text, Visit visit) {
+  std::string joined;
+  std::size_t number = 1, first = 1;
+  for (std::size_t k = 0; k <= text.size();) {
+    const std::size_t end = std::min(text.find('\n', k), text.size());
+    std::string_view line(text.data() + k, end - k);
+    while (!line.empty() && is_blank(line.back())) line.remove_suffix(1);
+    if (!line.empty() && line.back() == '\\') {
+      if (joined.empty()) first = number;
+      joined.append(line.substr(0, line.size() - 1)).push_back(' ');
+    } else if (!joined.empty()) {
+      joined.append(line);
+      visit(first, std::string_view(joined));
+      joined.clear();
+    } else {
+      visit(number, line);
+    }
+    ++number;
+    k = end + 1;
+  }
+  if (!joined.empty()) visit(first, std::string_view(joined));
+}
+
+// The first word of a line and the rest.
+std::pair<std::string_view, std::string_view> split_keyword(std::string_view line) {
+  std::size_t k = 0;
+  while (k < line.size() && is_blank(line[k])) ++k;
+  std::size_t e = k;
+  while (e < line.size() && !is_blank(line[e])) ++e;
+  return {line.substr(k, e - k), line.substr(e)};
+}
+
+// A word for a message: 40 characters at most, bytes that are not printable ASCII as '?'.
+std::string shown(std::string_view word) {
+  std::string out;
+  for (const char c : word.substr(0, 40)) out += c >= ' ' && c <= '~' ? c : '?';
+  return word.size() > 40 ? out + "..." : out;
+}
+
+}  // namespace
+
+void check_obj_data(const std::filesystem::path& file) {
+  if (ascii_lower(file.extension().string()) != ".obj") return;
+  std::ifstream in(file, std::ios::binary);
+  const std::string text(std::istreambuf_iterator<char>(in), {});
+  const auto fail = [&](std::size_t line, const std::string& what) {
+    throw MeshImportError(fmt::format("mesh file '{}': line {}: {}", file.string(), line, what));
+  };
+  // Kinds of numbered line: v, vt, vn. First their totals, for indices that
+  // name lines further down; then the faces, with the counts so far for
+  // negative (relative) indices.
+  constexpr std::array<std::string_view, 3> kKinds = {"v", "vt", "vn"};
+  constexpr std::array<const char*, 3> kWhat = {"vertex", "texture coordinate", "normal"};
+  std::array<long long, 3> total{}, so_far{};
+  for_each_line(text, [&](std::size_t, std::string_view line) {
+    const auto keyword = split_keyword(line).first;
+    for (std::size_t k = 0; k < kKinds.size(); ++k)
+      if (keyword == kKinds[k]) ++total[k];
+  });
+  for_each_line(text, [&](std::size_t number, std::string_view line) {
+    const auto [keyword, rest] = split_keyword(line);
+    for (std::size_t k = 0; k < kKinds.size(); ++k)
+      if (keyword == kKinds[k]) ++so_far[k];
+    if (keyword != "f") return;
+    int corners = 0;
+    std::size_t k = 0;
+    while (k < rest.size()) {
+      while (k < rest.size() && is_blank(rest[k])) ++k;
+      const std::size_t start = k;
+      while (k < rest.size() && !is_blank(rest[k])) ++k;
+      if (k == start) break;
+      const std::string_view corner = rest.substr(start, k - start);
+      // assimp takes the words of a comment after the corners for corners ("OBJ: Invalid face index").
+      if (corner[0] == '#')
+        fail(number, "a comment after a face's corners, which assimp cannot read; put it on a line of its own");
+      ++corners;
+      // v, v/vt, v//vn, v/vt/vn: up to three indices, the first required.
+      std::size_t field = 0, from = 0;
+      for (; from <= corner.size() && field < 3; ++field) {
+        const std::size_t slash = std::min(corner.find('/', from), corner.size());
+        const std::string_view index = corner.substr(from, slash - from);
+        from = slash + 1;
+        if (index.empty() && field > 0) continue;  // no texture coordinate (v//vn), or none given
+        long long value = 0;
+        const auto [end, ec] = std::from_chars(index.data(), index.data() + index.size(), value);
+        if (ec != std::errc() || end != index.data() + index.size() || value == 0)
+          fail(number, fmt::format("face corner \"{}\" is not \"v\", \"v/vt\", \"v//vn\" or \"v/vt/vn\" with "
+                                   "indices counted from 1 (or back from -1)",
+                                   shown(corner)));
+        if (value > 0 && value > total[field])
+          fail(number, fmt::format("face corner \"{}\" names {} {}, but the file has {} (\"{}\" lines)", shown(corner),
+                                   kWhat[field], value, total[field], kKinds[field]));
+        if (value < 0 && -value > so_far[field])
+          fail(number, fmt::format("face corner \"{}\" names {} {}, counted back, but only {} come before it "
+                                   "(\"{}\" lines)",
+                                   shown(corner), kWhat[field], value, so_far[field], kKinds[field]));
+      }
+      if (from <= corner.size())
+        fail(number, fmt::format("face corner \"{}\" has more than three indices", shown(corner)));
+    }
+    if (corners == 0) fail(number, "a face without corners (\"f\" alone)");
+  });
+}
+
+}  // namespace deflect

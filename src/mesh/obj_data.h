@@ -1,0 +1,17 @@
+#pragma once
+// The faces of an OBJ file, checked before assimp reads it. assimp 5.2.5
+// passes over a face line without corners ("f" alone, assimp-testmodels'
+// invalid/malformed2.obj) and over a corner whose normal or texture index
+// names no "vn" or "vt" line (the normal is quietly made up); only a stray
+// vertex index is refused. So every face must have corners, and each corner
+// "v", "v/vt", "v//vn" or "v/vt/vn" must name lines the file has (negative
+// indices count back from the line, as OBJ defines them).
+#include <filesystem>
+
+namespace deflect {
+
+// Throws MeshImportError naming the file and the line. Files whose name
+// does not end in .obj are left alone (assimp tells OBJ by the extension).
+void check_obj_data(const std::filesystem::path& file);
+
+}  // namespace deflect
