@@ -83,6 +83,18 @@ TEST_F(Cli, SyntaxErrorNamesLineAndColumn) {
   EXPECT_FALSE(fs::exists(dir_ / "o.png"));
 }
 
+TEST_F(Cli, MessagesQuotingBrokenBytesAreValidUtf8) {
+  // A NRRD type with a stray 0xff byte, and a scene name that is valid UTF-8 (kept as it is).
+  write("ff.nrrd", std::string("NRRD0004\ntype: sh\xffort\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n"
+                               "endian: little\n\n") + std::string(16, '\1'));
+  const auto scene = write("sc\xc3\xa8ne.json", R"({"objects": [{"type": "volume", "file": "ff.nrrd"}]})");
+  const Result r = run("validate " + scene.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("unsupported type \"sh?ort\""), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sc\xc3\xa8ne.json:1:"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\xff'), std::string::npos);
+}
+
 TEST_F(Cli, UnknownKeySuggestsTheRightOne) {
   const auto scene = write("typo.json", R"({"objects": [
     {"type": "sphere", "center": [0, 0, 0], "raduis": 1}]})");

@@ -3,10 +3,12 @@
 // colours, relative paths, and refusal of broken and empty files by name
 // (what the loader checks in a file before assimp reads it:
 // mesh_file_checks_test.cpp).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -82,6 +84,23 @@ TEST_F(MeshLoader, ReadsShippedGltfGlbColladaModels) {
     const LoadedScene s = load(R"({"type": "mesh", "file": ")" + (kModels / file).string() + "\"}");
     EXPECT_EQ(mesh_of(s).mesh().triangle_count(), triangles);
   }
+}
+
+TEST_F(MeshLoader, AnyFiniteAngleIsARotation) {
+  write("square.obj", kSquareObj);
+  const auto positions = [&](const std::string& rotate) {
+    return mesh_of(load(R"({"type": "mesh", "file": "square.obj", "transform": {"rotate": )" + rotate + "}}"))
+        .mesh()
+        .positions;
+  };
+  // Whole turns add nothing; 1e308 degrees (which overflowed to a NaN matrix) is fmod(1e308, 360) degrees.
+  const auto expect_same = [](const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k)
+      for (int i = 0; i < 3; ++i) EXPECT_NEAR(a[k][i], b[k][i], 1e-12);
+  };
+  expect_same(positions("[810, -700, 1440]"), positions("[90, 20, 0]"));
+  expect_same(positions("[1e308, 0, 0]"), positions(fmt::format("[{:.17g}, 0, 0]", std::fmod(1e308, 360.0))));
 }
 
 TEST_F(MeshLoader, TransformScalesThenRotatesXYZThenTranslates) {

@@ -33,7 +33,7 @@ int run_bake(const BakeArgs& args, const std::string& command_line) {
   }
   return report_errors([&] {
     const LoadedScene loaded = load_scene(args.scene.scene, args.scene.load_options());
-    for (const auto& w : loaded.warnings) std::cerr << w << "\n";
+    print_warnings(loaded.warnings);
     const auto start = std::chrono::steady_clock::now();
     SceneBakeStats stats;
     const std::vector<NamedMesh> meshes = bake_scene(loaded.scene, args.max_triangles, &stats);

@@ -43,7 +43,7 @@ int run_render(const RenderArgs& args, const std::string& command_line) {
     options.film_height = args.height;
     options.film_spp = args.spp;
     const LoadedScene loaded = load_scene(args.scene.scene, options);
-    for (const auto& w : loaded.warnings) std::cerr << w << "\n";
+    print_warnings(loaded.warnings);
 
     RenderOptions render_options;
     render_options.threads = args.threads.value_or(0);

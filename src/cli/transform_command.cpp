@@ -21,7 +21,7 @@ struct TransformArgs {
 int run_transform(const TransformArgs& args) {
   return report_errors([&] {
     const LoadedScene loaded = load_scene(args.scene.scene, args.scene.load_options());
-    for (const auto& w : loaded.warnings) std::cerr << w << "\n";
+    print_warnings(loaded.warnings);
     const DeflectorField& field = loaded.scene.field;
     std::string line, out;
     for (int line_number = 1; std::getline(std::cin, line); ++line_number) {

@@ -34,7 +34,7 @@ std::string mesh_lines(const Scene& s) {
 int run_validate(const SceneArgs& args) {
   return report_errors([&] {
     const LoadedScene loaded = load_scene(args.scene, args.load_options());
-    for (const auto& w : loaded.warnings) std::cerr << w << "\n";
+    print_warnings(loaded.warnings);
     const Scene& s = loaded.scene;
     double strongest = 0;
     for (const auto& d : s.field.deflectors()) strongest = std::max(strongest, d.strength());

@@ -310,7 +310,9 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
     // finite one, and its triangles then vanish as degenerate, without a word.
     scene = importer.ReadFile(name, 0);
     if (scene && has_non_finite_vertex(*scene))
-      throw MeshImportError(fmt::format("mesh file '{}' has a vertex with non-finite coordinates", name));
+      throw MeshImportError(fmt::format("mesh file '{}' has a vertex with non-finite coordinates (or beyond "
+                                                "3.4e38, which assimp reads in single precision)",
+                                                name));
     // assimp 5.2's JoinIdenticalVertices ignores vertex colours: it merged
     // two triangles' corners of different colours into one. Files with them
     // skip it, and join_identical_vertices does the same with colours.
@@ -358,7 +360,9 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
     for (unsigned v = 0; v < in.mNumVertices; ++v) {
       const aiVector3D& p = in.mVertices[v];
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-        throw MeshImportError(fmt::format("mesh file '{}' has a vertex with non-finite coordinates", name));
+        throw MeshImportError(fmt::format("mesh file '{}' has a vertex with non-finite coordinates (or beyond "
+                                                "3.4e38, which assimp reads in single precision)",
+                                                name));
       mesh.positions.push_back(Vec3{{p.x, p.y, p.z}});
       if (in.HasNormals()) mesh.normals.push_back(Vec3{{in.mNormals[v].x, in.mNormals[v].y, in.mNormals[v].z}});
     }

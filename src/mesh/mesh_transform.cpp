@@ -1,5 +1,6 @@
 #include "mesh/mesh_transform.h"
 
+#include <cmath>
 #include <numbers>
 
 namespace deflect {
@@ -7,7 +8,9 @@ namespace {
 
 // Rotation by `degrees` about coordinate axis `axis` (0 = x, 1 = y, 2 = z).
 Mat3 axis_rotation(int axis, double degrees) {
-  const double a = degrees * std::numbers::pi / 180.0, c = std::cos(a), s = std::sin(a);
+  // Whole turns first: any finite angle is a rotation, and 1e308 degrees
+  // times pi / 180 would overflow to infinity (a NaN matrix).
+  const double a = std::fmod(degrees, 360.0) * std::numbers::pi / 180.0, c = std::cos(a), s = std::sin(a);
   const int i = (axis + 1) % 3, j = (axis + 2) % 3;  // the plane it turns: i towards j
   Mat3 r = Mat3::identity();
   r(i, i) = c;

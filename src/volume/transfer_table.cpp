@@ -29,8 +29,10 @@ TransferTable::TransferTable(const TransferFunction& tf, double step) {
   lo_ = static_cast<float>(lo);
   last_ = static_cast<float>(size - 1);
   scale_ = static_cast<float>((size - 1) / (hi - lo));
-  // Capped just below 1 so the optical depth stays finite; 1 - 1e-6 is opaque to 8 bits.
-  constexpr double kMaxAlpha = 1.0 - 1e-6;
+  // Capped just below 1 so the optical depth stays finite (27.6 a voxel). A
+  // step of half a voxel then still stops all but 1e-6 of the light, as a
+  // fully opaque voxel should (1 - 1e-6 let 0.1% through: alpha 0.999).
+  constexpr double kMaxAlpha = 1.0 - 1e-12;
   for (int i = 0; i < size; ++i) {
     const double v = lo + (hi - lo) * i / (size - 1);
     const Vec3 c = tf.color(v);
