@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "mesh/mesh_import.h"
@@ -101,6 +102,27 @@ TEST_F(MeshCli, BadUsageExitsTwoAndWritesNothing) {
   EXPECT_EQ(run("bake scene.json -o out.stl").code, 2);                     // not a bake format
   EXPECT_EQ(run("bake scene.json -o out.obj --max-triangles 0").code, 2);  // no budget
   EXPECT_EQ(files(), (std::vector<std::string>{"ball.obj", "scene.json"}));
+}
+
+TEST_F(MeshCli, OutputsNeverReplaceTheFilesTheSceneReads) {
+  // The mesh itself as the bake's output, by two names, and a texture as the render's.
+  write("scene.json", kScene);
+  std::ifstream in(dir_ / "ball.obj");
+  const std::string ball((std::istreambuf_iterator<char>(in)), {});
+  for (const char* out : {"ball.obj", "./ball.obj"}) {
+    const Result r = run(std::string("bake scene.json -o ") + out);
+    EXPECT_EQ(r.code, 2) << out;
+    EXPECT_NE(r.err.find("a file the scene reads; choose another output"), std::string::npos) << r.err;
+  }
+  write("ball.mtl", "newmtl m\nKd 1 1 1\nmap_Kd skin.png\n");
+  write("skin.png", "not really a picture");  // it need not load to be protected
+  write("textured.json", R"({"film": {"width": 8, "height": 8}, "objects": [{"type": "mesh", "file": "t.obj"}]})");
+  write("t.obj", "mtllib ball.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl m\nf 1/1 2/1 3/1\n");
+  EXPECT_EQ(run("render textured.json -o skin.png -q").code, 2);
+  std::ifstream again(dir_ / "ball.obj");
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(again)), {}), ball);
+  std::ifstream skin(dir_ / "skin.png");
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(skin)), {}), "not really a picture");
 }
 
 TEST_F(MeshCli, BadInputExitsOneAndLeavesEarlierOutputAlone) {

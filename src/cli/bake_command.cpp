@@ -34,6 +34,7 @@ int run_bake(const BakeArgs& args, const std::string& command_line) {
   return report_errors([&] {
     const LoadedScene loaded = load_scene(args.scene.scene, args.scene.load_options());
     print_warnings(loaded.warnings);
+    if (const int code = refuse_overwriting_inputs(args.output, loaded)) return code;
     const auto start = std::chrono::steady_clock::now();
     SceneBakeStats stats;
     const std::vector<NamedMesh> meshes = bake_scene(loaded.scene, args.max_triangles, &stats);

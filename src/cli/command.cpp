@@ -58,6 +58,16 @@ bool would_overwrite(const std::filesystem::path& output, const std::filesystem:
   return std::filesystem::equivalent(output, input, ec) && !ec;
 }
 
+int refuse_overwriting_inputs(const std::string& output, const LoadedScene& loaded) {
+  for (const std::filesystem::path& input : loaded.inputs)
+    if (would_overwrite(output, input)) {
+      std::cerr << output << ": error: the output is '" << valid_utf8(input.string())
+                << "', a file the scene reads; choose another output\n";
+      return kExitUsage;
+    }
+  return 0;
+}
+
 int check_output_path(const std::string& output,
                       const std::function<void(const std::filesystem::path&)>& check_format) {
   const std::filesystem::path path(output);

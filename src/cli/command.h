@@ -71,6 +71,9 @@ int check_output_path(const std::string& output, const std::function<void(const 
 // Whether writing `output` would replace the file `input` (the same file by
 // any name): a command must not overwrite what it reads.
 bool would_overwrite(const std::filesystem::path& output, const std::filesystem::path& input);
+// Says so on stderr, and returns kExitUsage, when `output` is a file the
+// loaded scene read (a mesh, a texture, a volume); 0 otherwise.
+int refuse_overwriting_inputs(const std::string& output, const LoadedScene& loaded);
 
 // Runs `body`, turning input errors into a message and exit code 1.
 int report_errors(const std::function<int()>& body);

@@ -44,6 +44,7 @@ int run_render(const RenderArgs& args, const std::string& command_line) {
     options.film_spp = args.spp;
     const LoadedScene loaded = load_scene(args.scene.scene, options);
     print_warnings(loaded.warnings);
+    if (const int code = refuse_overwriting_inputs(args.output, loaded)) return code;
 
     RenderOptions render_options;
     render_options.threads = args.threads.value_or(0);

@@ -42,6 +42,7 @@ int run_voxelize(const VoxelizeArgs& args) {
   }
   return report_errors([&] {
     const LoadedScene loaded = load_scene(args.scene.scene, args.scene.load_options());
+    if (const int code = refuse_overwriting_inputs(args.output, loaded)) return code;
     const auto& objects = loaded.scene.objects;
     if (args.object < 0 || static_cast<std::size_t>(args.object) >= objects.size())
       throw InputError(fmt::format("{}: error: --object {} is out of range: the scene has {} surface objects",

@@ -222,6 +222,7 @@ class TextureTable {
       if (std::filesystem::is_regular_file(beside, ec)) path = beside;
       else throw std::runtime_error("no such file");
     }
+    if (options_.texture_files) options_.texture_files->push_back(path);
     try {
       return read_texture_file(path, options_.max_memory);
     } catch (const std::exception& e) {

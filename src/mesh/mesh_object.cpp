@@ -39,7 +39,7 @@ MeshTransform read_transform(ObjectReader& r) {
 }  // namespace
 
 ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir, std::uint64_t max_memory,
-                          std::vector<std::string>* warnings) {
+                          std::vector<std::string>* warnings, std::vector<std::filesystem::path>* inputs) {
   (void)r.required_string("type");
   const std::string file = r.required_string("file");
   if (file.empty()) r.fail("file", "must name a mesh file");
@@ -52,7 +52,8 @@ ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir
   TriangleMesh mesh;
   try {
     std::vector<std::string> texture_warnings;
-    mesh = import_mesh(path, {max_memory, &texture_warnings});
+    if (inputs) inputs->push_back(path);
+    mesh = import_mesh(path, {max_memory, &texture_warnings, inputs});
     if (warnings)
       for (const std::string& w : texture_warnings)
         warnings->push_back(fmt::format("{}: warning: {}/file: {}", r.loc("file").str(), r.path(), w));

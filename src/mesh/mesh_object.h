@@ -19,8 +19,10 @@ namespace deflect {
 // Throws InputError naming the scene location and the mesh file.
 // The mesh, subdivided, must fit in `max_memory` bytes (kMeshBytesPer*).
 // A texture that cannot be read adds a line to `warnings` and is left off.
+// The mesh file and its textures' files are added to `inputs`.
 ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir, std::uint64_t max_memory,
-                          std::vector<std::string>* warnings = nullptr);
+                          std::vector<std::string>* warnings = nullptr,
+                          std::vector<std::filesystem::path>* inputs = nullptr);
 
 // What a mesh costs once loaded: our double positions and normals plus
 // Embree's float copy per vertex, a colour and texture coordinates where the

@@ -147,7 +147,7 @@ ShapePtr read_shape(const JsonDocument& doc, ObjectReader& r, int depth) {
 
 std::vector<SceneObject> read_objects(const JsonDocument& doc, const std::filesystem::path& base_dir,
                                      std::vector<SceneVolume>* volumes, std::uint64_t max_memory,
-                                     std::vector<std::string>* warnings) {
+                                     std::vector<std::string>* warnings, std::vector<std::filesystem::path>* inputs) {
   std::vector<SceneObject> objects;
   if (!doc.json().contains("objects")) return objects;
   const std::size_t n = read_array_size(doc, "/objects");
@@ -158,10 +158,10 @@ std::vector<SceneObject> read_objects(const JsonDocument& doc, const std::filesy
     if (type && type->is_string() && *type == "volume") {
       if (!volumes) fail_at(r.loc("type"), r.path() + ": volumes are not allowed here");
       volumes->push_back(
-          read_volume(r, base_dir, [&](ObjectReader& s) { return read_shape(doc, s, 0); }, max_memory));
+          read_volume(r, base_dir, [&](ObjectReader& s) { return read_shape(doc, s, 0); }, max_memory, inputs));
       continue;
     }
-    if (type && type->is_string() && *type == "mesh") o.shape = read_mesh_object(r, base_dir, max_memory, warnings);
+    if (type && type->is_string() && *type == "mesh") o.shape = read_mesh_object(r, base_dir, max_memory, warnings, inputs);
     else o.shape = read_shape(doc, r, 0);
     if (r.has("material")) o.material = read_material(doc, r.pointer("material"));
     (void)r.string("name", "");

@@ -170,7 +170,7 @@ LoadedScene build(JsonDocument& doc, const std::filesystem::path& base_dir, cons
   } catch (const TooManyOverlaps& e) {
     fail_at(doc.location("/deflectors"), std::string("/deflectors: ") + e.what());
   }
-  s.objects = read_objects(doc, base_dir, &s.volumes, options.max_memory, &loaded.warnings);
+  s.objects = read_objects(doc, base_dir, &s.volumes, options.max_memory, &loaded.warnings, &loaded.inputs);
   loaded.json = doc.json().dump();
   return loaded;
 }

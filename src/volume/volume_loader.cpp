@@ -211,7 +211,7 @@ VolumeShading read_shading(ObjectReader& r, VolumeMode mode) {
 }  // namespace
 
 SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, const ShapeReader& read_shape,
-                        std::uint64_t max_memory) {
+                        std::uint64_t max_memory, std::vector<std::filesystem::path>* inputs) {
   VolumeSettings settings;
   settings.name = r.string("name", "");
   VolumeReadOptions options;
@@ -239,6 +239,7 @@ SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, 
     fail_at(r.loc("type"), r.path() + ": a volume needs exactly one of \"file\" and \"source\"");
   if (r.has("file")) {
     const std::filesystem::path file = resolve(base_dir, r.required_string("file"));
+    if (inputs) inputs->push_back(file);
     try {
       if (r.has("raw")) {
         ObjectReader raw(doc_of(r), r.pointer("raw"));

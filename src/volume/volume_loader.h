@@ -21,7 +21,8 @@ using ShapeReader = std::function<ShapePtr(ObjectReader&)>;
 
 // Reads the volume object `r` (whose "type" is "volume") and finishes it.
 // The volume must fit in `max_memory` bytes unless it sets its own "max_memory_mb".
+// Its file, if it has one, is added to `inputs`.
 SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, const ShapeReader& read_shape,
-                        std::uint64_t max_memory);
+                        std::uint64_t max_memory, std::vector<std::filesystem::path>* inputs = nullptr);
 
 }  // namespace deflect
