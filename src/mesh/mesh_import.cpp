@@ -25,6 +25,7 @@
 #include "mesh/mesh_normals.h"
 #include "mesh/mesh_texture.h"
 #include "mesh/obj_data.h"
+#include "mesh/polygon_triangulate.h"
 #include "mesh/obj_vertex_colors.h"
 #include "mesh/text_encoding.h"
 
@@ -318,6 +319,8 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
     // two triangles' corners of different colours into one. Files with them
     // skip it, and join_identical_vertices does the same with colours.
     colors_skip_join = scene && ext != ".stl" && has_vertex_colors(*scene);
+    // The importer owns the scene and post-processing edits it in place anyway.
+    if (scene) cut_concave_polygons(const_cast<aiScene&>(*scene));
     if (scene)
       scene = importer.ApplyPostProcessing(colors_skip_join ? kSteps & ~aiProcess_JoinIdenticalVertices : kSteps);
   } catch (const MeshImportError&) {
