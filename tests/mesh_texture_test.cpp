@@ -9,12 +9,15 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <vector>
 
 #include "mesh/bake_scene.h"
 #include "mesh/mesh_texture.h"
+#include "mesh/mesh_writer.h"
 #include "mesh_loader_fixture.h"
 #include "render/renderer.h"
 
@@ -280,6 +283,33 @@ TEST_F(MeshTexture, BakingCarriesTheTextureCoordinates) {
     EXPECT_NEAR(m.texcoords[v][0], source[0], 1e-6) << "vertex " << v;
     EXPECT_NEAR(m.texcoords[v][1], source[1], 1e-6) << "vertex " << v;
   }
+}
+
+TEST_F(MeshTexture, BakedObjFilesCarryTheirTextures) {
+  // Without deflectors the bake is the mesh itself: written as OBJ with its
+  // material library and texture, and read back, it renders the same pixels.
+  const LoadedScene s = load_scene_text(R"({"objects": [{"type": "mesh", "file": "quad.obj"}]})", "scene.json", dir_);
+  const std::vector<NamedMesh> baked = bake_scene(s.scene, 1'000'000, nullptr);
+  ASSERT_EQ(texture_count(baked), 1u);
+  const auto files = texture_files_for(dir_ / "out" / "baked.obj", 1);
+  ASSERT_EQ(files, (std::vector<fs::path>{dir_ / "out" / "baked.mtl", dir_ / "out" / "baked_texture_0.png"}));
+  fs::create_directories(dir_ / "out");
+  write_meshes_atomically(baked, dir_ / "out" / "baked.obj", {"test"});
+  for (const fs::path& f : files) EXPECT_TRUE(fs::is_regular_file(f)) << f;
+  std::ifstream obj(dir_ / "out" / "baked.obj");
+  const std::string text((std::istreambuf_iterator<char>(obj)), {});
+  EXPECT_NE(text.find("mtllib baked.mtl\n"), std::string::npos);
+  EXPECT_NE(text.find("usemtl deflect_texture_0\n"), std::string::npos);
+  // The texture comes back texel for texel (8-bit sRGB there and back).
+  const Texture original = read_texture_file(dir_ / "quad.png", 1 << 30), copy = read_texture_file(files[1], 1 << 30);
+  EXPECT_EQ(copy.rgb, original.rgb);
+  const auto from_file = top_view(R"({"type": "mesh", "file": "out/baked.obj"})");
+  const auto source = top_view(R"({"type": "mesh", "file": "quad.obj"})");
+  for (double x = 0.05; x < 1; x += 0.1)
+    for (double y = 0.05; y < 1; y += 0.1)
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(from_file(x, y)[c], source(x, y)[c], 1e-5) << x << ", " << y;
+  // PLY holds no textures: nothing is written beside it.
+  EXPECT_TRUE(texture_files_for(dir_ / "baked.ply", 1).empty());
 }
 
 TEST_F(MeshTexture, AnUnreadableTextureIsAWarningAndTheMaterialsColourShows) {

@@ -43,20 +43,27 @@ int run_bake(const BakeArgs& args, const std::string& command_line) {
                                args.scene.scene);
       return kExitBadInput;
     }
+    // The material library and textures an OBJ brings along must not replace inputs either.
+    const std::vector<std::filesystem::path> sidecars = texture_files_for(output, texture_count(meshes));
+    for (const std::filesystem::path& sidecar : sidecars)
+      if (const int code = refuse_overwriting_inputs(sidecar.string(), loaded)) return code;
     write_meshes_atomically(meshes, output,
                             {fmt::format("deflect {}", DEFLECT_VERSION), "deflect:command " + command_line,
                              "deflect:scene " + loaded.json});
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (std::any_of(meshes.begin(), meshes.end(), [](const NamedMesh& m) { return m.mesh.has_textures(); }))
-      std::cerr << "deflect: warning: textures are not written (the baked file holds a colour per vertex, not "
-                   "texture coordinates); textured surfaces show their materials' colours\n";
+    if (mesh_format_for(output) == MeshFormat::Ply && texture_count(meshes) > 0)
+      std::cerr << "deflect: warning: PLY holds no textures (write .obj to keep them); textured surfaces show "
+                   "their materials' colours in the baked file\n";
     if (stats.budget_reached)
       std::cerr << fmt::format(
           "deflect: warning: refinement stopped at the budget of {} triangles (--max-triangles); the baked "
           "surface may stray beyond the tolerance in places\n",
           args.max_triangles);
     if (!args.quiet)
-      std::cerr << fmt::format("deflect: wrote {} ({} mesh{}, {} -> {} triangles) in {:.2f} s\n", args.output,
+      std::cerr << fmt::format("deflect: wrote {}{} ({} mesh{}, {} -> {} triangles) in {:.2f} s\n", args.output,
+                               sidecars.empty() ? ""
+                                                : fmt::format(" with {} and {} texture{}", sidecars[0].string(),
+                                                              sidecars.size() - 1, sidecars.size() == 2 ? "" : "s"),
                                stats.meshes, stats.meshes == 1 ? "" : "es", stats.input_triangles,
                                stats.output_triangles, seconds);
     return kExitOk;

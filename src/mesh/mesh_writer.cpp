@@ -8,9 +8,12 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 
 #include "core/located_error.h"
+#include "image/image.h"
+#include "image/png_io.h"
 #include "image/temporary_file.h"
 #include "scene/json/input_error.h"
 
@@ -37,8 +40,33 @@ bool any_colors(const std::vector<NamedMesh>& meshes) {
   return std::any_of(meshes.begin(), meshes.end(), [](const NamedMesh& m) { return m.mesh.has_colors(); });
 }
 
-void write_obj(std::ofstream& out, const std::vector<NamedMesh>& meshes, const std::vector<std::string>& comments) {
+// The textures of all meshes, each once (meshes may share one), in order of first use.
+std::vector<const Texture*> textures_of(const std::vector<NamedMesh>& meshes) {
+  std::vector<const Texture*> out;
+  for (const NamedMesh& m : meshes)
+    if (m.mesh.has_textures())
+      for (const auto& t : m.mesh.textures)
+        if (std::find(out.begin(), out.end(), t.get()) == out.end()) out.push_back(t.get());
+  return out;
+}
+
+// The texture triangle t lies on (its corners agree), as an index into `textures`; -1 for none.
+int texture_of(const NamedMesh& m, const std::array<std::uint32_t, 3>& t, const std::vector<const Texture*>& textures) {
+  if (!m.mesh.has_textures()) return -1;
+  const Vec3 &a = m.mesh.texcoords[t[0]], &b = m.mesh.texcoords[t[1]], &c = m.mesh.texcoords[t[2]];
+  if (!TriangleMesh::is_color(a) || !TriangleMesh::is_color(b) || !TriangleMesh::is_color(c) || a[2] != b[2] ||
+      a[2] != c[2])
+    return -1;
+  const Texture* texture = m.mesh.textures[static_cast<std::size_t>(a[2])].get();
+  return static_cast<int>(std::find(textures.begin(), textures.end(), texture) - textures.begin());
+}
+
+// With textures, `material_library` names the .mtl file (one material per
+// texture) and the faces on a texture come after the others, under its material.
+void write_obj(std::ofstream& out, const std::vector<NamedMesh>& meshes, const std::vector<std::string>& comments,
+               const std::vector<const Texture*>& textures, const std::string& material_library) {
   for (const std::string& comment : comments) out << "# " << single_line(comment) << "\n";
+  if (!textures.empty()) out << "mtllib " << material_library << "\n";
   const bool colors = any_colors(meshes);
   std::size_t base = 1;  // OBJ indices are 1-based and global across objects
   for (const NamedMesh& m : meshes) {
@@ -48,16 +76,53 @@ void write_obj(std::ofstream& out, const std::vector<NamedMesh>& meshes, const s
       const Vec3& p = m.mesh.positions[i];
       out << fmt::format("v {:.9g} {:.9g} {:.9g}", p[0], p[1], p[2]);
       if (colors) {
-        const Vec3 c = vertex_color(m, i);
+        // A textured vertex without a colour of its own shows its texture as it is.
+        const bool textured = m.mesh.has_textures() && TriangleMesh::is_color(m.mesh.texcoords[i]);
+        const bool own = m.mesh.has_colors() && TriangleMesh::is_color(m.mesh.colors[i]);
+        const Vec3 c = textured && !own ? Vec3{{1, 1, 1}} : vertex_color(m, i);
         out << fmt::format(" {:.6g} {:.6g} {:.6g}", c[0], c[1], c[2]);
       }
       out << "\n";
     }
     for (const Vec3& n : m.mesh.normals) out << fmt::format("vn {:.6f} {:.6f} {:.6f}\n", n[0], n[1], n[2]);
-    for (const auto& t : m.mesh.triangles)
-      out << fmt::format("f {0}//{0} {1}//{1} {2}//{2}\n", t[0] + base, t[1] + base, t[2] + base);
+    // One vt per vertex (0 0 where it has none), so a corner's vt index is its v index.
+    if (!textures.empty())
+      for (std::size_t i = 0; i < m.mesh.positions.size(); ++i) {
+        const bool has = m.mesh.has_textures() && TriangleMesh::is_color(m.mesh.texcoords[i]);
+        const Vec3 uv = has ? m.mesh.texcoords[i] : Vec3{};
+        out << fmt::format("vt {:.9g} {:.9g}\n", uv[0], uv[1]);
+      }
+    // Faces without a texture first (no material: the object's colour, or the
+    // vertices'), then each texture's under its material.
+    for (int group = -1; group < static_cast<int>(textures.size()); ++group) {
+      bool named = false;
+      for (const auto& t : m.mesh.triangles) {
+        if (texture_of(m, t, textures) != group) continue;
+        if (group < 0) {
+          out << fmt::format("f {0}//{0} {1}//{1} {2}//{2}\n", t[0] + base, t[1] + base, t[2] + base);
+          continue;
+        }
+        if (!named) out << fmt::format("usemtl deflect_texture_{}\n", group), named = true;
+        out << fmt::format("f {0}/{0}/{0} {1}/{1}/{1} {2}/{2}/{2}\n", t[0] + base, t[1] + base, t[2] + base);
+      }
+    }
     base += m.mesh.positions.size();
   }
+}
+
+// The texture as an 8-bit sRGB PNG (8-bit sources come back to the same bytes).
+Image texture_image(const Texture& t) {
+  Image image = Image::blank(t.width, t.height);
+  for (std::size_t k = 0; k < image.pixel_count(); ++k) {
+    for (int c = 0; c < 3; ++c) image.rgba[k * 4 + c] = t.rgb[k * 3 + c];
+    image.rgba[k * 4 + 3] = 1.0f;
+  }
+  return image;
+}
+
+std::string wrap_options(const Texture& t) {
+  // MTL has only "-clamp on" (for both directions); mirroring cannot be said.
+  return t.wrap_u == Texture::Wrap::Clamp && t.wrap_v == Texture::Wrap::Clamp ? "-clamp on " : "";
 }
 
 template <typename T>
@@ -113,6 +178,19 @@ MeshFormat mesh_format_for(const std::filesystem::path& path) {
                                              "' (use .obj or .ply)");
 }
 
+std::size_t texture_count(const std::vector<NamedMesh>& meshes) { return textures_of(meshes).size(); }
+
+std::vector<std::filesystem::path> texture_files_for(const std::filesystem::path& out, std::size_t textures) {
+  if (textures == 0 || mesh_format_for(out) != MeshFormat::Obj) return {};
+  std::vector<std::filesystem::path> files{std::filesystem::path(out).replace_extension(".mtl")};
+  for (std::size_t k = 0; k < textures; ++k) {
+    std::filesystem::path png = out;
+    png.replace_filename(fmt::format("{}_texture_{}.png", out.stem().string(), k));
+    files.push_back(png);
+  }
+  return files;
+}
+
 void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::filesystem::path& out,
                              const std::vector<std::string>& comments) {
   const MeshFormat format = mesh_format_for(out);
@@ -122,15 +200,36 @@ void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::fi
     throw LocatedError(fmt::format("{}: error: cannot write mesh: folder '{}' {}", out.string(),
                                          folder.string(),
                                          std::filesystem::exists(folder, ec) ? "is not a folder" : "does not exist"));
+  const std::vector<const Texture*> textures = format == MeshFormat::Obj ? textures_of(meshes)
+                                                                         : std::vector<const Texture*>{};
+  const std::vector<std::filesystem::path> sidecars = texture_files_for(out, textures.size());
+  // Every file goes to a temporary sibling first; the OBJ, which names the
+  // others, is renamed into place last.
+  std::vector<std::unique_ptr<TemporaryFile>> staged;
+  if (!textures.empty()) {
+    staged.push_back(std::make_unique<TemporaryFile>(sidecars[0]));
+    std::ofstream mtl(staged.back()->path(), std::ios::binary | std::ios::trunc);
+    mtl << "# the textures of " << out.filename().string() << ", written by deflect bake\n";
+    for (std::size_t k = 0; k < textures.size(); ++k)
+      mtl << fmt::format("newmtl deflect_texture_{}\nKd 1 1 1\nmap_Kd {}{}\n", k, wrap_options(*textures[k]),
+                         sidecars[k + 1].filename().string());
+    mtl.close();
+    if (!mtl) throw LocatedError(fmt::format("{}: error: writing the material file failed (disk full?)", sidecars[0].string()));
+    for (std::size_t k = 0; k < textures.size(); ++k) {
+      staged.push_back(std::make_unique<TemporaryFile>(sidecars[k + 1]));
+      write_png(texture_image(*textures[k]), staged.back()->path());
+    }
+  }
   TemporaryFile temp(out);
   {
     std::ofstream file(temp.path(), std::ios::binary | std::ios::trunc);
     if (!file) throw LocatedError(fmt::format("{}: error: cannot create '{}'", out.string(), temp.path().string()));
-    if (format == MeshFormat::Obj) write_obj(file, meshes, comments);
+    if (format == MeshFormat::Obj) write_obj(file, meshes, comments, textures, sidecars.empty() ? "" : sidecars[0].filename().string());
     else write_ply(file, meshes, comments);
     file.flush();
     if (!file) throw LocatedError(fmt::format("{}: error: writing the mesh failed (disk full?)", out.string()));
   }
+  for (auto& file : staged) file->commit();
   temp.commit();
 }
 

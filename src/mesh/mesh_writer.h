@@ -1,5 +1,6 @@
 #pragma once
-// Writing baked meshes: Wavefront OBJ (text: v, vn, f v//vn, one "o" per mesh)
+// Writing baked meshes: Wavefront OBJ (text: v, vn, f v//vn, one "o" per mesh,
+// and with textures vt, f v/vt/vn and a material library)
 // or PLY (binary little-endian: float x y z nx ny nz, uint triangle lists, all
 // meshes merged). When any mesh has file colours, every vertex carries one
 // (OBJ: "v x y z r g b", as MeshLab and Blender read it; PLY: uchar red green
@@ -27,7 +28,17 @@ struct NamedMesh {
   Vec3 color = Material{}.color;  // for vertices without a file colour: the object's material colour
 };
 
+// The files an OBJ output with `textures` textures brings along: its material
+// library OUT.mtl, then OUT_texture_K.png for each texture (none for PLY,
+// which has no textures, or without textures).
+std::vector<std::filesystem::path> texture_files_for(const std::filesystem::path& out, std::size_t textures);
+// How many distinct textures the meshes show.
+std::size_t texture_count(const std::vector<NamedMesh>& meshes);
+
 // `comments` go in the header, one line each (OBJ "#", PLY "comment").
+// OBJ with textured meshes: "vt" per vertex, the textured faces under a
+// material per texture, and the texture_files_for() written beside it
+// (the textures as 8-bit sRGB PNG).
 // Writes a temporary sibling and renames it over `out` once complete: a failed
 // write (missing folder, full disk) throws std::runtime_error, leaves no file
 // behind and leaves an existing `out` untouched.
