@@ -120,6 +120,7 @@ Texture read_texture_file(const std::filesystem::path& file, std::uint64_t max_m
 }
 
 Texture read_texture_bytes(const void* data, std::size_t size, const std::string& format, std::uint64_t max_memory) {
+  if (size == 0) throw std::runtime_error("the embedded texture is empty");
   // The image readers take files: the bytes go to a temporary file, named
   // with the format's extension (OpenImageIO picks its reader by it), and
   // removed however this ends.
@@ -152,6 +153,7 @@ Texture read_texture_bytes(const void* data, std::size_t size, const std::string
 }
 
 Texture texture_from_rgba8(int width, int height, const std::uint8_t* rgba) {
+  if (width <= 0 || height <= 0) throw std::runtime_error("the embedded texture has no texels");
   Texture t;
   t.width = width;
   t.height = height;

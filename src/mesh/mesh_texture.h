@@ -37,7 +37,7 @@ Texture read_texture_file(const std::filesystem::path& file, std::uint64_t max_m
 Texture read_texture_bytes(const void* data, std::size_t size, const std::string& format, std::uint64_t max_memory);
 
 // From 8-bit sRGB-encoded RGBA texels, rows from the top (assimp's
-// uncompressed embedded textures).
+// uncompressed embedded textures). Throws std::runtime_error when empty.
 Texture texture_from_rgba8(int width, int height, const std::uint8_t* rgba);
 
 }  // namespace deflect
