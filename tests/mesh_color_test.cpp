@@ -108,23 +108,9 @@ TEST_F(MeshColor, TheScenesMaterialColourWinsEverywhere) {
   EXPECT_TRUE(mesh_of(load(R"({"type": "mesh", "file": "paint.obj", "material": {"specular": 0.5}})")).mesh().has_colors());
 }
 
-// Looking straight down -z at `object` (x in [0, 2], y in [0, 1.5]), lit from
-// the camera: a pixel's colour is the albedo times (ambient + diffuse).
-// Returns the pixel that sees (x, y).
+// The painted squares and strip (x in [0, 2], y in [0, 1.5]) from above.
 std::function<Vec3(double, double)> top_view(const std::string& object, const fs::path& dir) {
-  const LoadedScene s = load_scene_text(
-      R"({"camera": {"type": "orthographic", "position": [1, 0.75, 5], "look_at": [1, 0.75, 0], "height": 2},
-          "film": {"width": 64, "height": 64, "spp": 1},
-          "lights": [{"type": "directional", "direction": [0, 0, -1], "intensity": [1, 1, 1]}],
-          "objects": [)" + object + "]}",
-      "scene.json", dir);
-  const auto image = std::make_shared<Image>(render(s.scene, {}));
-  // Pixel (i, j) sees x = i / 32 (from 0 to 2) and y = 1.75 - j / 32.
-  return [image](double x, double y) {
-    const int i = static_cast<int>(x * 32), j = static_cast<int>((1.75 - y) * 32);
-    const float* p = &image->rgba[4 * (static_cast<std::size_t>(j) * 64 + static_cast<std::size_t>(i))];
-    return Vec3{{p[0], p[1], p[2]}};
-  };
+  return testing_mesh::top_view(object, dir, 0, -0.25, 2);
 }
 
 TEST_F(MeshColor, TheRendererShowsEachTrianglesColour) {

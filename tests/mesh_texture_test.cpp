@@ -118,21 +118,9 @@ class MeshTexture : public MeshLoader {
     write("quad.gltf", quad_gltf(base64(png.data(), png.size())));
   }
 
-  // Looking down -z at the unit square, lit from the camera: a pixel's
-  // colour is the albedo times (ambient + diffuse). Returns the pixel that sees (x, y).
+  // The unit square from above.
   std::function<Vec3(double, double)> top_view(const std::string& object) const {
-    const LoadedScene s = load_scene_text(
-        R"({"camera": {"type": "orthographic", "position": [0.5, 0.5, 5], "look_at": [0.5, 0.5, 0], "height": 1},
-            "film": {"width": 64, "height": 64, "spp": 1},
-            "lights": [{"type": "directional", "direction": [0, 0, -1], "intensity": [1, 1, 1]}],
-            "objects": [)" + object + "]}",
-        "scene.json", dir_);
-    const auto image = std::make_shared<Image>(render(s.scene, {}));
-    return [image](double x, double y) {
-      const int i = static_cast<int>(x * 64), j = static_cast<int>((1 - y) * 64);
-      const float* p = &image->rgba[4 * (static_cast<std::size_t>(j) * 64 + static_cast<std::size_t>(i))];
-      return Vec3{{p[0], p[1], p[2]}};
-    };
+    return testing_mesh::top_view(object, dir_, 0, 0, 1);
   }
 
   // Each quadrant's inner part (where bilinear lookups blend texels of one
