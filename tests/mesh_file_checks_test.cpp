@@ -263,6 +263,10 @@ TEST_F(MeshLoader, GltfDataMustHoldWhatTheJsonDeclares) {
        "': mesh 0 (primitive 0): its 1 vertices are too few for a triangle strip (3 at least)"},
       {R"({"attributes": {"NORMAL": 0}})", "': mesh 0 (primitive 0) has no POSITION attribute"},
       {R"({"mode": 99, "attributes": {"POSITION": 0}})", "': mesh 0 (primitive 0): mode 99 is not a glTF primitive mode"},
+      // A name that is not UTF-8 (assimp reads it; the walk must too): the
+      // strip without POSITION made assimp ask for 64 GB (found by the fuzzer).
+      {"{\"name\": \"\xff\xfe\", \"mode\": 5, \"attributes\": {\"EPOSITION\": 0}}",
+       "': mesh 0 (primitive 0) has no POSITION attribute"},
   };
   for (const auto& [primitive, what] : lines) {
     SCOPED_TRACE(primitive);

@@ -78,9 +78,6 @@ int refuse_overwriting_inputs(const std::string& output, const LoadedScene& load
 // Runs `body`, turning input errors into a message and exit code 1.
 int report_errors(const std::function<int()>& body);
 
-// `text` with each byte of an invalid UTF-8 sequence replaced by '?':
-// messages quote input files, whose bytes need not be text.
-std::string valid_utf8(std::string_view text);
 // Each warning on its own line of stderr.
 void print_warnings(const std::vector<std::string>& warnings);
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/ascii_lower.h"
+#include "core/utf8.h"
 #include "mesh/mesh_import.h"
 
 namespace deflect {
@@ -335,7 +336,10 @@ std::optional<std::size_t> check_gltf_data(const std::filesystem::path& file) {
   } else {
     text = *data;
   }
-  json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  // assimp's JSON reader takes strings that are not UTF-8 (a name with a
+  // stray byte), ours would refuse the whole file and leave it unchecked:
+  // the walk reads the text with such bytes as '?', which no key it reads has.
+  json doc = json::parse(valid_utf8(text), nullptr, /*allow_exceptions=*/false);
   if (!doc.is_object()) return std::nullopt;  // assimp will say what is wrong
   const auto asset = doc.find("asset");
   if (asset == doc.end() || !asset->is_object()) return std::nullopt;
