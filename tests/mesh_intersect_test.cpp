@@ -100,7 +100,9 @@ TEST(MeshIntersect, MatchesBruteForceRayTriangleTests) {
     ASSERT_EQ(shape.occludes(ray, {lo, hi}), ref.t.has_value()) << "ray " << k;
     if (!got) continue;
     ++hits;
-    EXPECT_NEAR(*got, *ref.t, 2e-6 * (1 + *ref.t)) << "ray " << k;
+    // Embree takes the ray in floats: its origin's rounding (a few 1e-7 at
+    // |o| up to 5) moves the hit along the ray, more so at grazing angles.
+    EXPECT_NEAR(*got, *ref.t, 2e-6 * (1 + *ref.t + length(origin))) << "ray " << k;
     EXPECT_GE(*got, lo);
     EXPECT_LE(*got, hi);
   }

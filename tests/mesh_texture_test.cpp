@@ -17,6 +17,7 @@
 
 #include "mesh/bake_scene.h"
 #include "mesh/mesh_texture.h"
+#include "image/exr_io.h"
 #include "mesh/mesh_writer.h"
 #include "mesh_loader_fixture.h"
 #include "render/renderer.h"
@@ -86,17 +87,19 @@ constexpr const char* kQuadObj =
     "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
     "usemtl painted\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n";
 
-// The same square in glTF, whose texture coordinates have v down (0 at the image's top row).
-std::string quad_gltf(const std::string& png_base64) {
+// The same square in glTF, whose texture coordinates have v down (0 at the
+// image's top row); with `sampler`, the texture's sampler JSON, and the
+// coordinates running over `span` periods of it.
+std::string quad_gltf(const std::string& png_base64, const std::string& sampler = "", float span = 1) {
   const float positions[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
-  const float uvs[4][2] = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+  const float uvs[4][2] = {{0, span}, {span, span}, {span, 0}, {0, 0}};
   const std::uint16_t indices[6] = {0, 1, 2, 0, 2, 3};
   std::string bin(reinterpret_cast<const char*>(positions), sizeof positions);
   bin.append(reinterpret_cast<const char*>(uvs), sizeof uvs);
   bin.append(reinterpret_cast<const char*>(indices), sizeof indices);
   return fmt::format(R"({{"asset": {{"version": "2.0"}}, "scene": 0, "scenes": [{{"nodes": [0]}}], "nodes": [{{"mesh": 0}}],
   "materials": [{{"pbrMetallicRoughness": {{"baseColorTexture": {{"index": 0}}}}}}],
-  "textures": [{{"source": 0}}], "images": [{{"uri": "data:image/png;base64,{}"}}],
+  "textures": [{{"source": 0{}}}], "images": [{{"uri": "data:image/png;base64,{}"}}],{}
   "meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0, "TEXCOORD_0": 1}}, "indices": 2, "material": 0}}]}}],
   "accessors": [{{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}},
                 {{"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"}},
@@ -104,7 +107,9 @@ std::string quad_gltf(const std::string& png_base64) {
   "bufferViews": [{{"buffer": 0, "byteOffset": 0, "byteLength": 48}}, {{"buffer": 0, "byteOffset": 48, "byteLength": 32}},
                   {{"buffer": 0, "byteOffset": 80, "byteLength": 12}}],
   "buffers": [{{"byteLength": {}, "uri": "data:application/octet-stream;base64,{}"}}]}})",
-                     png_base64, bin.size(), base64(bin.data(), bin.size()));
+                     sampler.empty() ? "" : R"(, "sampler": 0)", png_base64,
+                     sampler.empty() ? "" : R"( "samplers": [)" + sampler + "],", bin.size(),
+                     base64(bin.data(), bin.size()));
 }
 
 class MeshTexture : public MeshLoader {
@@ -278,8 +283,8 @@ TEST_F(MeshTexture, BakedObjFilesCarryTheirTextures) {
   // material library and texture, and read back, it renders the same pixels.
   const LoadedScene s = load_scene_text(R"({"objects": [{"type": "mesh", "file": "quad.obj"}]})", "scene.json", dir_);
   const std::vector<NamedMesh> baked = bake_scene(s.scene, 1'000'000, nullptr);
-  ASSERT_EQ(texture_count(baked), 1u);
-  const auto files = texture_files_for(dir_ / "out" / "baked.obj", 1);
+  ASSERT_TRUE(has_textures(baked));
+  const auto files = texture_files_for(dir_ / "out" / "baked.obj", baked);
   ASSERT_EQ(files, (std::vector<fs::path>{dir_ / "out" / "baked.mtl", dir_ / "out" / "baked_texture_0.png"}));
   fs::create_directories(dir_ / "out");
   write_meshes_atomically(baked, dir_ / "out" / "baked.obj", {"test"});
@@ -297,7 +302,44 @@ TEST_F(MeshTexture, BakedObjFilesCarryTheirTextures) {
     for (double y = 0.05; y < 1; y += 0.1)
       for (int c = 0; c < 3; ++c) EXPECT_NEAR(from_file(x, y)[c], source(x, y)[c], 1e-5) << x << ", " << y;
   // PLY holds no textures: nothing is written beside it.
-  EXPECT_TRUE(texture_files_for(dir_ / "baked.ply", 1).empty());
+  EXPECT_TRUE(texture_files_for(dir_ / "baked.ply", baked).empty());
+}
+
+TEST_F(MeshTexture, BakedObjFilesKeepMirroredAndFloatTextures) {
+  // MTL cannot say "mirror": the image is written doubled, the copy flipped.
+  // A float texture with values above 1 goes to EXR. Undeflected, each
+  // bake read back renders the source's pixels.
+  const std::vector<unsigned char> png = png_bytes(4, 4, quadrant_texel);
+  write("mirror.gltf", quad_gltf(base64(png.data(), png.size()), R"({"wrapS": 33648, "wrapT": 33648})", 2.5f));
+  Image bright = Image::blank(2, 2);
+  for (std::size_t k = 0; k < 4; ++k)
+    for (int c = 0; c < 3; ++c) bright.rgba[k * 4 + c] = 0.5f + static_cast<float>(k + c);  // up to 5.5
+  write_exr(bright, dir_ / "bright.exr");
+  write("bright.mtl", "newmtl b\nKd 1 1 1\nmap_Kd bright.exr\n");
+  write("bright.obj",
+        "mtllib bright.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+        "usemtl b\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n");
+  for (const auto& [source, texture] : {std::pair{"mirror.gltf", "mirror_baked_texture_0.png"},
+                                        {"bright.obj", "bright_baked_texture_0.exr"}}) {
+    SCOPED_TRACE(source);
+    const std::string stem = fs::path(source).stem().string();
+    const LoadedScene s = load_scene_text(
+        fmt::format(R"({{"objects": [{{"type": "mesh", "file": "{}"}}]}})", source), "scene.json", dir_);
+    write_meshes_atomically(bake_scene(s.scene, 1'000'000, nullptr), dir_ / (stem + "_baked.obj"), {});
+    EXPECT_TRUE(fs::is_regular_file(dir_ / texture));
+    const auto from_file = top_view(fmt::format(R"({{"type": "mesh", "file": "{}_baked.obj"}})", stem));
+    const auto original = top_view(fmt::format(R"({{"type": "mesh", "file": "{}"}})", source));
+    double brightest = 0;
+    for (double x = 0.03; x < 1; x += 0.0625)
+      for (double y = 0.03; y < 1; y += 0.0625)
+        for (int c = 0; c < 3; ++c) {
+          EXPECT_NEAR(from_file(x, y)[c], original(x, y)[c], 1e-4) << x << ", " << y;
+          brightest = std::max(brightest, double{original(x, y)[c]});
+        }
+    if (stem == "bright") {
+      EXPECT_GT(brightest, 1.5) << "values above 1 survive";
+    }
+  }
 }
 
 TEST_F(MeshTexture, AnUnreadableTextureIsAWarningAndTheMaterialsColourShows) {

@@ -44,14 +44,14 @@ int run_bake(const BakeArgs& args, const std::string& command_line) {
       return kExitBadInput;
     }
     // The material library and textures an OBJ brings along must not replace inputs either.
-    const std::vector<std::filesystem::path> sidecars = texture_files_for(output, texture_count(meshes));
+    const std::vector<std::filesystem::path> sidecars = texture_files_for(output, meshes);
     for (const std::filesystem::path& sidecar : sidecars)
       if (const int code = refuse_overwriting_inputs(sidecar.string(), loaded)) return code;
     write_meshes_atomically(meshes, output,
                             {fmt::format("deflect {}", DEFLECT_VERSION), "deflect:command " + command_line,
                              "deflect:scene " + loaded.json});
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (mesh_format_for(output) == MeshFormat::Ply && texture_count(meshes) > 0)
+    if (mesh_format_for(output) == MeshFormat::Ply && has_textures(meshes))
       std::cerr << "deflect: warning: PLY holds no textures (write .obj to keep them); textured surfaces show "
                    "their materials' colours in the baked file\n";
     if (stats.budget_reached)

@@ -49,7 +49,12 @@ std::optional<std::string> attribute(std::string_view attributes, std::string_vi
   return std::nullopt;
 }
 
+// A whole number as assimp reads one: an optional '+', digits, and blanks
+// around (in an attribute).
 std::optional<unsigned long long> whole_number(std::string_view word) {
+  while (!word.empty() && is_space(word.front())) word.remove_prefix(1);
+  while (!word.empty() && is_space(word.back())) word.remove_suffix(1);
+  if (!word.empty() && word.front() == '+') word.remove_prefix(1);
   unsigned long long value = 0;
   const auto [end, ec] = std::from_chars(word.data(), word.data() + word.size(), value);
   if (ec != std::errc() || end != word.data() + word.size()) return std::nullopt;
@@ -91,7 +96,8 @@ class ColladaCheck {
   void run() {
     std::map<std::string, unsigned long long> array_size;  // float_array id -> numbers it holds
     std::vector<Accessor> accessors;
-    std::vector<IndexWord> indices;
+    std::vector<IndexWord> indices, counts;
+    bool references = false;  // a list was left unread
     for (std::size_t k = text_.find('<'); k != std::string::npos; k = text_.find('<', k + 1)) {
       if (text_.compare(k, 4, "<!--") == 0) {
         k = text_.find("-->", k);
@@ -117,12 +123,21 @@ class ColladaCheck {
       const std::size_t body_end = empty_element ? body : std::min(text_.find('<', body), text_.size());
       const std::string_view content(text_.data() + body, body_end - body);
 
+      // Character references (&#32;), or markup inside (a comment, CDATA): the
+      // list's words are not plain text up to its end tag; left to assimp.
+      const bool list = name == "p" || name == "vcount" || name == "v" || name == "h" || name == "float_array";
+      if (list && !empty_element &&
+          (content.find('&') != std::string_view::npos || text_.compare(body_end, 2, "</") != 0)) {
+        references = true;
+        continue;
+      }
       if (name == "p" || name == "vcount" || name == "v" || name == "h") {
         for_each_word(content, body, [&](std::string_view w, std::size_t at) {
           const auto value = whole_number(w);
           if (!value)
             fail(at, fmt::format("<{}> holds \"{}\", which is not an index (a whole number, 0 or more)", name, shown(w)));
-          if (name != "vcount") indices.push_back({*value, at, std::string(name)});  // vcount: corners a polygon
+          if (name == "vcount") counts.push_back({*value, at, "vcount"});  // corners of a polygon
+          else indices.push_back({*value, at, std::string(name)});
         });
       } else if (name == "float_array") {
         unsigned long long held = 0;
@@ -130,12 +145,13 @@ class ColladaCheck {
           if (!is_number(w)) fail(at, fmt::format("<float_array> holds \"{}\", which is not a number", shown(w)));
           ++held;
         });
-        if (const auto count = attribute(attributes, "count")) {
-          const auto declared = whole_number(*count);
-          if (!declared) fail(k, fmt::format("<float_array> has a count of \"{}\", which is not a whole number", shown(*count)));
-          if (*declared != held)
-            fail(k, fmt::format("<float_array{}> declares {} numbers but holds {}", id_text(attributes), *declared, held));
-        }
+        // assimp needs the count (without it, it crashed).
+        const auto count = attribute(attributes, "count");
+        if (!count) fail(k, fmt::format("<float_array{}> has no count attribute", id_text(attributes)));
+        const auto declared = whole_number(*count);
+        if (!declared) fail(k, fmt::format("<float_array> has a count of \"{}\", which is not a whole number", shown(*count)));
+        if (*declared != held)
+          fail(k, fmt::format("<float_array{}> declares {} numbers but holds {}", id_text(attributes), *declared, held));
         if (const auto id = attribute(attributes, "id")) array_size[*id] = held;
       } else if (name == "accessor") {
         Accessor a;
@@ -164,6 +180,12 @@ class ColladaCheck {
                                a.stride, a.offset ? fmt::format(" from number {}", a.offset) : "", shown(a.source),
                                array->second));
     }
+    // A polygon has no more corners than the file has indices (a vcount of
+    // 4,000,000,000 made assimp allocate for them).
+    for (const IndexWord& c : counts)
+      if (!references && c.value > indices.size())
+        fail(c.at, fmt::format("<vcount> gives a polygon {} corners, but the file's index lists hold only {} indices",
+                               c.value, indices.size()));
     if (accessors.empty()) return;
     for (const IndexWord& i : indices)
       if (i.value >= largest)

@@ -23,7 +23,7 @@
 #include "mesh/join_vertices.h"
 #include "mesh/mesh_file_guard.h"
 #include "mesh/mesh_normals.h"
-#include "mesh/mesh_texture.h"
+#include "mesh/material_textures.h"
 #include "mesh/obj_data.h"
 #include "mesh/polygon_triangulate.h"
 #include "mesh/obj_vertex_colors.h"
@@ -155,107 +155,9 @@ void append_colors(TriangleMesh& mesh, const aiMesh& in, const std::optional<Vec
   }
 }
 
-// The material's colour texture, read once per material: its index in
-// mesh.textures, or nothing when it has none or it cannot be read.
-class TextureTable {
- public:
-  TextureTable(const aiScene& scene, const std::filesystem::path& file, const MeshImportOptions& options)
-      : scene_(scene), file_(file), options_(options), index_(scene.mNumMaterials) {}
-
-  struct Use {
-    std::size_t texture;
-    unsigned uv_set;
-  };
-  std::optional<Use> for_material(unsigned material, TriangleMesh& mesh) {
-    if (material >= index_.size()) return std::nullopt;
-    if (!index_[material]) index_[material] = load(*scene_.mMaterials[material], mesh);
-    return *index_[material];
-  }
-
- private:
-  std::optional<Use> load(const aiMaterial& material, TriangleMesh& mesh) const {
-    for (const aiTextureType type : {aiTextureType_BASE_COLOR, aiTextureType_DIFFUSE}) {
-      if (material.GetTextureCount(type) == 0) continue;
-      aiString where;
-      unsigned uv_set = 0;
-      aiTextureMapMode modes[3] = {aiTextureMapMode_Wrap, aiTextureMapMode_Wrap, aiTextureMapMode_Wrap};
-      if (material.GetTexture(type, 0, &where, nullptr, &uv_set, nullptr, nullptr, modes) != AI_SUCCESS) continue;
-      const std::string name = where.C_Str();
-      try {
-        Texture texture = read(name);
-        texture.wrap_u = wrap_of(modes[0]);
-        texture.wrap_v = wrap_of(modes[1]);
-        mesh.textures.push_back(std::make_shared<const Texture>(std::move(texture)));
-        return Use{mesh.textures.size() - 1, uv_set};
-      } catch (const std::exception& e) {
-        if (options_.warnings)
-          options_.warnings->push_back(fmt::format("texture '{}' of mesh file '{}' is left off ({}); its material's "
-                                                   "colour shows",
-                                                   name, file_.string(), e.what()));
-        return std::nullopt;
-      }
-    }
-    return std::nullopt;
-  }
-
-  Texture read(const std::string& name) const {
-    if (const aiTexture* embedded = scene_.GetEmbeddedTexture(name.c_str())) {
-      if (embedded->mHeight == 0)  // compressed: mWidth bytes of a PNG, JPEG...
-        return read_texture_bytes(embedded->pcData, embedded->mWidth, embedded->achFormatHint, options_.max_memory);
-      std::vector<std::uint8_t> rgba(std::size_t{embedded->mWidth} * embedded->mHeight * 4);
-      for (std::size_t k = 0; k < rgba.size() / 4; ++k) {
-        const aiTexel& t = embedded->pcData[k];
-        rgba[k * 4 + 0] = t.r, rgba[k * 4 + 1] = t.g, rgba[k * 4 + 2] = t.b, rgba[k * 4 + 3] = t.a;
-      }
-      return texture_from_rgba8(static_cast<int>(embedded->mWidth), static_cast<int>(embedded->mHeight), rgba.data());
-    }
-    if (!name.empty() && name[0] == '*') throw std::runtime_error("the file embeds no such texture");
-    // Relative to the mesh file; written on Windows, with backslashes. Failing
-    // that, by its name alone beside the mesh (an absolute path from the
-    // machine that made the file).
-    std::string portable = name;
-    std::replace(portable.begin(), portable.end(), '\\', '/');
-    const std::filesystem::path folder = file_.parent_path();
-    std::filesystem::path path = std::filesystem::path(portable).is_absolute() ? std::filesystem::path(portable) : folder / portable;
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) {
-      const std::filesystem::path beside = folder / std::filesystem::path(portable).filename();
-      if (std::filesystem::is_regular_file(beside, ec)) path = beside;
-      else throw std::runtime_error("no such file");
-    }
-    if (options_.texture_files) options_.texture_files->push_back(path);
-    try {
-      return read_texture_file(path, options_.max_memory);
-    } catch (const std::exception& e) {
-      // The image reader's messages start with the path; say only why.
-      std::string what = e.what();
-      const std::string prefix = path.string() + ": error: ";
-      if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
-      throw std::runtime_error(what);
-    }
-  }
-
-  static Texture::Wrap wrap_of(aiTextureMapMode mode) {
-    switch (mode) {
-      case aiTextureMapMode_Clamp:
-      case aiTextureMapMode_Decal:
-        return Texture::Wrap::Clamp;
-      case aiTextureMapMode_Mirror:
-        return Texture::Wrap::Mirror;
-      default:
-        return Texture::Wrap::Repeat;
-    }
-  }
-
-  const aiScene& scene_;
-  const std::filesystem::path& file_;
-  const MeshImportOptions& options_;
-  std::vector<std::optional<std::optional<Use>>> index_;  // per material, once looked up
-};
-
 // Appends `in`'s texture coordinates to mesh.texcoords (TriangleMesh::texcoords),
 // on `use`'s texture, or none; the list is made at the first texture.
-void append_texcoords(TriangleMesh& mesh, const aiMesh& in, std::optional<TextureTable::Use> use) {
+void append_texcoords(TriangleMesh& mesh, const aiMesh& in, std::optional<MaterialTextures::Use> use) {
   if (use && !in.HasTextureCoords(use->uv_set)) use = std::nullopt;  // nowhere to put it
   if (!use && !mesh.has_textures()) return;
   if (!mesh.has_textures()) mesh.texcoords.assign(mesh.positions.size(), TriangleMesh::kNoColor);
@@ -292,7 +194,8 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
   check_text_encoding(file);
   check_declared_counts(file);
   check_collada_data(file);
-  check_obj_data(file);
+  const std::vector<std::filesystem::path> libraries = check_obj_data(file);
+  if (options.files_read) options.files_read->insert(options.files_read->end(), libraries.begin(), libraries.end());
   const std::optional<std::size_t> gltf_materials = check_gltf_data(file);
 
   Assimp::Importer importer;
@@ -349,7 +252,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
   // when every vertex has one.
   const bool vertex_colors = colors_skip_join && (ext != ".obj" || obj_colors_every_vertex(file));
   std::size_t flat = 0;  // triangles dropped for having no area
-  TextureTable textures(*scene, file, options);
+  MaterialTextures textures(*scene, file, options.max_memory, options.warnings, options.files_read);
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh& in = *scene->mMeshes[m];
     if (!(in.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;

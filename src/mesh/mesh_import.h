@@ -38,7 +38,8 @@ struct MeshImportOptions {
   // A texture that cannot be read is left off (the material's colour shows)
   // with a line here, "texture 'x.png' of mesh file 'm.obj' ...".
   std::vector<std::string>* warnings = nullptr;
-  std::vector<std::filesystem::path>* texture_files = nullptr;  // each texture file read is added
+  // Each file read besides the mesh (an OBJ's material libraries, texture files) is added.
+  std::vector<std::filesystem::path>* files_read = nullptr;
 };
 TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOptions& options = {});
 

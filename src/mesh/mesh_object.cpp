@@ -50,13 +50,10 @@ ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir
   if (subdivide < 0 || subdivide > 10) r.fail("subdivide", "must lie in 0..10");
 
   TriangleMesh mesh;
+  std::vector<std::string> texture_warnings;
   try {
-    std::vector<std::string> texture_warnings;
     if (inputs) inputs->push_back(path);
     mesh = import_mesh(path, {max_memory, &texture_warnings, inputs});
-    if (warnings)
-      for (const std::string& w : texture_warnings)
-        warnings->push_back(fmt::format("{}: warning: {}/file: {}", r.loc("file").str(), r.path(), w));
   } catch (const MeshImportError& e) {
     r.fail("file", e.what());
   }
@@ -68,17 +65,32 @@ ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir
   const double growth = std::pow(4.0, subdivide);
   const double triangles = static_cast<double>(mesh.triangle_count()) * growth;
   const double vertices = static_cast<double>(mesh.positions.size()) + 1.5 * triangles;
-  double texels = 0;
-  for (const auto& t : mesh.textures) texels += static_cast<double>(t->bytes());
-  const double per_vertex = kMeshBytesPerVertex + (mesh.has_colors() ? kMeshBytesPerColor : 0.0) +
-                            (mesh.has_textures() ? kMeshBytesPerColor : 0.0);  // texture coordinates: a Vec3 too
-  const double bytes = triangles * kMeshBytesPerTriangle + vertices * per_vertex + texels;
+  const auto bytes_for = [&](bool with_textures) {
+    double texels = 0;
+    if (with_textures)
+      for (const auto& t : mesh.textures) texels += static_cast<double>(t->bytes());
+    const double per_vertex = kMeshBytesPerVertex + (mesh.has_colors() ? kMeshBytesPerColor : 0.0) +
+                              (with_textures && mesh.has_textures() ? kMeshBytesPerColor : 0.0);  // texture coordinates
+    return triangles * kMeshBytesPerTriangle + vertices * per_vertex + texels;
+  };
   const std::string what =
       subdivide == 0 ? fmt::format("mesh '{}' ({} triangles)", path.string(), mesh.triangle_count())
                      : fmt::format("mesh '{}' ({} triangles, subdivided {} times)", path.string(),
                                    mesh.triangle_count(), subdivide);
-  if (const std::string excess = memory_excess(bytes, max_memory, what); !excess.empty())
+  if (const std::string excess = memory_excess(bytes_for(false), max_memory, what); !excess.empty())
     r.fail(subdivide == 0 ? "file" : "subdivide", excess);
+  // Textures are what a tight limit leaves off first, as an unreadable one is.
+  if (const std::string excess = memory_excess(bytes_for(true), max_memory, what + " with its textures");
+      !excess.empty() && !mesh.textures.empty()) {
+    texture_warnings.push_back(fmt::format("the textures of mesh file '{}' are left off ({}); its materials' colours "
+                                           "show",
+                                           path.string(), excess));
+    mesh.texcoords = {};
+    mesh.textures = {};
+  }
+  if (warnings)
+    for (const std::string& w : texture_warnings)
+      warnings->push_back(fmt::format("{}: warning: {}/file: {}", r.loc("file").str(), r.path(), w));
   subdivide_midpoint(mesh, subdivide);
   apply_transform(mesh, transform);
   // The ray offsets have absolute parts (1e-9 to 1e-5 world units) and Embree

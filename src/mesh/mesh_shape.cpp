@@ -117,6 +117,10 @@ MeshShape::MeshShape(TriangleMesh mesh) : mesh_(std::move(mesh)) {
     for (int k = 0; k < 3; ++k) indices[3 * i + k] = mesh_.triangles[i][k];
   rtcCommitGeometry(geometry);
   scene_ = rtcNewScene(device);
+  // Watertight traversal and triangle tests: without it a ray through the
+  // edge two triangles share could miss both (a quad's diagonal showed
+  // pinholes of background under an orthographic camera).
+  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   rtcAttachGeometry(scene_, geometry);
   rtcReleaseGeometry(geometry);  // the scene holds it now
   rtcCommitScene(scene_);        // once: the mesh never changes afterwards

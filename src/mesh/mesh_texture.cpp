@@ -60,15 +60,10 @@ Tap tap(double c, int n, Texture::Wrap wrap) {
   return {wrap_index(i, n, wrap), wrap_index(i + 1, n, wrap), w};
 }
 
-Texture from_pixels(const warp::PixelBuffer& image, std::uint64_t max_memory, const std::string& name) {
+Texture from_pixels(const warp::PixelBuffer& image) {
   Texture t;
   t.width = image.width();
   t.height = image.height();
-  const double bytes = 3.0 * sizeof(float) * t.width * t.height;
-  if (const std::string excess = memory_excess(bytes, max_memory, fmt::format("texture '{}' ({} x {} texels)", name,
-                                                                               t.width, t.height));
-      !excess.empty())
-    throw std::runtime_error(excess);
   t.rgb.resize(static_cast<std::size_t>(t.width) * t.height * 3);
   const int channels = image.channels();
   // Grey (and grey + alpha) spreads to three channels; alpha is not a colour.
@@ -113,10 +108,17 @@ Vec3 Texture::sample(double u, double v) const {
 }
 
 Texture read_texture_file(const std::filesystem::path& file, std::uint64_t max_memory) {
-  warp::ImageReader reader(file, false, max_memory);
-  warp::PixelBuffer image(reader.layout());
+  // The header first: the decoded file and its texels must fit before either is allocated.
+  warp::ImageReader reader(file, false, UINT64_MAX);
+  const warp::PixelLayout& layout = reader.layout();
+  const double bytes = static_cast<double>(layout.total_bytes()) + 3.0 * sizeof(float) * layout.width * layout.height;
+  if (const std::string excess =
+          memory_excess(bytes, max_memory, fmt::format("a texture of {} x {} texels", layout.width, layout.height));
+      !excess.empty())
+    throw std::runtime_error(excess);
+  warp::PixelBuffer image(layout);
   reader.read(image);
-  return from_pixels(image, max_memory, file.string());
+  return from_pixels(image);
 }
 
 Texture read_texture_bytes(const void* data, std::size_t size, const std::string& format, std::uint64_t max_memory) {

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "core/located_error.h"
+#include "image/exr_io.h"
 #include "image/image.h"
 #include "image/png_io.h"
 #include "image/temporary_file.h"
@@ -85,11 +86,17 @@ void write_obj(std::ofstream& out, const std::vector<NamedMesh>& meshes, const s
       out << "\n";
     }
     for (const Vec3& n : m.mesh.normals) out << fmt::format("vn {:.6f} {:.6f} {:.6f}\n", n[0], n[1], n[2]);
-    // One vt per vertex (0 0 where it has none), so a corner's vt index is its v index.
+    // One vt per vertex (0 0 where it has none), so a corner's vt index is
+    // its v index; halved along a mirrored axis (the image is written twice as wide there).
     if (!textures.empty())
       for (std::size_t i = 0; i < m.mesh.positions.size(); ++i) {
         const bool has = m.mesh.has_textures() && TriangleMesh::is_color(m.mesh.texcoords[i]);
-        const Vec3 uv = has ? m.mesh.texcoords[i] : Vec3{};
+        Vec3 uv = has ? m.mesh.texcoords[i] : Vec3{};
+        if (has) {
+          const Texture& t = *m.mesh.textures[static_cast<std::size_t>(uv[2])];
+          if (t.wrap_u == Texture::Wrap::Mirror) uv[0] *= 0.5;
+          if (t.wrap_v == Texture::Wrap::Mirror) uv[1] *= 0.5;
+        }
         out << fmt::format("vt {:.9g} {:.9g}\n", uv[0], uv[1]);
       }
     // Faces without a texture first (no material: the object's colour, or the
@@ -110,14 +117,28 @@ void write_obj(std::ofstream& out, const std::vector<NamedMesh>& meshes, const s
   }
 }
 
-// The texture as an 8-bit sRGB PNG (8-bit sources come back to the same bytes).
+// The texture's image as written. MTL cannot say "mirror", so a mirrored
+// axis is written twice as long, the second copy flipped (vertically the
+// flipped copy goes on top, v running up), and its coordinates halved:
+// repeating that shows what mirroring the original did, bilinear edges included.
 Image texture_image(const Texture& t) {
-  Image image = Image::blank(t.width, t.height);
-  for (std::size_t k = 0; k < image.pixel_count(); ++k) {
-    for (int c = 0; c < 3; ++c) image.rgba[k * 4 + c] = t.rgb[k * 3 + c];
-    image.rgba[k * 4 + 3] = 1.0f;
-  }
+  const bool mirror_u = t.wrap_u == Texture::Wrap::Mirror, mirror_v = t.wrap_v == Texture::Wrap::Mirror;
+  Image image = Image::blank(t.width * (mirror_u ? 2 : 1), t.height * (mirror_v ? 2 : 1));
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      int sx = x, sy = mirror_v ? y - t.height : y;
+      if (sx >= t.width) sx = 2 * t.width - 1 - sx;
+      if (sy < 0) sy = -1 - sy;
+      const float* from = &t.rgb[(static_cast<std::size_t>(sy) * t.width + sx) * 3];
+      float* to = image.pixel(x, y);
+      to[0] = from[0], to[1] = from[1], to[2] = from[2], to[3] = 1.0f;
+    }
   return image;
+}
+
+// Textures with values above 1 (from EXR or HDR files) go to EXR, the rest to 8-bit sRGB PNG.
+bool needs_float(const Texture& t) {
+  return std::any_of(t.rgb.begin(), t.rgb.end(), [](float v) { return v > 1.0f; });
 }
 
 std::string wrap_options(const Texture& t) {
@@ -178,18 +199,21 @@ MeshFormat mesh_format_for(const std::filesystem::path& path) {
                                              "' (use .obj or .ply)");
 }
 
-std::size_t texture_count(const std::vector<NamedMesh>& meshes) { return textures_of(meshes).size(); }
-
-std::vector<std::filesystem::path> texture_files_for(const std::filesystem::path& out, std::size_t textures) {
-  if (textures == 0 || mesh_format_for(out) != MeshFormat::Obj) return {};
+std::vector<std::filesystem::path> texture_files_for(const std::filesystem::path& out,
+                                                     const std::vector<NamedMesh>& meshes) {
+  const std::vector<const Texture*> textures = textures_of(meshes);
+  if (textures.empty() || mesh_format_for(out) != MeshFormat::Obj) return {};
   std::vector<std::filesystem::path> files{std::filesystem::path(out).replace_extension(".mtl")};
-  for (std::size_t k = 0; k < textures; ++k) {
-    std::filesystem::path png = out;
-    png.replace_filename(fmt::format("{}_texture_{}.png", out.stem().string(), k));
-    files.push_back(png);
+  for (std::size_t k = 0; k < textures.size(); ++k) {
+    std::filesystem::path image = out;
+    image.replace_filename(
+        fmt::format("{}_texture_{}.{}", out.stem().string(), k, needs_float(*textures[k]) ? "exr" : "png"));
+    files.push_back(image);
   }
   return files;
 }
+
+bool has_textures(const std::vector<NamedMesh>& meshes) { return !textures_of(meshes).empty(); }
 
 void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::filesystem::path& out,
                              const std::vector<std::string>& comments) {
@@ -202,7 +226,7 @@ void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::fi
                                          std::filesystem::exists(folder, ec) ? "is not a folder" : "does not exist"));
   const std::vector<const Texture*> textures = format == MeshFormat::Obj ? textures_of(meshes)
                                                                          : std::vector<const Texture*>{};
-  const std::vector<std::filesystem::path> sidecars = texture_files_for(out, textures.size());
+  const std::vector<std::filesystem::path> sidecars = texture_files_for(out, meshes);
   // Every file goes to a temporary sibling first; the OBJ, which names the
   // others, is renamed into place last.
   std::vector<std::unique_ptr<TemporaryFile>> staged;
@@ -217,7 +241,8 @@ void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::fi
     if (!mtl) throw LocatedError(fmt::format("{}: error: writing the material file failed (disk full?)", sidecars[0].string()));
     for (std::size_t k = 0; k < textures.size(); ++k) {
       staged.push_back(std::make_unique<TemporaryFile>(sidecars[k + 1]));
-      write_png(texture_image(*textures[k]), staged.back()->path());
+      if (needs_float(*textures[k])) write_exr(texture_image(*textures[k]), staged.back()->path());
+      else write_png(texture_image(*textures[k]), staged.back()->path());
     }
   }
   TemporaryFile temp(out);

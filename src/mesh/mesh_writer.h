@@ -28,17 +28,20 @@ struct NamedMesh {
   Vec3 color = Material{}.color;  // for vertices without a file colour: the object's material colour
 };
 
-// The files an OBJ output with `textures` textures brings along: its material
-// library OUT.mtl, then OUT_texture_K.png for each texture (none for PLY,
-// which has no textures, or without textures).
-std::vector<std::filesystem::path> texture_files_for(const std::filesystem::path& out, std::size_t textures);
-// How many distinct textures the meshes show.
-std::size_t texture_count(const std::vector<NamedMesh>& meshes);
+// The files an OBJ output of `meshes` brings along when they have textures:
+// its material library OUT.mtl, then OUT_texture_K.png for each texture
+// (OUT_texture_K.exr for one with values above 1). None for PLY, which has
+// no textures, or without textures.
+std::vector<std::filesystem::path> texture_files_for(const std::filesystem::path& out,
+                                                     const std::vector<NamedMesh>& meshes);
+// Whether any of the meshes shows a texture.
+bool has_textures(const std::vector<NamedMesh>& meshes);
 
 // `comments` go in the header, one line each (OBJ "#", PLY "comment").
 // OBJ with textured meshes: "vt" per vertex, the textured faces under a
 // material per texture, and the texture_files_for() written beside it
-// (the textures as 8-bit sRGB PNG).
+// (8-bit sRGB PNG, or float EXR; a mirrored axis written twice over, the
+// copy flipped, with its coordinates halved, since MTL cannot say "mirror").
 // Writes a temporary sibling and renames it over `out` once complete: a failed
 // write (missing folder, full disk) throws std::runtime_error, leaves no file
 // behind and leaves an existing `out` untouched.

@@ -61,8 +61,9 @@ std::string shown(std::string_view word) {
 
 }  // namespace
 
-void check_obj_data(const std::filesystem::path& file) {
-  if (ascii_lower(file.extension().string()) != ".obj") return;
+std::vector<std::filesystem::path> check_obj_data(const std::filesystem::path& file) {
+  std::vector<std::filesystem::path> libraries;
+  if (ascii_lower(file.extension().string()) != ".obj") return libraries;
   std::ifstream in(file, std::ios::binary);
   const std::string text(std::istreambuf_iterator<char>(in), {});
   const auto fail = [&](std::size_t line, const std::string& what) {
@@ -83,6 +84,17 @@ void check_obj_data(const std::filesystem::path& file) {
     const auto [keyword, rest] = split_keyword(line);
     for (std::size_t k = 0; k < kKinds.size(); ++k)
       if (keyword == kKinds[k]) ++so_far[k];
+    if (keyword == "mtllib") {
+      std::string_view names = rest;
+      while (!names.empty() && is_blank(names.front())) names.remove_prefix(1);
+      if (!names.empty()) libraries.push_back(file.parent_path() / std::string(names));
+      for (std::string_view words = names; !words.empty();) {
+        const auto [word, after] = split_keyword(words);
+        if (word.empty()) break;
+        if (word.size() != names.size()) libraries.push_back(file.parent_path() / std::string(word));
+        words = after;
+      }
+    }
     if (keyword != "f") return;
     int corners = 0;
     std::size_t k = 0;
@@ -122,6 +134,7 @@ void check_obj_data(const std::filesystem::path& file) {
     }
     if (corners == 0) fail(number, "a face without corners (\"f\" alone)");
   });
+  return libraries;
 }
 
 }  // namespace deflect

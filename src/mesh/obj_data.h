@@ -7,11 +7,14 @@
 // "v", "v/vt", "v//vn" or "v/vt/vn" must name lines the file has (negative
 // indices count back from the line, as OBJ defines them).
 #include <filesystem>
+#include <vector>
 
 namespace deflect {
 
 // Throws MeshImportError naming the file and the line. Files whose name
 // does not end in .obj are left alone (assimp tells OBJ by the extension).
-void check_obj_data(const std::filesystem::path& file);
+// Returns the material libraries the file names ("mtllib"), beside it:
+// the whole rest of each line, and each of its words.
+std::vector<std::filesystem::path> check_obj_data(const std::filesystem::path& file);
 
 }  // namespace deflect

@@ -185,7 +185,9 @@ LoadedScene load_scene_text(std::string text, const std::string& name, const std
 
 LoadedScene load_scene(const std::filesystem::path& file, const LoadOptions& options) {
   JsonDocument doc = JsonDocument::load(file);
-  return build(doc, file.parent_path(), options);
+  LoadedScene loaded = build(doc, file.parent_path(), options);
+  loaded.inputs.insert(loaded.inputs.begin(), file);
+  return loaded;
 }
 
 }  // namespace deflect

@@ -27,8 +27,8 @@ struct LoadOptions {
 struct LoadedScene {
   Scene scene;
   std::vector<std::string> warnings;
-  // The files the scene read (meshes, their textures, volumes), which no
-  // output may replace.
+  // The files the scene read (the scene file, meshes, their material
+  // libraries and textures, volumes), which no output may replace.
   std::vector<std::filesystem::path> inputs;
   std::string json;  // the scene after overrides, compact, for output metadata
 };
