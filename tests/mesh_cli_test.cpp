@@ -11,6 +11,7 @@
 #include <iterator>
 #include <sstream>
 
+#include "image/png_io.h"
 #include "mesh/mesh_import.h"
 #include "mesh/mesh_primitives.h"
 #include "mesh/mesh_writer.h"
@@ -119,6 +120,17 @@ TEST_F(MeshCli, OutputsNeverReplaceTheFilesTheSceneReads) {
   write("textured.json", R"({"film": {"width": 8, "height": 8}, "objects": [{"type": "mesh", "file": "t.obj"}]})");
   write("t.obj", "mtllib ball.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl m\nf 1/1 2/1 3/1\n");
   EXPECT_EQ(run("render textured.json -o skin.png -q").code, 2);
+  // A textured bake to paint.obj writes paint.mtl beside it: here the material library the mesh reads.
+  write_png(Image::blank(1, 1), dir_ / "real.png");
+  write("paint.mtl", "newmtl m\nKd 1 1 1\nmap_Kd real.png\n");
+  write("painted.json", R"({"film": {"width": 8, "height": 8}, "objects": [{"type": "mesh", "file": "p.obj"}]})");
+  write("p.obj", "mtllib paint.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl m\nf 1/1 2/1 3/1\n");
+  const Result mtl = run("bake painted.json -o paint.obj");
+  EXPECT_EQ(mtl.code, 2);
+  EXPECT_NE(mtl.err.find("paint.mtl', a file the scene reads"), std::string::npos) << mtl.err;
+  std::ifstream library(dir_ / "paint.mtl");
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(library)), {}), "newmtl m\nKd 1 1 1\nmap_Kd real.png\n");
+  EXPECT_FALSE(fs::exists(dir_ / "paint.obj"));
   std::ifstream again(dir_ / "ball.obj");
   EXPECT_EQ(std::string((std::istreambuf_iterator<char>(again)), {}), ball);
   std::ifstream skin(dir_ / "skin.png");

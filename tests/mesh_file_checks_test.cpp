@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <regex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -323,6 +324,12 @@ TEST_F(MeshLoader, ColladaNumberListsMustHoldWhatTheyDeclare) {
   write("comma.dae", collada_square("0 1 2 0 2 3").replace(collada_square("").find("-1 -1 0"), 7, "-1,0 -1 0"));
   EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "comma.dae"})")).mesh().triangle_count(), 2u)
       << "a decimal comma, as assimp reads it";
+  // What assimp reads and the check must let through: a '+', a count with
+  // blanks, a list with a character reference inside.
+  for (const std::string& ok : {collada_square("+0 1 2 0 2 3", " 12 "), collada_square("0&#32;1 2 0 2 3")}) {
+    write("ok.dae", ok);
+    EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "ok.dae"})")).mesh().triangle_count(), 2u) << ok;
+  }
   const std::vector<std::pair<std::string, std::string>> cases = {
       {collada_square("0 1 2 e 2 3"), "line 9: <p> holds \"e\", which is not an index"},
       {collada_square("0 1 2 0 2 -1"), "line 9: <p> holds \"-1\", which is not an index"},
@@ -334,7 +341,23 @@ TEST_F(MeshLoader, ColladaNumberListsMustHoldWhatTheyDeclare) {
        "line 5: <accessor> reads 5 elements of 3 numbers from array 'pa', which holds 12"},
       {collada_square("0 1 2 0 2 3", "12", R"(count="4" stride="3" offset="1")"),
        "reads 4 elements of 3 numbers from number 1 from array 'pa'"},
+      // Without its count assimp crashed (SIGSEGV).
+      {std::regex_replace(collada_square("0 1 2 0 2 3"), std::regex(R"( count="12")"), ""),
+       "line 4: <float_array id=\"pa\"> has no count attribute"},
   };
+  // A polygon list: 4 corners load; 4,000,000,000 made assimp allocate for them.
+  const auto polylist = [](const std::string& vcount) {
+    std::string poly = collada_square("0 1 2 3");
+    poly = std::regex_replace(poly, std::regex(R"(<triangles count="2">)"), R"(<polylist count="1">)");
+    poly = std::regex_replace(poly, std::regex("</triangles>"), "</polylist>");
+    return std::regex_replace(poly, std::regex("<p>0"), "<vcount>" + vcount + "</vcount><p>0");
+  };
+  write("poly.dae", polylist("4"));
+  EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "poly.dae"})")).mesh().triangle_count(), 2u);
+  write("bad.dae", polylist("4000000000"));
+  EXPECT_NE(error_of(R"({"type": "mesh", "file": "bad.dae"})")
+                .find("<vcount> gives a polygon 4000000000 corners, but the file's index lists hold only 4 indices"),
+            std::string::npos);
   for (const auto& [text, what] : cases) {
     write("bad.dae", text);
     const std::string e = error_of(R"({"type": "mesh", "file": "bad.dae"})");
@@ -349,7 +372,7 @@ TEST_F(MeshLoader, ColladaNumberListsMustHoldWhatTheyDeclare) {
 // name lines the file has, counted from 1 or back from -1.
 TEST_F(MeshLoader, ObjFaceCornersMustNameLinesTheFileHas) {
   const std::string head = "v 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvn 0 0 1\n";
-  write("good.obj", head + "f 1/1/1 2//1 -1/-1/-1\nf 1 2 \\\n 3\n");
+  write("good.obj", head + "f 1/1/1 2//1 -1/-1/-1\nf 1 2 \\\n +3\n");
   EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "good.obj"})")).mesh().triangle_count(), 2u);
   const std::vector<std::pair<std::string, std::string>> cases = {
       {head + "f\n", "line 6: a face without corners (\"f\" alone)"},
@@ -361,6 +384,7 @@ TEST_F(MeshLoader, ObjFaceCornersMustNameLinesTheFileHas) {
       {head + "f 1 2 0\n", "face corner \"0\" is not"},
       {head + "f 1 2 3/1/1/1\n", "has more than three indices"},
       {head + "f 1 2 3 # why\n", "line 6: a comment after a face's corners, which assimp cannot read"},
+      {head + "f 1 2 +\n", "face corner \"+\" is not"},
   };
   for (const auto& [text, what] : cases) {
     write("bad.obj", text);

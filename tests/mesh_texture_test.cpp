@@ -359,6 +359,44 @@ TEST_F(MeshTexture, AnUnreadableTextureIsAWarningAndTheMaterialsColourShows) {
   }
 }
 
+TEST_F(MeshTexture, TexturesAreFoundAsFilesNameThemAndReadOnce) {
+  // Two materials on one picture: one texture. One missing picture shared: one warning.
+  const auto two_materials = [&](const std::string& map) {
+    write("two.mtl", fmt::format("newmtl a\nKd 1 1 1\nmap_Kd {0}\nnewmtl b\nKd 1 1 1\nmap_Kd {0}\n", map));
+    write("two.obj", "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                     "usemtl a\nf 1/1 2/2 3/3\nusemtl b\nf 1/1 3/3 4/4\n");
+    return load(R"({"type": "mesh", "file": "two.obj"})");
+  };
+  const LoadedScene shared = two_materials("quad.png");
+  EXPECT_EQ(mesh_of(shared).mesh().textures.size(), 1u);
+  EXPECT_TRUE(shared.warnings.empty());
+  EXPECT_EQ(two_materials("gone.png").warnings.size(), 1u);
+  // URI escapes, another machine's absolute path, and another case of letters find quad.png.
+  for (const char* name : {"qu%61d.png", "C:\\textures\\quad.png", "QUAD.PNG"}) {
+    const LoadedScene s = two_materials(name);
+    EXPECT_EQ(mesh_of(s).mesh().textures.size(), 1u) << name;
+    EXPECT_TRUE(s.warnings.empty()) << name;
+  }
+  // A folder is said to be one.
+  fs::create_directories(dir_ / "folder.png");
+  const LoadedScene folder = two_materials("folder.png");
+  ASSERT_EQ(folder.warnings.size(), 1u);
+  EXPECT_NE(folder.warnings[0].find("folder.png' is a folder, not an image"), std::string::npos) << folder.warnings[0];
+}
+
+TEST_F(MeshTexture, TexturesAreWhatATightMemoryLimitLeavesOff) {
+  // The 4 x 4 texture: 192 bytes of texels (and 48 to decode). A limit the mesh
+  // fits but not with its texture keeps the mesh, untextured, with a warning.
+  LoadOptions options;
+  options.max_memory = 800;  // the mesh alone needs 600 bytes, with its texture 960
+  const LoadedScene s = load_scene_text(R"({"film": {"width": 1, "height": 1}, "objects": [{"type": "mesh", "file": "quad.obj"}]})",
+                                        "scene.json", dir_, options);
+  EXPECT_FALSE(mesh_of(s).mesh().has_textures());
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("the textures of mesh file"), std::string::npos) << s.warnings[0];
+  EXPECT_NE(s.warnings[0].find("--max-memory"), std::string::npos) << s.warnings[0];
+}
+
 TEST_F(MeshTexture, TheScenesColourWinsOverTheTexture) {
   const LoadedScene s = load(R"({"type": "mesh", "file": "quad.obj", "material": {"color": [0, 1, 0]}})");
   EXPECT_FALSE(mesh_of(s).mesh().has_textures());

@@ -116,8 +116,10 @@ std::vector<std::filesystem::path> check_obj_data(const std::filesystem::path& f
         from = slash + 1;
         if (index.empty() && field > 0) continue;  // no texture coordinate (v//vn), or none given
         long long value = 0;
-        const auto [end, ec] = std::from_chars(index.data(), index.data() + index.size(), value);
-        if (ec != std::errc() || end != index.data() + index.size() || value == 0)
+        // A '+' before the digits is read as assimp reads it.
+        const std::string_view digits = !index.empty() && index[0] == '+' ? index.substr(1) : index;
+        const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+        if (ec != std::errc() || end != digits.data() + digits.size() || value == 0 || digits.empty())
           fail(number, fmt::format("face corner \"{}\" is not \"v\", \"v/vt\", \"v//vn\" or \"v/vt/vn\" with "
                                    "indices counted from 1 (or back from -1)",
                                    shown(corner)));
