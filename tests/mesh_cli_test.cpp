@@ -119,7 +119,9 @@ TEST_F(MeshCli, OutputsNeverReplaceTheFilesTheSceneReads) {
   write("skin.png", "not really a picture");  // it need not load to be protected
   write("textured.json", R"({"film": {"width": 8, "height": 8}, "objects": [{"type": "mesh", "file": "t.obj"}]})");
   write("t.obj", "mtllib ball.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl m\nf 1/1 2/1 3/1\n");
-  EXPECT_EQ(run("render textured.json -o skin.png -q").code, 2);
+  const Result texture = run("render textured.json -o skin.png -q");
+  EXPECT_EQ(texture.code, 2);
+  EXPECT_NE(texture.err.find("skin.png', a file the scene reads"), std::string::npos) << texture.err;
   // A textured bake to paint.obj writes paint.mtl beside it: here the material library the mesh reads.
   write_png(Image::blank(1, 1), dir_ / "real.png");
   write("paint.mtl", "newmtl m\nKd 1 1 1\nmap_Kd real.png\n");

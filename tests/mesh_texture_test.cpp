@@ -305,6 +305,35 @@ TEST_F(MeshTexture, BakedObjFilesCarryTheirTextures) {
   EXPECT_TRUE(texture_files_for(dir_ / "baked.ply", baked).empty());
 }
 
+TEST_F(MeshTexture, ABakedObjKeepsEachObjectsOwnMaterial) {
+  // A textured object, then a plain one: OBJ materials last across objects,
+  // so the plain one's faces need their own (they took the texture's before).
+  write("plain.obj", "v 3 0 0\nv 4 0 0\nv 4 1 0\nf 1 2 3\n");
+  const LoadedScene s = load_scene_text(
+      R"({"objects": [{"type": "mesh", "file": "quad.obj"},
+                      {"type": "mesh", "file": "plain.obj", "material": {"color": [0.2, 0.4, 0.6]}}]})",
+      "scene.json", dir_);
+  write_meshes_atomically(bake_scene(s.scene, 1'000'000, nullptr), dir_ / "both.obj", {});
+  const LoadedScene back = load(R"({"type": "mesh", "file": "both.obj"})");
+  const TriangleMesh& m = mesh_of(back).mesh();
+  int plain = 0, textured = 0;
+  for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+    const bool right = m.positions[m.triangles[t][0]][0] > 2.5;
+    const std::optional<Vec3> shown = mesh_of(back).color_for(HitDetail{static_cast<std::uint32_t>(t), 0.2, 0.2}, {});
+    ASSERT_TRUE(shown.has_value());
+    if (right) {
+      ++plain;
+      EXPECT_FALSE(m.texel_at(t, 0.2, 0.2).has_value());
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR((*shown)[c], (Vec3{{0.2, 0.4, 0.6}})[c], 1e-6);
+    } else {
+      ++textured;
+      EXPECT_TRUE(m.texel_at(t, 0.2, 0.2).has_value());
+    }
+  }
+  EXPECT_EQ(plain, 1);
+  EXPECT_EQ(textured, 2);
+}
+
 TEST_F(MeshTexture, BakedObjFilesKeepMirroredAndFloatTextures) {
   // MTL cannot say "mirror": the image is written doubled, the copy flipped.
   // A float texture with values above 1 goes to EXR. Undeflected, each

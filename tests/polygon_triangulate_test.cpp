@@ -96,9 +96,15 @@ TEST(ConcavePolygons, ConvexOnesAndQuadsAreLeftToAssimp) {
   for (int k = 0; k < 6; ++k) hexagon.push_back({std::cos(k * std::numbers::pi / 3), std::sin(k * std::numbers::pi / 3)});
   const Vec3 x{{1, 0, 0}}, y{{0, 1, 0}};
   EXPECT_FALSE(triangulate_concave(placed(hexagon, x, y, {})).has_value());
+  // A concave quad: assimp cuts quads from their reflex corner, rightly.
   EXPECT_FALSE(triangulate_concave(placed({{0, 0}, {2, 0}, {1, 0.5}, {1, 2}}, x, y, {})).has_value());
-  // Self-intersecting (a bow tie of five): not clipped here either.
+  // Polygons whose edges cross have no inside to cut: a bow tie of five, and
+  // a six-corner one that ear clipping alone would have cut.
   EXPECT_FALSE(triangulate_concave(placed({{0, 0}, {2, 2}, {2, 0}, {1, -1}, {0, 2}}, x, y, {})).has_value());
+  EXPECT_FALSE(triangulate_concave(placed({{1.80, 6.19}, {5.58, 0.63}, {4.39, 8.60}, {0.11, 0.85}, {4.29, 5.87},
+                                           {8.60, 6.15}},
+                                          x, y, {}))
+                   .has_value());
 }
 
 TEST_F(MeshLoader, AConcaveObjFaceComesOutAsItsShape) {

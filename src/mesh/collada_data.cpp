@@ -79,7 +79,7 @@ std::string shown(std::string_view word) {
 
 struct Accessor {
   std::string source;  // the array's id, without '#'
-  unsigned long long count = 0, stride = 1, offset = 0;
+  unsigned long long count = 0, stride = 1, offset = 0, params = 0;
   std::size_t at = 0;
 };
 
@@ -96,7 +96,10 @@ class ColladaCheck {
   void run() {
     std::map<std::string, unsigned long long> array_size;  // float_array id -> numbers it holds
     std::vector<Accessor> accessors;
-    std::vector<IndexWord> indices, counts;
+    // Of the indices, only how many and the largest: a file may hold hundreds of millions.
+    unsigned long long index_count = 0;
+    IndexWord top{0, 0, ""};
+    std::vector<IndexWord> counts;
     bool references = false;  // a list was left unread
     for (std::size_t k = text_.find('<'); k != std::string::npos; k = text_.find('<', k + 1)) {
       if (text_.compare(k, 4, "<!--") == 0) {
@@ -133,11 +136,16 @@ class ColladaCheck {
       }
       if (name == "p" || name == "vcount" || name == "v" || name == "h") {
         for_each_word(content, body, [&](std::string_view w, std::size_t at) {
+          // In a skin's <vertex_weights>, joint -1 is the bind shape.
+          if (name == "v" && w == "-1") return;
           const auto value = whole_number(w);
           if (!value)
             fail(at, fmt::format("<{}> holds \"{}\", which is not an index (a whole number, 0 or more)", name, shown(w)));
           if (name == "vcount") counts.push_back({*value, at, "vcount"});  // corners of a polygon
-          else indices.push_back({*value, at, std::string(name)});
+          else {
+            ++index_count;
+            if (*value >= top.value) top = {*value, at, std::string(name)};
+          }
         });
       } else if (name == "float_array") {
         unsigned long long held = 0;
@@ -164,6 +172,9 @@ class ColladaCheck {
             if (!n) fail(k, fmt::format("<accessor> has a {} of \"{}\", which is not a whole number", key, shown(*value)));
             *field = *n;
           }
+        // How many numbers an element takes: its <param>s (at least one).
+        const std::size_t end = std::min(text_.find("</accessor>", k), text_.size());
+        for (std::size_t q = text_.find("<param", k); q < end; q = text_.find("<param", q + 1)) ++a.params;
         accessors.push_back(a);
       }
     }
@@ -172,10 +183,12 @@ class ColladaCheck {
       largest = std::max(largest, a.count);
       const auto array = array_size.find(a.source);
       if (array == array_size.end() || a.count == 0) continue;
-      // The last element read starts at offset + (count - 1) * stride and takes at least one number.
+      // The last element read starts at offset + (count - 1) * stride and
+      // takes its params' numbers (one at least); all must lie in the array.
       const unsigned long long stride = std::max<unsigned long long>(a.stride, 1);
-      if (a.offset >= array->second || (array->second - a.offset - 1) / stride < a.count - 1 ||
-          (a.stride > 0 && (array->second - a.offset) / stride < a.count))
+      const unsigned long long takes = std::max<unsigned long long>(a.params, 1);
+      if (a.offset >= array->second || takes > array->second - a.offset ||
+          (array->second - a.offset - takes) / stride < a.count - 1)
         fail(a.at, fmt::format("<accessor> reads {} elements of {} numbers{} from array '{}', which holds {}", a.count,
                                a.stride, a.offset ? fmt::format(" from number {}", a.offset) : "", shown(a.source),
                                array->second));
@@ -183,15 +196,14 @@ class ColladaCheck {
     // A polygon has no more corners than the file has indices (a vcount of
     // 4,000,000,000 made assimp allocate for them).
     for (const IndexWord& c : counts)
-      if (!references && c.value > indices.size())
+      if (!references && c.value > index_count)
         fail(c.at, fmt::format("<vcount> gives a polygon {} corners, but the file's index lists hold only {} indices",
-                               c.value, indices.size()));
-    if (accessors.empty()) return;
-    for (const IndexWord& i : indices)
-      if (i.value >= largest)
-        fail(i.at, fmt::format("<{}> holds index {}, but no source of the file has that many elements (the largest "
+                               c.value, index_count));
+    if (accessors.empty() || index_count == 0) return;
+    if (top.value >= largest)
+      fail(top.at, fmt::format("<{}> holds index {}, but no source of the file has that many elements (the largest "
                                "has {})",
-                               i.element, i.value, largest));
+                               top.element, top.value, largest));
   }
 
  private:

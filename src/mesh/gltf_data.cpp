@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/ascii_lower.h"
+#include "core/uri.h"
 #include "core/utf8.h"
 #include "mesh/mesh_import.h"
 
@@ -94,24 +95,6 @@ std::optional<std::string> decode_base64(const std::string& text, std::size_t fr
   return out;
 }
 
-std::string percent_decoded(const std::string& uri) {
-  std::string out;
-  for (std::size_t i = 0; i < uri.size(); ++i) {
-    const auto hex = [](char c) {
-      return c >= '0' && c <= '9'   ? c - '0'
-             : c >= 'a' && c <= 'f' ? c - 'a' + 10
-             : c >= 'A' && c <= 'F' ? c - 'A' + 10
-                                    : -1;
-    };
-    if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) >= 0 && hex(uri[i + 2]) >= 0) {
-      out.push_back(static_cast<char>(hex(uri[i + 1]) * 16 + hex(uri[i + 2])));
-      i += 2;
-    } else {
-      out.push_back(uri[i]);
-    }
-  }
-  return out;
-}
 
 // Where an accessor's elements lie in a buffer's bytes.
 struct AccessorData {
@@ -121,8 +104,9 @@ struct AccessorData {
 
 class GltfWalk {
  public:
-  GltfWalk(const std::filesystem::path& file, json doc, std::optional<std::string> bin)
-      : file_(file), doc_(std::move(doc)), bin_(std::move(bin)) {}
+  // `sanitized`: the JSON had bytes that are not UTF-8, read as '?'.
+  GltfWalk(const std::filesystem::path& file, json doc, std::optional<std::string> bin, bool sanitized)
+      : file_(file), doc_(std::move(doc)), bin_(std::move(bin)), sanitized_(sanitized) {}
 
   void run() {
     const auto meshes = doc_.find("meshes");
@@ -267,6 +251,8 @@ class GltfWalk {
     } else {
       // Only the bytes the buffer declares are read, and only from a regular
       // file: a uri naming /dev/zero or a huge file must not be read whole.
+      // A file name with a byte that is not UTF-8 reads '?' here: assimp's to find.
+      if (sanitized_ && text.find('?') != std::string::npos) throw LeaveToAssimp{};
       const std::string name = percent_decoded(text);
       if (name.find('\0') != std::string::npos) refuse(fmt::format("buffer {}'s uri names a NUL character (%00)", b));
       const std::filesystem::path path = file_.parent_path() / name;
@@ -295,6 +281,7 @@ class GltfWalk {
   std::filesystem::path file_;
   json doc_;
   std::optional<std::string> bin_;  // a .glb's binary chunk
+  bool sanitized_ = false;
   std::map<u64, std::optional<std::string>> buffers_;
 };
 
@@ -339,7 +326,8 @@ std::optional<std::size_t> check_gltf_data(const std::filesystem::path& file) {
   // assimp's JSON reader takes strings that are not UTF-8 (a name with a
   // stray byte), ours would refuse the whole file and leave it unchecked:
   // the walk reads the text with such bytes as '?', which no key it reads has.
-  json doc = json::parse(valid_utf8(text), nullptr, /*allow_exceptions=*/false);
+  const std::string utf8 = valid_utf8(text);
+  json doc = json::parse(utf8, nullptr, /*allow_exceptions=*/false);
   if (!doc.is_object()) return std::nullopt;  // assimp will say what is wrong
   const auto asset = doc.find("asset");
   if (asset == doc.end() || !asset->is_object()) return std::nullopt;
@@ -348,7 +336,7 @@ std::optional<std::size_t> check_gltf_data(const std::filesystem::path& file) {
     return std::nullopt;
   const auto materials = doc.find("materials");
   const std::size_t material_count = materials != doc.end() && materials->is_array() ? materials->size() : 0;
-  GltfWalk(file, std::move(doc), std::move(bin)).run();
+  GltfWalk(file, std::move(doc), std::move(bin), utf8 != text).run();
   return material_count;
 }
 

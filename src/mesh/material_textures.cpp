@@ -11,6 +11,8 @@
 #include <system_error>
 
 #include "core/ascii_lower.h"
+#include "core/uri.h"
+#include "scene/memory_limit.h"
 
 namespace deflect {
 namespace {
@@ -27,25 +29,6 @@ Texture::Wrap wrap_of(aiTextureMapMode mode) {
   }
 }
 
-// "%20" and the like, as URIs write them (glTF image URIs); nothing when
-// there is no escape or one is broken.
-std::optional<std::string> percent_decoded(const std::string& text) {
-  if (text.find('%') == std::string::npos) return std::nullopt;
-  std::string out;
-  for (std::size_t k = 0; k < text.size(); ++k) {
-    if (text[k] != '%') {
-      out += text[k];
-      continue;
-    }
-    if (k + 2 >= text.size() || !std::isxdigit(static_cast<unsigned char>(text[k + 1])) ||
-        !std::isxdigit(static_cast<unsigned char>(text[k + 2])))
-      return std::nullopt;
-    out += static_cast<char>(std::stoi(text.substr(k + 1, 2), nullptr, 16));
-    k += 2;
-  }
-  return out;
-}
-
 // How a message names a texture: embedded ones by their number.
 std::string texture_name(const std::string& name) {
   if (name.empty()) return "a texture without a name";
@@ -57,55 +40,59 @@ std::string texture_name(const std::string& name) {
 
 MaterialTextures::MaterialTextures(const aiScene& scene, const std::filesystem::path& file, std::uint64_t max_memory,
                                    std::vector<std::string>* warnings, std::vector<std::filesystem::path>* files_read)
-    : scene_(scene),
-      file_(file),
-      max_memory_(max_memory),
-      warnings_(warnings),
-      files_read_(files_read),
-      by_material_(scene.mNumMaterials) {}
+    : scene_(scene), file_(file), max_memory_(max_memory), warnings_(warnings), files_read_(files_read) {}
 
-std::optional<MaterialTextures::Use> MaterialTextures::for_material(unsigned material, TriangleMesh& mesh) {
-  if (material >= by_material_.size()) return std::nullopt;
-  if (!by_material_[material]) by_material_[material] = load(*scene_.mMaterials[material], mesh);
-  return *by_material_[material];
-}
-
-std::optional<MaterialTextures::Use> MaterialTextures::load(const aiMaterial& material, TriangleMesh& mesh) {
+std::optional<MaterialTextures::Reference> MaterialTextures::reference_of(const aiMaterial& material) {
   for (const aiTextureType type : {aiTextureType_BASE_COLOR, aiTextureType_DIFFUSE}) {
     if (material.GetTextureCount(type) == 0) continue;
     aiString where;
-    unsigned uv_set = 0;
+    Reference r;
     aiTextureMapMode modes[3] = {aiTextureMapMode_Wrap, aiTextureMapMode_Wrap, aiTextureMapMode_Wrap};
-    if (material.GetTexture(type, 0, &where, nullptr, &uv_set, nullptr, nullptr, modes) != AI_SUCCESS) continue;
-    const std::string name = where.C_Str();
-    const Texture::Wrap wrap_u = wrap_of(modes[0]), wrap_v = wrap_of(modes[1]);
-    const auto key = std::make_tuple(name, static_cast<int>(wrap_u), static_cast<int>(wrap_v));
-    auto known = by_name_.find(key);
-    if (known == by_name_.end()) {
-      std::optional<std::size_t> index;
-      try {
-        Texture texture = read(name);
-        texture.wrap_u = wrap_u;
-        texture.wrap_v = wrap_v;
-        mesh.textures.push_back(std::make_shared<const Texture>(std::move(texture)));
-        index = mesh.textures.size() - 1;
-      } catch (const std::exception& e) {
-        if (warnings_)
-          warnings_->push_back(fmt::format("{} of mesh file '{}' is left off ({}); its material's colour shows",
-                                           texture_name(name), file_.string(), e.what()));
-      }
-      known = by_name_.emplace(key, index).first;
-    }
-    if (!known->second) return std::nullopt;
-    return Use{*known->second, uv_set};
+    if (material.GetTexture(type, 0, &where, nullptr, &r.uv_set, nullptr, nullptr, modes) != AI_SUCCESS) continue;
+    r.name = where.C_Str();
+    r.wrap_u = wrap_of(modes[0]);
+    r.wrap_v = wrap_of(modes[1]);
+    return r;
   }
   return std::nullopt;
+}
+
+std::optional<MaterialTextures::Use> MaterialTextures::for_mesh(const aiMesh& in, TriangleMesh& mesh) {
+  if (in.mMaterialIndex >= scene_.mNumMaterials) return std::nullopt;
+  const std::optional<Reference> ref = reference_of(*scene_.mMaterials[in.mMaterialIndex]);
+  if (!ref || !in.HasTextureCoords(ref->uv_set)) return std::nullopt;  // nowhere to lay it
+  const auto key = std::make_tuple(ref->name, static_cast<int>(ref->wrap_u), static_cast<int>(ref->wrap_v));
+  auto known = by_name_.find(key);
+  if (known == by_name_.end()) {
+    std::optional<std::size_t> index;
+    try {
+      Texture texture = read(ref->name);
+      texture.wrap_u = ref->wrap_u;
+      texture.wrap_v = ref->wrap_v;
+      spent_ += texture.bytes();
+      mesh.textures.push_back(std::make_shared<const Texture>(std::move(texture)));
+      index = mesh.textures.size() - 1;
+    } catch (const std::exception& e) {
+      if (warnings_)
+        warnings_->push_back(fmt::format("{} of mesh file '{}' is left off ({}); its material's colour shows",
+                                         texture_name(ref->name), file_.string(), e.what()));
+    }
+    known = by_name_.emplace(key, index).first;
+  }
+  if (!known->second) return std::nullopt;
+  return Use{*known->second, ref->uv_set};
 }
 
 Texture MaterialTextures::read(const std::string& name) const {
   if (const aiTexture* embedded = scene_.GetEmbeddedTexture(name.c_str())) {
     if (embedded->mHeight == 0)  // compressed: mWidth bytes of a PNG, JPEG...
-      return read_texture_bytes(embedded->pcData, embedded->mWidth, embedded->achFormatHint, max_memory_);
+      return read_texture_bytes(embedded->pcData, embedded->mWidth, embedded->achFormatHint, budget());
+    const double texels = static_cast<double>(embedded->mWidth) * embedded->mHeight;
+    if (const std::string excess = memory_excess(texels * 16, budget(),
+                                                 fmt::format("a texture of {} x {} texels", embedded->mWidth,
+                                                             embedded->mHeight));
+        !excess.empty())
+      throw std::runtime_error(excess);
     std::vector<std::uint8_t> rgba(std::size_t{embedded->mWidth} * embedded->mHeight * 4);
     for (std::size_t k = 0; k < rgba.size() / 4; ++k) {
       const aiTexel& t = embedded->pcData[k];
@@ -118,7 +105,7 @@ Texture MaterialTextures::read(const std::string& name) const {
   const std::filesystem::path path = find_file(name);
   if (files_read_) files_read_->push_back(path);
   try {
-    return read_texture_file(path, max_memory_);
+    return read_texture_file(path, budget());
   } catch (const std::exception& e) {
     // The image reader's messages start with the path; say only why.
     std::string what = e.what();
@@ -137,7 +124,7 @@ std::filesystem::path MaterialTextures::find_file(const std::string& name) const
   std::replace(portable.begin(), portable.end(), '\\', '/');
   const std::filesystem::path folder = file_.parent_path();
   std::vector<std::string> spellings{portable};
-  if (const auto decoded = percent_decoded(portable)) spellings.push_back(*decoded);
+  if (const std::string decoded = percent_decoded(portable); decoded != portable) spellings.push_back(decoded);
   std::error_code ec;
   std::optional<std::filesystem::path> folder_named;
   for (const std::string& spelling : spellings) {

@@ -16,6 +16,7 @@
 
 struct aiScene;
 struct aiMaterial;
+struct aiMesh;
 
 namespace deflect {
 
@@ -31,13 +32,22 @@ class MaterialTextures {
     std::size_t texture;  // index into mesh.textures
     unsigned uv_set;      // the mesh's texture coordinate set it is laid on
   };
-  // The texture of material `material`, appended to mesh.textures the first
-  // time it is asked for; nothing when it has none or it cannot be read.
-  std::optional<Use> for_material(unsigned material, TriangleMesh& mesh);
+  // The texture of the material of `in`, appended to mesh.textures the
+  // first time it is asked for; nothing when the material has none, `in`
+  // lacks the UV set it is laid on (then it is not even read), or it cannot
+  // be read. Textures are charged, together, to the memory limit.
+  std::optional<Use> for_mesh(const aiMesh& in, TriangleMesh& mesh);
 
  private:
-  std::optional<Use> load(const aiMaterial& material, TriangleMesh& mesh);
+  struct Reference {
+    std::string name;
+    unsigned uv_set = 0;
+    Texture::Wrap wrap_u = Texture::Wrap::Repeat, wrap_v = Texture::Wrap::Repeat;
+  };
+  static std::optional<Reference> reference_of(const aiMaterial& material);
   Texture read(const std::string& name) const;
+  // What the limit leaves for the next texture.
+  std::uint64_t budget() const { return max_memory_ > spent_ ? max_memory_ - spent_ : 0; }
   std::filesystem::path find_file(const std::string& name) const;
 
   const aiScene& scene_;
@@ -45,9 +55,9 @@ class MaterialTextures {
   std::uint64_t max_memory_;
   std::vector<std::string>* warnings_;
   std::vector<std::filesystem::path>* files_read_;
-  std::vector<std::optional<std::optional<Use>>> by_material_;  // once looked up
-  // By the name the file gives and the wrap modes: the index in
-  // mesh.textures, or nothing when it could not be read.
+  std::uint64_t spent_ = 0;  // bytes of the textures read so far
+  // By the name the file gives and the wrap modes (a texture's own): the
+  // index in mesh.textures, or nothing when it could not be read.
   std::map<std::tuple<std::string, int, int>, std::optional<std::size_t>> by_name_;
 };
 

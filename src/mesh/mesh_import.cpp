@@ -263,7 +263,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
     const std::optional<Vec3> material =
         own_material ? file_color(*scene->mMaterials[in.mMaterialIndex], ext) : std::nullopt;
     append_colors(mesh, in, material, vertex_colors, name);
-    append_texcoords(mesh, in, own_material ? textures.for_material(in.mMaterialIndex, mesh) : std::nullopt);
+    append_texcoords(mesh, in, own_material ? textures.for_mesh(in, mesh) : std::nullopt);
     for (unsigned v = 0; v < in.mNumVertices; ++v) {
       const aiVector3D& p = in.mVertices[v];
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))

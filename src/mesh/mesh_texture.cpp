@@ -3,11 +3,10 @@
 #include <fmt/format.h>
 
 #include <array>
-#include <atomic>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <stdexcept>
 
 #include <unistd.h>
@@ -124,25 +123,33 @@ Texture read_texture_file(const std::filesystem::path& file, std::uint64_t max_m
 Texture read_texture_bytes(const void* data, std::size_t size, const std::string& format, std::uint64_t max_memory) {
   if (size == 0) throw std::runtime_error("the embedded texture is empty");
   // The image readers take files: the bytes go to a temporary file, named
-  // with the format's extension (OpenImageIO picks its reader by it), and
-  // removed however this ends.
+  // with the format's extension (OpenImageIO picks its reader by it),
+  // created exclusively (mkstemps: no other file is followed or replaced)
+  // and removed however this ends.
   std::string ext;
   for (char c : format)
     if (std::isalnum(static_cast<unsigned char>(c))) ext += c;
-  static std::atomic<unsigned> counter{0};
+  if (ext.empty()) ext = "png";
+  std::string name = (std::filesystem::temp_directory_path() / ("deflect-texture-XXXXXX." + ext)).string();
+  const int fd = ::mkstemps(name.data(), static_cast<int>(ext.size() + 1));
+  if (fd < 0) throw std::runtime_error("cannot create a temporary file for the embedded texture");
   struct Removed {
     std::filesystem::path path;
     ~Removed() {
       std::error_code ec;
       std::filesystem::remove(path, ec);
     }
-  } temp{std::filesystem::temp_directory_path() /
-         fmt::format("deflect-texture-{}-{}.{}", ::getpid(), counter++, ext.empty() ? "png" : ext)};
-  {
-    std::ofstream out(temp.path, std::ios::binary);
-    out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
-    if (!out) throw std::runtime_error("cannot write the embedded texture to a temporary file");
+  } temp{name};
+  const auto* bytes = static_cast<const char*>(data);
+  for (std::size_t done = 0; done < size;) {
+    const ssize_t n = ::write(fd, bytes + done, size - done);
+    if (n <= 0) {
+      ::close(fd);
+      throw std::runtime_error("cannot write the embedded texture to a temporary file");
+    }
+    done += static_cast<std::size_t>(n);
   }
+  if (::close(fd) != 0) throw std::runtime_error("cannot write the embedded texture to a temporary file");
   try {
     return read_texture_file(temp.path, max_memory);
   } catch (const std::exception& e) {

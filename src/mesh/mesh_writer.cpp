@@ -62,15 +62,24 @@ int texture_of(const NamedMesh& m, const std::array<std::uint32_t, 3>& t, const 
   return static_cast<int>(std::find(textures.begin(), textures.end(), texture) - textures.begin());
 }
 
-// With textures, `material_library` names the .mtl file (one material per
-// texture) and the faces on a texture come after the others, under its material.
+// Whether mesh m has faces on no texture.
+bool has_plain_faces(const NamedMesh& m, const std::vector<const Texture*>& textures) {
+  return std::any_of(m.mesh.triangles.begin(), m.mesh.triangles.end(),
+                     [&](const auto& t) { return texture_of(m, t, textures) < 0; });
+}
+
+// With textures, `material_library` names the .mtl file: one material per
+// texture, and one per mesh for its faces on no texture (OBJ materials last
+// until the next "usemtl", across objects). Each mesh's plain faces come
+// first, then those on each texture.
 void write_obj(std::ofstream& out, const std::vector<NamedMesh>& meshes, const std::vector<std::string>& comments,
                const std::vector<const Texture*>& textures, const std::string& material_library) {
   for (const std::string& comment : comments) out << "# " << single_line(comment) << "\n";
   if (!textures.empty()) out << "mtllib " << material_library << "\n";
   const bool colors = any_colors(meshes);
   std::size_t base = 1;  // OBJ indices are 1-based and global across objects
-  for (const NamedMesh& m : meshes) {
+  for (std::size_t index = 0; index < meshes.size(); ++index) {
+    const NamedMesh& m = meshes[index];
     out << "o " << single_line(m.name) << "\n";
     // %.9g keeps every float bit; the mesh was float in its file to begin with.
     for (std::size_t i = 0; i < m.mesh.positions.size(); ++i) {
@@ -106,6 +115,7 @@ void write_obj(std::ofstream& out, const std::vector<NamedMesh>& meshes, const s
       for (const auto& t : m.mesh.triangles) {
         if (texture_of(m, t, textures) != group) continue;
         if (group < 0) {
+          if (!named && !textures.empty()) out << fmt::format("usemtl deflect_plain_{}\n", index), named = true;
           out << fmt::format("f {0}//{0} {1}//{1} {2}//{2}\n", t[0] + base, t[1] + base, t[2] + base);
           continue;
         }
@@ -228,7 +238,13 @@ void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::fi
                                                                          : std::vector<const Texture*>{};
   const std::vector<std::filesystem::path> sidecars = texture_files_for(out, meshes);
   // Every file goes to a temporary sibling first; the OBJ, which names the
-  // others, is renamed into place last.
+  // others, is renamed into place last. A target that is a folder would fail
+  // its rename after others had replaced theirs: refused before any is written.
+  for (const std::filesystem::path& target : sidecars)
+    if (std::filesystem::is_directory(target, ec))
+      throw LocatedError(fmt::format("{}: error: cannot write '{}': it is a folder", out.string(), target.string()));
+  if (std::filesystem::is_directory(out, ec))
+    throw LocatedError(fmt::format("{}: error: cannot write the mesh: it is a folder", out.string()));
   std::vector<std::unique_ptr<TemporaryFile>> staged;
   if (!textures.empty()) {
     staged.push_back(std::make_unique<TemporaryFile>(sidecars[0]));
@@ -237,8 +253,15 @@ void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::fi
     for (std::size_t k = 0; k < textures.size(); ++k)
       mtl << fmt::format("newmtl deflect_texture_{}\nKd 1 1 1\nmap_Kd {}{}\n", k, wrap_options(*textures[k]),
                          sidecars[k + 1].filename().string());
+    // A mesh's faces on no texture: its colour (white where the vertices carry theirs).
+    const bool colors = any_colors(meshes);
+    for (std::size_t k = 0; k < meshes.size(); ++k) {
+      if (!has_plain_faces(meshes[k], textures)) continue;
+      const Vec3 c = colors ? Vec3{{1, 1, 1}} : vertex_color(meshes[k], 0);
+      mtl << fmt::format("newmtl deflect_plain_{}\nKd {:.6g} {:.6g} {:.6g}\n", k, c[0], c[1], c[2]);
+    }
     mtl.close();
-    if (!mtl) throw LocatedError(fmt::format("{}: error: writing the material file failed (disk full?)", sidecars[0].string()));
+    if (!mtl) throw LocatedError(fmt::format("{}: error: writing the material library failed", sidecars[0].string()));
     for (std::size_t k = 0; k < textures.size(); ++k) {
       staged.push_back(std::make_unique<TemporaryFile>(sidecars[k + 1]));
       if (needs_float(*textures[k])) write_exr(texture_image(*textures[k]), staged.back()->path());

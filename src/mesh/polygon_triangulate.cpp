@@ -5,15 +5,24 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
 
 namespace deflect {
 namespace {
 
+constexpr std::size_t kMaxCorners = 4096;
+
 using Point2 = std::array<double, 2>;
 
 double cross2(const Point2& o, const Point2& a, const Point2& b) {
   return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+
+// Whether segments ab and cd cross at a point inside both (touching ends do not count).
+bool cross_properly(const Point2& a, const Point2& b, const Point2& c, const Point2& d) {
+  const double d1 = cross2(a, b, c), d2 = cross2(a, b, d), d3 = cross2(c, d, a), d4 = cross2(c, d, b);
+  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
 }
 
 // Whether p lies inside or on triangle (a, b, c), counter-clockwise.
@@ -25,7 +34,9 @@ bool in_triangle(const Point2& p, const Point2& a, const Point2& b, const Point2
 
 std::optional<std::vector<std::array<std::uint32_t, 3>>> triangulate_concave(const std::vector<Vec3>& corners) {
   const std::size_t n = corners.size();
-  if (n < 5) return std::nullopt;
+  // Ear clipping takes n^2 steps and more: a polygon of thousands of corners
+  // (a file's one huge face) is left to assimp rather than stall the load.
+  if (n < 5 || n > kMaxCorners) return std::nullopt;
   // Newell's normal: robust for non-planar and nearly degenerate polygons.
   Vec3 normal{};
   for (std::size_t k = 0; k < n; ++k) {
@@ -45,6 +56,10 @@ std::optional<std::vector<std::array<std::uint32_t, 3>>> triangulate_concave(con
   for (std::size_t k = 0; k < n; ++k)
     if (cross2(p[(k + n - 1) % n], p[k], p[(k + 1) % n]) < 0) reflex = true;
   if (!reflex) return std::nullopt;  // convex: assimp cuts it right
+  // A polygon whose edges cross has no inside to cut: left to assimp.
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 2; j < n; ++j)
+      if ((j + 1) % n != i && cross_properly(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n])) return std::nullopt;
 
   // Ears of a sliver's area (corners in a line, up to rounding) only when no
   // other is left: they would make triangles of no area.
@@ -85,9 +100,9 @@ void cut_concave_polygons(aiScene& scene) {
   for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
     aiMesh& mesh = *scene.mMeshes[m];
     if (!(mesh.mPrimitiveTypes & aiPrimitiveType_POLYGON)) continue;
-    std::vector<std::vector<std::array<std::uint32_t, 3>>> cuts(mesh.mNumFaces);
+    // Only the faces cut are kept aside: most files have none.
+    std::vector<std::pair<unsigned, std::vector<std::array<std::uint32_t, 3>>>> cuts;
     std::size_t faces = 0;
-    bool any = false;
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
       const aiFace& face = mesh.mFaces[f];
       std::optional<std::vector<std::array<std::uint32_t, 3>>> cut;
@@ -105,31 +120,33 @@ void cut_concave_polygons(aiScene& scene) {
       if (cut) {
         for (auto& t : *cut)
           for (std::uint32_t& c : t) c = face.mIndices[c];
-        cuts[f] = std::move(*cut);
-        faces += cuts[f].size();
-        any = true;
+        faces += cut->size();
+        cuts.emplace_back(f, std::move(*cut));
       } else {
         ++faces;
       }
     }
-    if (!any) continue;
-    auto* out = new aiFace[faces];
-    std::size_t k = 0;
+    if (cuts.empty()) continue;
+    // Built aside and swapped in whole: a failed allocation leaves the mesh as it was.
+    std::unique_ptr<aiFace[]> out(new aiFace[faces]);
+    std::size_t k = 0, next_cut = 0;
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
-      if (cuts[f].empty()) {
-        std::swap(out[k].mNumIndices, mesh.mFaces[f].mNumIndices);
-        std::swap(out[k].mIndices, mesh.mFaces[f].mIndices);
-        ++k;
+      if (next_cut < cuts.size() && cuts[next_cut].first == f) {
+        for (const auto& t : cuts[next_cut].second) {
+          out[k].mIndices = new unsigned[3]{t[0], t[1], t[2]};
+          out[k].mNumIndices = 3;
+          ++k;
+        }
+        ++next_cut;
         continue;
       }
-      for (const auto& t : cuts[f]) {
-        out[k].mNumIndices = 3;
-        out[k].mIndices = new unsigned[3]{t[0], t[1], t[2]};
-        ++k;
-      }
+      out[k].mIndices = new unsigned[mesh.mFaces[f].mNumIndices];
+      out[k].mNumIndices = mesh.mFaces[f].mNumIndices;
+      std::copy(mesh.mFaces[f].mIndices, mesh.mFaces[f].mIndices + mesh.mFaces[f].mNumIndices, out[k].mIndices);
+      ++k;
     }
     delete[] mesh.mFaces;
-    mesh.mFaces = out;
+    mesh.mFaces = out.release();
     mesh.mNumFaces = static_cast<unsigned>(faces);
     mesh.mPrimitiveTypes |= aiPrimitiveType_TRIANGLE;
   }

@@ -19,8 +19,8 @@ namespace deflect {
 
 // Ear clipping in the plane of the polygon (Newell's normal): the corners'
 // triangles, as indices into `corners`, or nothing when the polygon is
-// convex (assimp's to cut), has fewer than 5 corners, or is not simple
-// enough to clip (self-intersecting, degenerate), which is also left to assimp.
+// convex (assimp's to cut), has fewer than 5 corners or more than 4096, has
+// edges that cross, or cannot be clipped (degenerate): those are left to assimp.
 std::optional<std::vector<std::array<std::uint32_t, 3>>> triangulate_concave(const std::vector<Vec3>& corners);
 
 // Replaces, in every mesh of `scene`, each concave face of 5 or more corners

@@ -22,7 +22,8 @@ TransferTable::TransferTable(const TransferFunction& tf, double step) {
   if (!(hi > lo)) hi = lo + 1.0;  // a constant function: any span will do
   const double segment = shortest_segment(tf.opacity_points(), shortest_segment(tf.color_points(), hi - lo));
   const double wanted = std::ceil((hi - lo) / segment * kPerSegment);
-  const int size = static_cast<int>(std::clamp(wanted, double{kMinSize}, double{kMaxSize}));
+  // Points spanning past the double range make `wanted` NaN: the small table then.
+  const int size = wanted >= kMaxSize ? kMaxSize : wanted >= kMinSize ? static_cast<int>(wanted) : kMinSize;
   entries_.assign(static_cast<std::size_t>(size), Entry{});
   depth_.assign(static_cast<std::size_t>(size), 0.0f);
   opaque_before_.assign(static_cast<std::size_t>(size) + 1, 0);

@@ -16,7 +16,8 @@ class TransferTable {
   // (between two of its points) must span many: at least kPerSegment entries
   // for the shortest, with kMinSize entries over the points' whole span and
   // at most kMaxSize. A colour map over a 16-bit range with a sharp opacity
-  // ramp gets the larger table it needs; the common 8-bit ones keep 4096.
+  // ramp gets the larger table it needs; maps of a few points over an 8-bit
+  // range (the examples') keep 4096.
   static constexpr int kMinSize = 4096;
   static constexpr int kMaxSize = 1 << 18;
   static constexpr double kPerSegment = 256;
