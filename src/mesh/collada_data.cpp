@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/printable.h"
 #include "mesh/mesh_import.h"
 
 namespace deflect {
@@ -70,12 +71,6 @@ bool is_number(std::string_view word) {
   return end == w.c_str() + w.size();
 }
 
-// A word for a message: 40 characters at most, bytes that are not printable ASCII as '?'.
-std::string shown(std::string_view word) {
-  std::string out;
-  for (const char c : word.substr(0, 40)) out += c >= ' ' && c <= '~' ? c : '?';
-  return word.size() > 40 ? out + "..." : out;
-}
 
 struct Accessor {
   std::string source;  // the array's id, without '#'
@@ -140,7 +135,7 @@ class ColladaCheck {
           if (name == "v" && w == "-1") return;
           const auto value = whole_number(w);
           if (!value)
-            fail(at, fmt::format("<{}> holds \"{}\", which is not an index (a whole number, 0 or more)", name, shown(w)));
+            fail(at, fmt::format("<{}> holds \"{}\", which is not an index (a whole number, 0 or more)", name, printable(w, 40)));
           if (name == "vcount") counts.push_back({*value, at, "vcount"});  // corners of a polygon
           else {
             ++index_count;
@@ -150,14 +145,14 @@ class ColladaCheck {
       } else if (name == "float_array") {
         unsigned long long held = 0;
         for_each_word(content, body, [&](std::string_view w, std::size_t at) {
-          if (!is_number(w)) fail(at, fmt::format("<float_array> holds \"{}\", which is not a number", shown(w)));
+          if (!is_number(w)) fail(at, fmt::format("<float_array> holds \"{}\", which is not a number", printable(w, 40)));
           ++held;
         });
         // assimp needs the count (without it, it crashed).
         const auto count = attribute(attributes, "count");
         if (!count) fail(k, fmt::format("<float_array{}> has no count attribute", id_text(attributes)));
         const auto declared = whole_number(*count);
-        if (!declared) fail(k, fmt::format("<float_array> has a count of \"{}\", which is not a whole number", shown(*count)));
+        if (!declared) fail(k, fmt::format("<float_array> has a count of \"{}\", which is not a whole number", printable(*count, 40)));
         if (*declared != held)
           fail(k, fmt::format("<float_array{}> declares {} numbers but holds {}", id_text(attributes), *declared, held));
         if (const auto id = attribute(attributes, "id")) array_size[*id] = held;
@@ -169,7 +164,7 @@ class ColladaCheck {
         for (auto [key, field] : {std::pair{"count", &a.count}, {"stride", &a.stride}, {"offset", &a.offset}})
           if (const auto value = attribute(attributes, key)) {
             const auto n = whole_number(*value);
-            if (!n) fail(k, fmt::format("<accessor> has a {} of \"{}\", which is not a whole number", key, shown(*value)));
+            if (!n) fail(k, fmt::format("<accessor> has a {} of \"{}\", which is not a whole number", key, printable(*value, 40)));
             *field = *n;
           }
         // How many numbers an element takes: its <param>s (at least one).
@@ -190,7 +185,7 @@ class ColladaCheck {
       if (a.offset >= array->second || takes > array->second - a.offset ||
           (array->second - a.offset - takes) / stride < a.count - 1)
         fail(a.at, fmt::format("<accessor> reads {} elements of {} numbers{} from array '{}', which holds {}", a.count,
-                               a.stride, a.offset ? fmt::format(" from number {}", a.offset) : "", shown(a.source),
+                               a.stride, a.offset ? fmt::format(" from number {}", a.offset) : "", printable(a.source, 40),
                                array->second));
     }
     // A polygon has no more corners than the file has indices (a vcount of
@@ -209,7 +204,7 @@ class ColladaCheck {
  private:
   static std::string id_text(std::string_view attributes) {
     const auto id = attribute(attributes, "id");
-    return id ? fmt::format(" id=\"{}\"", shown(*id)) : "";
+    return id ? fmt::format(" id=\"{}\"", printable(*id, 40)) : "";
   }
 
   [[noreturn]] void fail(std::size_t at, const std::string& what) const {

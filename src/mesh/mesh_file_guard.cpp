@@ -8,6 +8,7 @@
 #include <sstream>
 #include <vector>
 
+#include "core/printable.h"
 #include "mesh/mesh_import.h"
 #include "mesh/off_body.h"
 #include "mesh/ply_body.h"
@@ -34,14 +35,6 @@ std::optional<unsigned long long> parse_count(const std::string& token, bool& ov
   overflow = ec == std::errc::result_out_of_range;
   if (ec != std::errc() || end != token.data() + token.size()) return std::nullopt;
   return value;
-}
-
-// A header line for an error message: 80 characters at most, bytes that are
-// not printable ASCII as '?'.
-std::string printable(const std::string& line) {
-  std::string out;
-  for (const char c : line.substr(0, 80)) out += c >= ' ' && c <= '~' ? c : '?';
-  return line.size() > 80 ? out + "..." : out;
 }
 
 [[noreturn]] void refuse(const std::filesystem::path& file, const std::string& what, std::uintmax_t size) {

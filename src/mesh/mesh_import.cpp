@@ -127,6 +127,12 @@ bool has_vertex_colors(const aiScene& scene) {
   return false;
 }
 
+std::string non_finite_vertex_message(const std::string& name) {
+  return fmt::format("mesh file '{}' has a vertex with non-finite coordinates (or beyond 3.4e38, which assimp reads "
+                     "in single precision)",
+                     name);
+}
+
 std::string empty_mesh_message(const std::string& name, const std::optional<std::string>& why) {
   return why ? fmt::format("mesh file '{}' holds no triangles (an empty mesh: {})", name, *why)
              : fmt::format("mesh file '{}' holds no triangles (an empty mesh)", name);
@@ -215,9 +221,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
     // finite one, and its triangles then vanish as degenerate, without a word.
     scene = importer.ReadFile(name, 0);
     if (scene && has_non_finite_vertex(*scene))
-      throw MeshImportError(fmt::format("mesh file '{}' has a vertex with non-finite coordinates (or beyond "
-                                                "3.4e38, which assimp reads in single precision)",
-                                                name));
+      throw MeshImportError(non_finite_vertex_message(name));
     // assimp 5.2's JoinIdenticalVertices ignores vertex colours: it merged
     // two triangles' corners of different colours into one. Files with them
     // skip it, and join_identical_vertices does the same with colours.
@@ -267,9 +271,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
     for (unsigned v = 0; v < in.mNumVertices; ++v) {
       const aiVector3D& p = in.mVertices[v];
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-        throw MeshImportError(fmt::format("mesh file '{}' has a vertex with non-finite coordinates (or beyond "
-                                                "3.4e38, which assimp reads in single precision)",
-                                                name));
+        throw MeshImportError(non_finite_vertex_message(name));
       mesh.positions.push_back(Vec3{{p.x, p.y, p.z}});
       if (in.HasNormals()) mesh.normals.push_back(Vec3{{in.mNormals[v].x, in.mNormals[v].y, in.mNormals[v].z}});
     }

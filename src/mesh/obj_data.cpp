@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "core/ascii_lower.h"
+#include "core/printable.h"
 #include "mesh/mesh_import.h"
 
 namespace deflect {
@@ -52,12 +53,6 @@ std::pair<std::string_view, std::string_view> split_keyword(std::string_view lin
   return {line.substr(k, e - k), line.substr(e)};
 }
 
-// A word for a message: 40 characters at most, bytes that are not printable ASCII as '?'.
-std::string shown(std::string_view word) {
-  std::string out;
-  for (const char c : word.substr(0, 40)) out += c >= ' ' && c <= '~' ? c : '?';
-  return word.size() > 40 ? out + "..." : out;
-}
 
 }  // namespace
 
@@ -122,17 +117,17 @@ std::vector<std::filesystem::path> check_obj_data(const std::filesystem::path& f
         if (ec != std::errc() || end != digits.data() + digits.size() || value == 0 || digits.empty())
           fail(number, fmt::format("face corner \"{}\" is not \"v\", \"v/vt\", \"v//vn\" or \"v/vt/vn\" with "
                                    "indices counted from 1 (or back from -1)",
-                                   shown(corner)));
+                                   printable(corner, 40)));
         if (value > 0 && value > total[field])
-          fail(number, fmt::format("face corner \"{}\" names {} {}, but the file has {} (\"{}\" lines)", shown(corner),
+          fail(number, fmt::format("face corner \"{}\" names {} {}, but the file has {} (\"{}\" lines)", printable(corner, 40),
                                    kWhat[field], value, total[field], kKinds[field]));
         if (value < 0 && -value > so_far[field])
           fail(number, fmt::format("face corner \"{}\" names {} {}, counted back, but only {} come before it "
                                    "(\"{}\" lines)",
-                                   shown(corner), kWhat[field], value, so_far[field], kKinds[field]));
+                                   printable(corner, 40), kWhat[field], value, so_far[field], kKinds[field]));
       }
       if (from <= corner.size())
-        fail(number, fmt::format("face corner \"{}\" has more than three indices", shown(corner)));
+        fail(number, fmt::format("face corner \"{}\" has more than three indices", printable(corner, 40)));
     }
     if (corners == 0) fail(number, "a face without corners (\"f\" alone)");
   });
