@@ -51,21 +51,19 @@ std::vector<const Texture*> textures_of(const std::vector<NamedMesh>& meshes) {
   return out;
 }
 
-// The texture triangle t lies on (its corners agree), as an index into `textures`; -1 for none.
-int texture_of(const NamedMesh& m, const std::array<std::uint32_t, 3>& t, const std::vector<const Texture*>& textures) {
-  if (!m.mesh.has_textures()) return -1;
-  const Vec3 &a = m.mesh.texcoords[t[0]], &b = m.mesh.texcoords[t[1]], &c = m.mesh.texcoords[t[2]];
-  if (!TriangleMesh::is_color(a) || !TriangleMesh::is_color(b) || !TriangleMesh::is_color(c) || a[2] != b[2] ||
-      a[2] != c[2])
-    return -1;
-  const Texture* texture = m.mesh.textures[static_cast<std::size_t>(a[2])].get();
+// The texture triangle k lies on, as an index into `textures` (all meshes'); -1 for none.
+int texture_of(const NamedMesh& m, std::size_t k, const std::vector<const Texture*>& textures) {
+  const std::optional<std::size_t> own = m.mesh.texture_of(k);
+  if (!own) return -1;
+  const Texture* texture = m.mesh.textures[*own].get();
   return static_cast<int>(std::find(textures.begin(), textures.end(), texture) - textures.begin());
 }
 
 // Whether mesh m has faces on no texture.
 bool has_plain_faces(const NamedMesh& m, const std::vector<const Texture*>& textures) {
-  return std::any_of(m.mesh.triangles.begin(), m.mesh.triangles.end(),
-                     [&](const auto& t) { return texture_of(m, t, textures) < 0; });
+  for (std::size_t k = 0; k < m.mesh.triangle_count(); ++k)
+    if (texture_of(m, k, textures) < 0) return true;
+  return false;
 }
 
 // With textures, `material_library` names the .mtl file: one material per
@@ -112,8 +110,9 @@ void write_obj(std::ofstream& out, const std::vector<NamedMesh>& meshes, const s
     // vertices'), then each texture's under its material.
     for (int group = -1; group < static_cast<int>(textures.size()); ++group) {
       bool named = false;
-      for (const auto& t : m.mesh.triangles) {
-        if (texture_of(m, t, textures) != group) continue;
+      for (std::size_t k = 0; k < m.mesh.triangle_count(); ++k) {
+        if (texture_of(m, k, textures) != group) continue;
+        const auto& t = m.mesh.triangles[k];
         if (group < 0) {
           if (!named && !textures.empty()) out << fmt::format("usemtl deflect_plain_{}\n", index), named = true;
           out << fmt::format("f {0}//{0} {1}//{1} {2}//{2}\n", t[0] + base, t[1] + base, t[2] + base);

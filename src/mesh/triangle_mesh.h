@@ -49,15 +49,21 @@ struct TriangleMesh {
     return colors[a] * (1 - u - v) + colors[b] * u + colors[c] * v;
   }
   bool has_textures() const { return !texcoords.empty(); }
-  // The texture's colour on triangle t at barycentrics (u, v), if one lies
-  // there (the same texture at every corner).
-  std::optional<Vec3> texel_at(std::size_t t, double u, double v) const {
+  // The texture triangle t lies on (the same at every corner), as an index into `textures`.
+  std::optional<std::size_t> texture_of(std::size_t t) const {
     if (!has_textures()) return std::nullopt;
     const auto& [a, b, c] = triangles[t];
     const Vec3 &ta = texcoords[a], &tb = texcoords[b], &tc = texcoords[c];
     if (!is_color(ta) || !is_color(tb) || !is_color(tc) || ta[2] != tb[2] || ta[2] != tc[2]) return std::nullopt;
-    const Vec3 at = ta * (1 - u - v) + tb * u + tc * v;
-    return textures[static_cast<std::size_t>(ta[2])]->sample(at[0], at[1]);
+    return static_cast<std::size_t>(ta[2]);
+  }
+  // The texture's colour on triangle t at barycentrics (u, v), if one lies there.
+  std::optional<Vec3> texel_at(std::size_t t, double u, double v) const {
+    const std::optional<std::size_t> texture = texture_of(t);
+    if (!texture) return std::nullopt;
+    const auto& [a, b, c] = triangles[t];
+    const Vec3 at = texcoords[a] * (1 - u - v) + texcoords[b] * u + texcoords[c] * v;
+    return textures[*texture]->sample(at[0], at[1]);
   }
   // What the file shows at (t, u, v): its colour times its texture, either
   // alone, or nothing (the object's material colour shows).
