@@ -104,15 +104,7 @@ Texture MaterialTextures::read(const std::string& name) const {
   if (name[0] == '*') throw std::runtime_error("the file embeds no such texture");
   const std::filesystem::path path = find_file(name);
   if (files_read_) files_read_->push_back(path);
-  try {
-    return read_texture_file(path, budget());
-  } catch (const std::exception& e) {
-    // The image reader's messages start with the path; say only why.
-    std::string what = e.what();
-    const std::string prefix = path.string() + ": error: ";
-    if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
-    throw std::runtime_error(what);
-  }
+  return read_texture_file(path, budget());
 }
 
 // Relative to the mesh file or absolute, as written; written on Windows, with

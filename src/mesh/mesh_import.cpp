@@ -162,9 +162,9 @@ void append_colors(TriangleMesh& mesh, const aiMesh& in, const std::optional<Vec
 }
 
 // Appends `in`'s texture coordinates to mesh.texcoords (TriangleMesh::texcoords),
-// on `use`'s texture, or none; the list is made at the first texture.
+// on `use`'s texture (MaterialTextures::for_mesh: `in` has its UV set), or none;
+// the list is made at the first texture.
 void append_texcoords(TriangleMesh& mesh, const aiMesh& in, std::optional<MaterialTextures::Use> use) {
-  if (use && !in.HasTextureCoords(use->uv_set)) use = std::nullopt;  // nowhere to put it
   if (!use && !mesh.has_textures()) return;
   if (!mesh.has_textures()) mesh.texcoords.assign(mesh.positions.size(), TriangleMesh::kNoColor);
   if (!use) {

@@ -107,17 +107,26 @@ Vec3 Texture::sample(double u, double v) const {
 }
 
 Texture read_texture_file(const std::filesystem::path& file, std::uint64_t max_memory) {
-  // The header first: the decoded file and its texels must fit before either is allocated.
-  warp::ImageReader reader(file, false, UINT64_MAX);
-  const warp::PixelLayout& layout = reader.layout();
-  const double bytes = static_cast<double>(layout.total_bytes()) + 3.0 * sizeof(float) * layout.width * layout.height;
-  if (const std::string excess =
-          memory_excess(bytes, max_memory, fmt::format("a texture of {} x {} texels", layout.width, layout.height));
-      !excess.empty())
-    throw std::runtime_error(excess);
-  warp::PixelBuffer image(layout);
-  reader.read(image);
-  return from_pixels(image);
+  try {
+    // The header first: the decoded file and its texels must fit before either is allocated.
+    warp::ImageReader reader(file, false, UINT64_MAX);
+    const warp::PixelLayout& layout = reader.layout();
+    const double bytes = static_cast<double>(layout.total_bytes()) + 3.0 * sizeof(float) * layout.width * layout.height;
+    if (const std::string excess =
+            memory_excess(bytes, max_memory, fmt::format("a texture of {} x {} texels", layout.width, layout.height));
+        !excess.empty())
+      throw std::runtime_error(excess);
+    warp::PixelBuffer image(layout);
+    reader.read(image);
+    return from_pixels(image);
+  } catch (const std::exception& e) {
+    // The image reader's messages start with "<path>: error: "; the caller
+    // names the texture, so keep only the reason.
+    std::string what = e.what();
+    const std::string prefix = file.string() + ": error: ";
+    if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
+    throw std::runtime_error(what);
+  }
 }
 
 Texture read_texture_bytes(const void* data, std::size_t size, const std::string& format, std::uint64_t max_memory) {
@@ -150,15 +159,7 @@ Texture read_texture_bytes(const void* data, std::size_t size, const std::string
     done += static_cast<std::size_t>(n);
   }
   if (::close(fd) != 0) throw std::runtime_error("cannot write the embedded texture to a temporary file");
-  try {
-    return read_texture_file(temp.path, max_memory);
-  } catch (const std::exception& e) {
-    // The temporary name means nothing to the user: keep only the reason.
-    std::string what = e.what();
-    const std::string prefix = temp.path.string() + ": error: ";
-    if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
-    throw std::runtime_error(what);
-  }
+  return read_texture_file(temp.path, max_memory);  // its messages leave the temporary name out
 }
 
 Texture texture_from_rgba8(int width, int height, const std::uint8_t* rgba) {

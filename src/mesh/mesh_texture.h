@@ -28,8 +28,9 @@ struct Texture {
 };
 
 // Decodes an image file (any format the warp reads: PNG, JPEG, TIFF, EXR...).
-// Throws std::runtime_error naming the file when it cannot be read, or when
-// it would take more than `max_memory` bytes.
+// Throws std::runtime_error saying why (not naming the file: callers name
+// the texture) when it cannot be read, or when it would take more than
+// `max_memory` bytes.
 Texture read_texture_file(const std::filesystem::path& file, std::uint64_t max_memory);
 
 // Decodes an image held in memory (a GLB's or a data URI's), `format` the
