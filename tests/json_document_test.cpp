@@ -14,6 +14,7 @@
 #include "scene/json/did_you_mean.h"
 #include "scene/json/input_error.h"
 #include "scene/json/json_reader.h"
+#include "scene/scene_loader.h"
 
 namespace deflect {
 namespace {
@@ -306,6 +307,29 @@ TEST(JsonReader, MissingRequiredKey) {
   ObjectReader root(doc, "");
   EXPECT_EQ(error_of([&] { root.required("film"); }),
             "c.json:1:1: error: /: missing required key \"film\"");
+}
+
+// A required key that is missing is not blamed on a sibling the object may
+// hold (a box's "max" looks like a misspelt "min" before "max" is read), and
+// a key that is truly unknown is still found.
+TEST(JsonReader, AMissingRequiredKeyIsNotBlamedOnAValidSibling) {
+  const auto scene_error = [](const std::string& object) {
+    return error_of([&] { (void)load_scene_text("{\"objects\": [" + object + "]}", "s.json", ".", {}); });
+  };
+  EXPECT_EQ(scene_error(R"({"type": "box", "max": [1, 1, 1]})"),
+            "s.json:1:14: error: /objects/0: missing required key \"min\"");
+  EXPECT_EQ(scene_error(R"({"type": "box", "min": [0, 0, 0]})"),
+            "s.json:1:14: error: /objects/0: missing required key \"max\"");
+  EXPECT_EQ(scene_error(R"({"type": "torus", "minor_radius": 0.2, "foo": 1})"),
+            "s.json:1:14: error: /objects/0: missing required key \"major_radius\"");
+  EXPECT_EQ(scene_error(R"({"type": "quadric", "coefficients": [1, 1, 1, 0, 0, 0, 0, 0, 0, -1], "clip": {"max": [1, 1, 1]}})"),
+            "s.json:1:91: error: /objects/0/clip: missing required key \"min\"");
+  // A misspelling is still named as one.
+  EXPECT_EQ(scene_error(R"({"type": "box", "mni": [0, 0, 0], "max": [1, 1, 1]})"),
+            "s.json:1:30: error: /objects/0/mni: unknown key \"mni\"; did you mean \"min\"? (\"min\" is required)");
+  EXPECT_EQ(scene_error(R"({"type": "torus", "major_radius": 1, "minor_radius": 0.2, "foo": 1})")
+                .rfind("s.json:1:72: error: /objects/0/foo: unknown key \"foo\" (known keys: ", 0),
+            0u);
 }
 
 TEST(JsonReader, FinishReportsFirstUnknownKeyWithSuggestion) {

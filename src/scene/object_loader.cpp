@@ -58,6 +58,7 @@ ShapePtr read_shape(const JsonDocument& doc, ObjectReader& r, int depth) {
     return std::make_unique<Sphere>(center, positive(r, "radius"));
   }
   if (type == "box") {
+    r.expect({"min", "max"});
     const Vec3 lo = r.required_vec3("min"), hi = r.required_vec3("max");
     for (int i = 0; i < 3; ++i)
       if (!(lo[i] < hi[i])) fail_at(r.loc("max"), where + "/max: must exceed min in every coordinate");
@@ -74,6 +75,7 @@ ShapePtr read_shape(const JsonDocument& doc, ObjectReader& r, int depth) {
   }
   if (type == "torus") {
     const Vec3 center = r.vec3("center", {}), axis = nonzero(r, "axis", {{0, 1, 0}});
+    r.expect({"major_radius", "minor_radius"});
     const double major = positive(r, "major_radius"), minor = positive(r, "minor_radius");
     return std::make_unique<Torus>(center, axis, major, minor);
   }
@@ -88,6 +90,7 @@ ShapePtr read_shape(const JsonDocument& doc, ObjectReader& r, int depth) {
     std::optional<Bounds> clip;
     if (r.has("clip")) {
       ObjectReader b(doc, r.pointer("clip"));
+      b.expect({"min", "max"});
       clip = Bounds{b.required_vec3("min"), b.required_vec3("max")};
       b.finish();
       for (int i = 0; i < 3; ++i)

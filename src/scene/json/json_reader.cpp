@@ -218,6 +218,9 @@ std::string ObjectReader::pointer(const std::string& key) {
   return child_pointer(pointer_, key);
 }
 void ObjectReader::ignore(const std::string& key) { lookup(key); }
+void ObjectReader::expect(std::initializer_list<const char*> keys) {
+  for (const char* key : keys) lookup(key);
+}
 
 SourceLoc ObjectReader::loc(const std::string& key) const {
   return doc_.key_location(child_pointer(pointer_, key));

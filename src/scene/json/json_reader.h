@@ -6,6 +6,7 @@
 // and finish() rejects the rest, with a spelling suggestion.
 #include <cstddef>
 #include <nlohmann/json.hpp>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,10 @@ class ObjectReader {
   std::string pointer(const std::string& key);
   // Marks keys as known without reading them (e.g. a "comment" key).
   void ignore(const std::string& key);
+  // Declares keys the caller reads further on, before a required key they
+  // resemble: a box's missing "min" must not be blamed on its "max" (taken
+  // for a misspelling of "min" while "max" was not yet asked about).
+  void expect(std::initializer_list<const char*> keys);
 
   // Where the key is written, or the object when it is absent.
   SourceLoc loc(const std::string& key) const;
