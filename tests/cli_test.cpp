@@ -333,6 +333,21 @@ TEST_F(Cli, WritePartialKeepsTheFinishedTilesAndSaysSoInTheMetadata) {
   EXPECT_EQ(files(), (std::vector<std::string>{"big.json", "part.png", "stderr.txt", "stdin.txt", "stdout.txt"}));
 }
 
+// The "the same bytes for any --threads", of the files themselves:
+// nothing in them may record the thread count or the output's name.
+TEST_F(Cli, FilesAreTheSameBytesForAnyThreadCountAndName) {
+  const auto scene = write("s.json", kGood);
+  for (const char* ext : {".png", ".exr"}) {
+    SCOPED_TRACE(ext);
+    const std::string a = (dir_ / (std::string("a") + ext)).string(), b = (dir_ / (std::string("b") + ext)).string();
+    ASSERT_EQ(run("render " + scene.string() + " -o " + a + " --threads 1 -q --width 40 --height 30").code, 0);
+    ASSERT_EQ(run("render " + scene.string() + " --width 40 --threads=3 --height 30 --quiet -o" + b).code, 0);
+    const std::string bytes_a = slurp(a), bytes_b = slurp(b);
+    EXPECT_GT(bytes_a.size(), 100u);
+    EXPECT_TRUE(bytes_a == bytes_b) << "the files differ";
+  }
+}
+
 TEST_F(Cli, OutputsSayHowTheyWereMade) {
   const auto scene = write("s.json", kGood);
   for (const char* name : {"m.png", "m.exr"}) {
@@ -343,7 +358,8 @@ TEST_F(Cli, OutputsSayHowTheyWereMade) {
     const auto in = OIIO::ImageInput::open(out.string());
     ASSERT_TRUE(in);
     const OIIO::ImageSpec& spec = in->spec();
-    EXPECT_EQ(spec.get_string_attribute("deflect:command"), std::string(DEFLECT_BINARY) + " " + args);
+    // The command as a shell would repeat it, less the output's name and -q.
+    EXPECT_EQ(spec.get_string_attribute("deflect:command"), "deflect render " + scene.string() + " --set film/spp=2");
     EXPECT_EQ(spec.get_string_attribute("deflect:version"), DEFLECT_VERSION);
     const std::string json = spec.get_string_attribute("deflect:scene");
     EXPECT_NE(json.find("\"spp\":2"), std::string::npos) << "the scene after overrides: " << json;

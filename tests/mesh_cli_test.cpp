@@ -85,7 +85,7 @@ TEST_F(MeshCli, BakesObjAndPlyThatLoadBack) {
     in.read(head.data(), static_cast<std::streamsize>(head.size()));
     const std::string mark = fs::path(out).extension() == ".obj" ? "# " : "comment ";
     EXPECT_NE(head.find(mark + "deflect " + DEFLECT_VERSION + "\n"), std::string::npos) << head.substr(0, 300);
-    EXPECT_NE(head.find(mark + "deflect:command " + DEFLECT_BINARY + " bake scene.json -o " + out + "\n"),
+    EXPECT_NE(head.find(mark + "deflect:command deflect bake scene.json\n"),
               std::string::npos);
     EXPECT_NE(head.find(mark + "deflect:scene {\"deflectors\":"), std::string::npos);
   }

@@ -105,6 +105,10 @@ class WarpCli : public ::testing::Test {
     fs::remove(dir_ / "stderr.txt");
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
   }
+  static std::string read_file(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }
   std::vector<std::string> files() const {
     std::vector<std::string> names;
     for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
@@ -188,6 +192,57 @@ TEST_F(WarpCli, AFailedAnimationLeavesEarlierFilesAsTheyWere) {
   EXPECT_GT(fs::file_size(dir_ / "anim_0000.png"), 5u) << "replaced by the new frame";
 }
 
+// A frame's name can be the input's: it is refused like a single output would be.
+TEST_F(WarpCli, AFrameThatWouldReplaceTheInputIsRefused) {
+  ASSERT_EQ(run("in.ppm -o anim_0001.png --deflector 12,8,2,0,6 -q").code, 0);
+  const std::string before = read_file(dir_ / "anim_0001.png");
+  const Result r = run("anim_0001.png -o anim.png --frames 3 --deflector 12,8,2,0,6 -q");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("anim_0001.png: the output is the input image itself"), std::string::npos) << r.err;
+  EXPECT_EQ(files(), (std::vector<std::string>{"anim_0001.png", "in.ppm"}));
+  EXPECT_TRUE(read_file(dir_ / "anim_0001.png") == before);
+}
+
+// libjpeg calls a file that ends early a warning and fills the missing rows
+// with grey; the warp must refuse it like any other cut file.
+TEST_F(WarpCli, ACutJpegIsRefused) {
+  {  // large enough that half the file holds the header and some rows
+    std::ofstream ppm(dir_ / "in.ppm", std::ios::binary);
+    ppm << "P6\n160 160\n255\n";
+    for (int i = 0; i < 160 * 160 * 3; ++i) ppm.put(static_cast<char>((i * 37) & 0xff));
+  }
+  ASSERT_EQ(run("in.ppm -o whole.jpg --deflector 12,8,2,0,6 -q").code, 0);
+  const std::string whole = read_file(dir_ / "whole.jpg");
+  std::ofstream(dir_ / "cut.jpg", std::ios::binary) << whole.substr(0, whole.size() / 2);
+  const Result r = run("cut.jpg -o out.png --deflector 12,8,2,0,6 -q");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("cut.jpg: error: cannot decode the image"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("Premature end of JPEG file"), std::string::npos) << r.err;
+  EXPECT_EQ(files(), (std::vector<std::string>{"cut.jpg", "in.ppm", "whole.jpg"}));
+}
+
+// SIGTERM while frames are being written: exit 143, and none of the frames'
+// temporary files stays behind (the warp, deep in its encoders, never polls).
+TEST_F(WarpCli, AnInterruptedAnimationLeavesNoTemporaryFile) {
+  {
+    std::ofstream ppm(dir_ / "big.ppm", std::ios::binary);
+    ppm << "P6\n1500 1500\n255\n";
+    for (long i = 0; i < 1500L * 1500 * 3; ++i) ppm.put(static_cast<char>((i * 7919) % 251));
+  }
+  const std::string warp = std::string(DEFLECT_BINARY) +
+                           " warp big.ppm -o anim.png --frames 400 --filter aa --deflector 700,700,200,0,600 -q";
+  // Wait for a frame's temporary file (at most 60 s), then stop the run.
+  const std::string script = "cd " + dir_.string() + " && (" + warp +
+                             " 2>err.txt & pid=$!; n=0; until ls -A | grep -q '^[.]anim_'; do sleep 0.02; "
+                             "n=$((n+1)); [ $n -gt 3000 ] && break; done; kill -TERM $pid; wait $pid; echo $? > code.txt)";
+  ASSERT_EQ(std::system(script.c_str()), 0);
+  EXPECT_EQ(read_file(dir_ / "code.txt"), "143\n");
+  EXPECT_EQ(read_file(dir_ / "err.txt"), "deflect: interrupted; no output written\n");
+  fs::remove(dir_ / "code.txt");
+  fs::remove(dir_ / "err.txt");
+  EXPECT_EQ(files(), (std::vector<std::string>{"big.ppm", "in.ppm"}));
+}
+
 TEST_F(WarpCli, OutputsSayHowTheyWereMade) {
   write("s.json", R"({"deflectors": [{"center": [3, 4], "gravity": [1, 0], "radius": 5}]})");
   const std::string scene = R"({"deflectors":[{"center":[3.0,4.0],"gravity":[1.0,0.0],"radius":5.0},)"
@@ -199,7 +254,7 @@ TEST_F(WarpCli, OutputsSayHowTheyWereMade) {
     const auto in = OIIO::ImageInput::open((dir_ / name).string());
     ASSERT_TRUE(in);
     const OIIO::ImageSpec& spec = in->spec();
-    const std::string command = std::string(DEFLECT_BINARY) + " warp " + args;
+    const std::string command = "deflect warp in.ppm --scene s.json --deflector 12,8,2,0,6";  // no -o, no -q
     if (fs::path(name).extension() == ".png" || fs::path(name).extension() == ".exr") {
       EXPECT_EQ(spec.get_string_attribute("deflect:command"), command);
       EXPECT_EQ(spec.get_string_attribute("deflect:version"), DEFLECT_VERSION);

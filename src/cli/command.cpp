@@ -13,11 +13,43 @@
 
 namespace deflect::cli {
 
+namespace {
+
+// Options that change how a run goes but not what it writes: the output's
+// name, threads, the memory budget, the progress bar, partial writes.
+bool leaves_output_unchanged(std::string_view option) {
+  for (std::string_view o : {"-o", "--output", "--threads", "--max-memory", "-q", "--quiet", "--write-partial"})
+    if (option == o) return true;
+  return false;
+}
+bool takes_a_value(std::string_view option) {
+  return option == "-o" || option == "--output" || option == "--threads" || option == "--max-memory";
+}
+
+// A word as a POSIX shell reads it back.
+std::string shell_quoted(std::string_view word) {
+  const bool plain = !word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                             "0123456789_-+=/.,:@%^[]") == std::string_view::npos;
+  if (plain) return std::string(word);
+  std::string quoted = "'";
+  for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+}  // namespace
+
 std::string joined_command_line(int argc, char** argv) {
-  std::string line;
-  for (int k = 0; k < argc; ++k) {
-    if (k > 0) line += ' ';
-    line += argv[k];
+  std::string line = "deflect";  // not argv[0]: where the binary lies says nothing of the output
+  for (int k = 1; k < argc; ++k) {
+    const std::string_view word = argv[k];
+    const std::string_view option = word.substr(0, word.find('='));
+    if (leaves_output_unchanged(option)) {
+      if (option == word && takes_a_value(option)) ++k;  // "--threads 4", not "--threads=4"
+      continue;
+    }
+    if (word.size() > 2 && word.rfind("-o", 0) == 0 && word[2] != '-') continue;  // "-oout.png"
+    line += ' ';
+    line += shell_quoted(word);
   }
   return line;
 }

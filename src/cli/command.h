@@ -24,7 +24,10 @@ struct Subcommand {
   std::function<int()> run;  // called after parsing when `app` was chosen
 };
 
-// The full command line, for output metadata.
+// The command line for output metadata, as `deflect ARGS...` with the words a
+// shell would read back, less what does not change the output (-o, --threads,
+// --max-memory, -q, --write-partial): so the same render writes the same bytes
+// whatever the thread count or the file's name.
 std::string joined_command_line(int argc, char** argv);
 
 // What every output image says of how it was made: "Software", "deflect:version",

@@ -3,9 +3,13 @@
 #include <iostream>
 
 #include "cli/command.h"
+#include "core/signal_cleanup.h"
 
 int main(int argc, char** argv) {
   using namespace deflect::cli;
+  // Every command's temporary outputs go with it if Ctrl-C or SIGTERM stops it
+  // (render takes the signals over to stop between tiles).
+  deflect::install_cleanup_on_signal();
   CLI::App app{"deflect: deform space by bending the rays that render it (Kurzion & Yagel ray deflectors)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("deflect ") + DEFLECT_VERSION);

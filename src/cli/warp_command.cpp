@@ -39,10 +39,15 @@ WarpJob usage_checked_job(const WarpArgs& args) {
   WarpJob job;
   job.input = args.input;
   job.output = args.output;
-  for (const std::string& read : {args.input, args.scene})
-    if (!read.empty() && would_overwrite(job.output, read))
-      throw UsageError(fmt::format("{}: the output is the {} itself; choose another output", args.output,
-                                   read == args.input ? "input image" : "scene file"));
+  // Every file the run writes: with --frames, OUT_0000.ext ... (any of them may be the input).
+  const std::vector<fs::path> targets =
+      args.frames && *args.frames >= 1 && *args.frames <= kMaxFrames ? frame_paths(job.output, *args.frames)
+                                                                     : std::vector<fs::path>{job.output};
+  for (const fs::path& target : targets)
+    for (const std::string& read : {args.input, args.scene})
+      if (!read.empty() && would_overwrite(target, read))
+        throw UsageError(fmt::format("{}: the output is the {} itself; choose another output", target.string(),
+                                     read == args.input ? "input image" : "scene file"));
   const auto format = output_format_for(job.output);
   if (!format)
     throw UsageError(fmt::format("{}: unsupported output format '{}' (use {})", args.output,

@@ -4,6 +4,8 @@
 // target only once complete. Same folder = same file system = atomic rename.
 #include <filesystem>
 
+#include "core/signal_cleanup.h"
+
 namespace deflect {
 
 // "<folder>/.<name>.tmp-<pid>-<counter>": unique per process and per call,
@@ -11,7 +13,8 @@ namespace deflect {
 std::filesystem::path temporary_sibling(const std::filesystem::path& target);
 
 // Owns a temporary sibling path. Nothing is created until the caller writes
-// to path(); the file is removed on destruction unless commit() succeeded.
+// to path(); the file is removed on destruction unless commit() succeeded,
+// and by the handler of install_cleanup_on_signal() if a signal ends the run.
 class TemporaryFile {
  public:
   explicit TemporaryFile(std::filesystem::path target);
@@ -34,6 +37,7 @@ class TemporaryFile {
   std::filesystem::path target_;
   std::filesystem::path temp_;
   bool committed_ = false;
+  RemovedOnSignal removed_on_signal_{temp_};  // Ctrl-C mid-write leaves nothing either
 };
 
 }  // namespace deflect

@@ -11,6 +11,7 @@
 
 #include <unistd.h>
 
+#include "core/signal_cleanup.h"
 #include "image/srgb.h"
 #include "scene/memory_limit.h"
 #include "warp/pixel_buffer.h"
@@ -149,6 +150,7 @@ Texture read_texture_bytes(const void* data, std::size_t size, const std::string
       std::filesystem::remove(path, ec);
     }
   } temp{name};
+  const RemovedOnSignal removed_on_signal(temp.path);
   const auto* bytes = static_cast<const char*>(data);
   for (std::size_t done = 0; done < size;) {
     const ssize_t n = ::write(fd, bytes + done, size - done);

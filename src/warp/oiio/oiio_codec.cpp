@@ -40,6 +40,7 @@ SampleType memory_type(const OIIO::ImageSpec& spec) {
 class OiioSource final : public ImageSource {
  public:
   OiioSource(std::unique_ptr<OIIO::ImageInput> input) : input_(std::move(input)), spec_(input_->spec()) {
+    (void)input_->geterror();  // what opening left is a warning (it opened): rows start with a clean slate
     header_.width = spec_.width;
     header_.height = spec_.height;
     header_.channels = spec_.nchannels;
@@ -62,10 +63,16 @@ class OiioSource final : public ImageSource {
 
   bool read_rows(int y0, int y1, SampleType type, std::byte* data, std::size_t pixel_stride, std::size_t row_stride,
                  std::string& error) override {
-    if (input_->read_scanlines(0, 0, spec_.y + y0, spec_.y + y1, spec_.z, 0, spec_.nchannels, oiio_type(type), data,
-                               static_cast<OIIO::stride_t>(pixel_stride), static_cast<OIIO::stride_t>(row_stride)))
-      return true;
-    error = one_line(input_->geterror());
+    const bool read =
+        input_->read_scanlines(0, 0, spec_.y + y0, spec_.y + y1, spec_.z, 0, spec_.nchannels, oiio_type(type), data,
+                               static_cast<OIIO::stride_t>(pixel_stride), static_cast<OIIO::stride_t>(row_stride));
+    // A reader can succeed and still leave a message: libjpeg's "Premature
+    // end of JPEG file" (a cut file, its missing rows filled with grey) and
+    // "Corrupt JPEG data" are warnings to it. The rows are not the file's, so
+    // they fail the read like any other error.
+    const std::string message = input_->geterror();
+    if (read && message.empty()) return true;
+    error = one_line(message);
     return false;
   }
   void close() override { input_->close(); }
