@@ -177,6 +177,41 @@ TEST(DeflectorField, CompositeMatchesBruteForce) {
   }
 }
 
+// Past 27/32 (allowed only with --allow-foldover) a field can push points out
+// of its own ball, into later fields its ball does not meet; T_all must still
+// apply them. And 27/32 is where that starts: below it, no point leaves.
+TEST(DeflectorField, FieldsStrongEnoughToPushPointsOutStillComposeInOrder) {
+  // The audit's case: T_0 sends the origin to (1.5, 0, 0), inside field 1.
+  const std::vector<Deflector> pair = {{{{0, 0, 0}}, {{1.5, 0, 0}}, 1.0}, {{{2.5, 0, 0}}, {{0, 0.5, 0}}, 1.2}};
+  const Vec3 origin{{0, 0, 0}};
+  EXPECT_LT(length(DeflectorField(pair).transform(origin) - brute_force_composite(pair, origin)), 1e-15);
+  EXPECT_GT(brute_force_composite(pair, origin)[1], 0.04) << "field 1 acted";
+  std::mt19937_64 rng(11);
+  for (const double strength : {0.8, 0.9, 1.5, 3.0}) {
+    SCOPED_TRACE(strength);
+    std::vector<Deflector> ds = random_field(rng, 40, 3.0);
+    for (auto& d : ds) d.gravity = d.gravity * (strength * d.radius / length(d.gravity));
+    const DeflectorField field(ds);
+    for (int k = 0; k < 2000; ++k) {
+      const Vec3 p = random_vec<3>(rng, -4, 4);
+      EXPECT_LT(length(field.transform(p) - brute_force_composite(ds, p)), 1e-12);
+    }
+  }
+  // On the axis of G the point R/3 behind the centre goes furthest out.
+  const auto furthest = [](double g) {
+    double most = 0;
+    for (int k = 0; k <= 200000; ++k) {
+      const double x = -1.0 + 2.0 * k / 200000;
+      most = std::max(most, std::abs(x + g * (1 - x * x) * (1 - x * x)));
+    }
+    return most;
+  };
+  EXPECT_LE(furthest(27.0 / 32.0), 1.0 + 1e-12);
+  EXPECT_GT(furthest(27.0 / 32.0 * 1.001), 1.0);
+  EXPECT_EQ((Deflector{{{0, 0, 0}}, {{27.0 / 32.0, 0, 0}}, 1.0}).image_radius(), 1.0);
+  EXPECT_EQ((Deflector{{{0, 0, 0}}, {{0, 0.9, 0}}, 1.0}).image_radius(), 1.9);
+}
+
 // Fields spread wider than any grid can hold (1e200 apart, far past what the
 // scene loader accepts) still answer exactly, through the BVH.
 TEST(DeflectorField, FieldsTooFarApartForTheGridStillAnswer) {

@@ -19,15 +19,18 @@ DeflectorFieldN<N>::DeflectorFieldN(std::vector<DeflectorN<N>> deflectors, std::
   grid_ = BallGrid<N>(grid_balls);
   bvh_ = BallBVH<N>(std::move(balls));
 
-  // Overlap lists through the BVH: each field's box finds its candidates.
+  // Overlap lists through the BVH: each field's box finds its candidates. A
+  // later field must meet where field i can leave its points: its ball, or
+  // more for a field past 27/32 (image_radius), else T_all would skip it.
   std::size_t pairs = 0;
   for (std::uint32_t i = 0; i < deflectors_.size(); ++i) {
     const auto& a = deflectors_[i];
-    bvh_.for_each_overlapping_box(a.center - splat<N>(a.radius), a.center + splat<N>(a.radius),
+    const double out = a.image_radius();
+    bvh_.for_each_overlapping_box(a.center - splat<N>(out), a.center + splat<N>(out),
                                   [&](std::uint32_t j) {
                                     if (j <= i) return;
                                     const auto& b = deflectors_[j];
-                                    const double reach = a.radius + b.radius;
+                                    const double reach = out + b.radius;
                                     if (length_squared(a.center - b.center) <= reach * reach) {
                                       later_[i].push_back(j);
                                       earlier_[j].push_back(i);

@@ -1,8 +1,9 @@
 #pragma once
 // An ordered set of deflectors acting in index order: T_all = T_n o ... o T_0.
-// Because T_i maps its ball into itself, after T_i only later deflectors whose
-// fields meet field i can move a point again; each deflector keeps that list
-// (and the mirror list of earlier ones, for the inverse).
+// Because T_i maps its ball into itself (up to |G| = 27/32 R; a stronger field
+// reaches |G| further, see DeflectorN::image_radius), after T_i only later
+// deflectors whose fields meet that reach can move a point again; each
+// deflector keeps that list (and the mirror list of earlier ones, for the inverse).
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
