@@ -380,7 +380,7 @@ TEST_F(Cli, ValidatePrintsASummary) {
       "raw": {"dimensions": [3, 3, 3], "type": "uint8"}}]})");
   const Result v = run("validate " + with_volume.string());
   EXPECT_EQ(v.code, 0) << v.err;
-  EXPECT_NE(v.out.find("objects     0\n  volumes     1\n"), std::string::npos) << v.out;
+  EXPECT_NE(v.out.find("objects     1\n  volumes     1\n"), std::string::npos) << v.out;
   // A mesh: its size, and whose colour it shows.
   write("m.mtl", "newmtl paint\nKd 0.2 0.4 0.6\n");
   write("m.obj", "mtllib m.mtl\nusemtl paint\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
@@ -393,6 +393,12 @@ TEST_F(Cli, ValidatePrintsASummary) {
                        "  mesh        /objects/2: 2 triangles, 4 vertices, the material's colour\n"),
             std::string::npos)
       << m.out;
+  // Indices are the file's: a volume first counts as /objects/0.
+  const auto volume_first = write("vm.json", R"({"objects": [{"type": "volume", "file": "v.raw",
+      "raw": {"dimensions": [3, 3, 3], "type": "uint8"}}, {"type": "mesh", "file": "m.obj"}]})");
+  const Result vm = run("validate " + volume_first.string());
+  EXPECT_EQ(vm.code, 0) << vm.err;
+  EXPECT_NE(vm.out.find("objects     2\n  mesh        /objects/1: 2 triangles"), std::string::npos) << vm.out;
 }
 
 }  // namespace

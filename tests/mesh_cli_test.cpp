@@ -70,6 +70,20 @@ const char* kScene = R"({
   "deflectors": [{"center": [1.1, 0, 0], "gravity": [-0.4, 0, 0], "radius": 0.7}]
 })";
 
+// Baked objects are named by their place in the file: after a volume and a
+// sphere, the mesh is object_2.
+TEST_F(MeshCli, BakedObjectsAreNamedByTheirPlaceInTheFile) {
+  write("ones.raw", std::string(27, '\1'));
+  write("scene.json", R"({"objects": [
+      {"type": "volume", "file": "ones.raw", "raw": {"dimensions": [3, 3, 3], "type": "uint8"}},
+      {"type": "sphere", "center": [3, 0, 0], "radius": 0.5}, {"type": "mesh", "file": "ball.obj"}]})");
+  ASSERT_EQ(run("bake scene.json -o baked.obj -q").code, 0);
+  std::ifstream in(dir_ / "baked.obj");
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(text.find("\no object_2\n"), std::string::npos);
+  EXPECT_EQ(text.find("\no object_1\n"), std::string::npos);
+}
+
 TEST_F(MeshCli, BakesObjAndPlyThatLoadBack) {
   write("scene.json", kScene);
   for (const char* out : {"baked.obj", "baked.PLY"}) {

@@ -38,10 +38,24 @@ TEST(VoxelizeCommand, WritesANrrdThatReadsBackAsTheShape) {
   EXPECT_FLOAT_EQ(g.sample(Vec3{}), 0.0f);
 
   EXPECT_EQ(run(scene.string() + " --object 2 -o " + (scratch_dir() / "x.nrrd").string()), 1);
-  EXPECT_NE(error_text().find("--object 2 is out of range: the scene has 2 surface objects"), std::string::npos)
+  EXPECT_NE(error_text().find("--object 2 is out of range: the scene has 2 objects"), std::string::npos)
       << error_text();
   EXPECT_EQ(run(scene.string() + " -o " + (scratch_dir() / "x.raw").string()), 2);
   EXPECT_FALSE(std::filesystem::exists(scratch_dir() / "x.nrrd"));
+}
+
+// --object K is /objects/K of the file: a volume before the shape counts.
+TEST(VoxelizeCommand, ObjectIndicesAreTheFilesWithVolumesCounted) {
+  write_file("ones.raw", test::Bytes(27, 1));
+  const auto scene = write_file("mixed.json", text(R"({"objects": [
+      {"type": "volume", "file": "ones.raw", "raw": {"dimensions": [3, 3, 3], "type": "uint8"}},
+      {"type": "sphere", "center": [5, 0, 0], "radius": 1}]})"));
+  const auto out = scratch_dir() / "mixed.nrrd";
+  ASSERT_EQ(run(scene.string() + " --object 1 --resolution 16 -o " + out.string()), 0) << error_text();
+  const VolumeGrid g = read_volume_file(out, {});
+  EXPECT_FLOAT_EQ(g.sample(g.world_to_index().apply({{5, 0, 0}})), 1.0f) << "the sphere";
+  EXPECT_EQ(run(scene.string() + " --object 0 -o " + out.string()), 1);
+  EXPECT_NE(error_text().find("object 0 is a volume already"), std::string::npos) << error_text();
 }
 
 }  // namespace

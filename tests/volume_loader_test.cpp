@@ -2,6 +2,9 @@
 // ParaView colour maps), voxelize sources, and the errors a scene author sees.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 
 #include "scene/json/input_error.h"
@@ -103,6 +106,36 @@ TEST(VolumeLoader, VoxelizesShapes) {
   expect_error(R"({"type": "volume", "source": {"voxelize": {"shape": {"type": "plane"}}}})", "unbounded");
   expect_error(R"({"type": "volume", "source": {"voxelize": {"shape": {"type": "sphere", "center": [0, 0, 0], "radius": 1},
       "resolution": 1}}})", "resolution: must lie in 2..2048");
+}
+
+// Coarse grids keep the shape: at resolution 8 the default margin (3.5 voxels
+// a side) used to take every voxel, and the sphere fell between the samples.
+TEST(VolumeLoader, CoarseVoxelGridsStillHoldTheShape) {
+  for (int resolution = 6; resolution <= 16; ++resolution) {
+    SCOPED_TRACE(resolution);
+    const LoadedScene s = load(fmt::format(R"({{"type": "volume", "mode": "iso", "iso_value": 0.5,
+        "source": {{"voxelize": {{"shape": {{"type": "sphere", "center": [0, 0, 0], "radius": 1}},
+        "resolution": {}}}}}}})", resolution));
+    const VolumeGrid& g = s.scene.volumes[0].grid();
+    ASSERT_EQ(g.size()[0], resolution);
+    const double voxel = g.index_to_world().linear(0, 0);
+    int inside = 0;
+    float face_max = 0, most = 0;
+    for (int k = 0; k < resolution; ++k)
+      for (int j = 0; j < resolution; ++j)
+        for (int i = 0; i < resolution; ++i) {
+          const float v = g.at(i, j, k);
+          inside += v >= 0.5f;
+          most = std::max(most, v);
+          if (i == 0 || j == 0 || k == 0 || i == resolution - 1 || j == resolution - 1 || k == resolution - 1)
+            face_max = std::max(face_max, v);
+        }
+    EXPECT_EQ(face_max, 0.0f) << "the surface closes inside the grid";
+    EXPECT_GT(most, 0.7f) << "a sample well inside";
+    const double estimate = inside * voxel * voxel * voxel, exact = 4.0 / 3.0 * M_PI;
+    EXPECT_GT(estimate, exact / 2);
+    EXPECT_LT(estimate, exact * 2);
+  }
 }
 
 TEST(VolumeLoader, ErrorsNameTheSceneKeyAndTheFile) {

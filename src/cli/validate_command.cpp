@@ -25,7 +25,7 @@ std::string mesh_lines(const Scene& s) {
                                        m.has_colors() ? " and the file's colours" : "")
         : m.has_colors() ? "the file's colours"
                          : "the material's colour";
-    out += fmt::format("  mesh        /objects/{}: {} triangles, {} vertices, {}\n", k, m.triangle_count(),
+    out += fmt::format("  mesh        /objects/{}: {} triangles, {} vertices, {}\n", s.objects[k].index, m.triangle_count(),
                        m.positions.size(), shows);
   }
   return out;
@@ -43,7 +43,7 @@ int run_validate(const SceneArgs& args) {
                              s.camera.type == Camera::Type::Perspective ? "perspective" : "orthographic",
                              s.camera.position[0], s.camera.position[1], s.camera.position[2])
               << fmt::format("  film        {}x{}, {} spp\n", s.film.width, s.film.height, s.film.spp)
-              << fmt::format("  objects     {}\n", s.objects.size()) << mesh_lines(s)
+              << fmt::format("  objects     {}\n", s.objects.size() + s.volumes.size()) << mesh_lines(s)
               << (s.volumes.empty() ? std::string() : fmt::format("  volumes     {}\n", s.volumes.size()))
               << fmt::format("  lights      {}\n", s.lights.size())
               << fmt::format("  deflectors  {} (strongest |G|/R = {:.4f}, bound {:.4f})\n", s.field.size(),

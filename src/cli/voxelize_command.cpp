@@ -3,6 +3,7 @@
 // as gzip NRRD for a "volume" object's "file" or for other tools.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -33,7 +34,8 @@ int run_voxelize(const VoxelizeArgs& args) {
     return kExitUsage;
   }
   if (!std::isfinite(args.softness) || args.softness > 1e6) {
-    std::cerr << fmt::format("--softness: must be a finite number of voxels, at most 1e6, got {}\n", args.softness);
+    std::cerr << fmt::format("deflect: error: --softness: must be a finite number of voxels, at most 1e6, got {}\n",
+                             args.softness);
     return kExitUsage;
   }
   if (ascii_lower(output.extension().string()) != ".nrrd") {  // any case, as render takes .PNG
@@ -43,13 +45,22 @@ int run_voxelize(const VoxelizeArgs& args) {
   return report_errors([&] {
     const LoadedScene loaded = load_scene(args.scene.scene, args.scene.load_options());
     if (const int code = refuse_overwriting_inputs(args.output, loaded)) return code;
+    // --object K is /objects/K of the file, where volumes count too.
     const auto& objects = loaded.scene.objects;
-    if (args.object < 0 || static_cast<std::size_t>(args.object) >= objects.size())
-      throw InputError(fmt::format("{}: error: --object {} is out of range: the scene has {} surface objects",
-                                   args.scene.scene, args.object, objects.size()));
-    const Shape& shape = *objects[static_cast<std::size_t>(args.object)].shape;
+    const std::size_t count = objects.size() + loaded.scene.volumes.size();
+    if (args.object < 0 || static_cast<std::size_t>(args.object) >= count)
+      throw InputError(fmt::format("{}: error: --object {} is out of range: the scene has {} object{}",
+                                   args.scene.scene, args.object, count, count == 1 ? "" : "s"));
+    const auto chosen = std::find_if(objects.begin(), objects.end(), [&](const SceneObject& o) {
+      return o.index == static_cast<std::size_t>(args.object);
+    });
+    if (chosen == objects.end())
+      throw InputError(fmt::format("{}: error: object {} is a volume already; voxelize writes surface objects",
+                                   args.scene.scene, args.object));
+    const Shape& shape = *chosen->shape;
     if (!shape.has_signed_distance())
-      throw InputError(fmt::format("{}: error: object {} has no inside (an open mesh?): it cannot be voxelized",
+      throw InputError(fmt::format("{}: error: object {} is a mesh, which has no signed distance to voxelize (use an "
+                                   "analytic, implicit or CSG shape)",
                                    args.scene.scene, args.object));
     const Bounds bounds = shape.bounds();
     if (bounds.is_empty() || !std::isfinite(length(bounds.hi - bounds.lo)))

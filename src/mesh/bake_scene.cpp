@@ -18,7 +18,7 @@ std::vector<NamedMesh> bake_scene(const Scene& scene, std::size_t max_triangles,
     }
   SceneBakeStats local;
   std::vector<NamedMesh> out;
-  for (const auto& [index, shape] : meshes) {
+  for (const auto& [k, shape] : meshes) {
     const TriangleMesh& mesh = shape->mesh();
     BakeSettings settings;
     settings.tolerance = scene.flattening_tolerance();
@@ -31,8 +31,9 @@ std::vector<NamedMesh> bake_scene(const Scene& scene, std::size_t max_triangles,
         budget >= static_cast<double>(max_triangles) ? max_triangles : static_cast<std::size_t>(budget);
     settings.max_triangles = std::max(mesh.triangle_count(), shared);
     BakeStats s;
-    out.push_back({fmt::format("object_{}", index), bake_mesh(mesh, scene.field, settings, &s),
-                   scene.objects[index].material.color});
+    // Named by its place in the file (/objects/K), volumes counted.
+    out.push_back({fmt::format("object_{}", scene.objects[k].index), bake_mesh(mesh, scene.field, settings, &s),
+                   scene.objects[k].material.color});
     ++local.meshes;
     local.input_triangles += s.input_triangles;
     local.output_triangles += s.output_triangles;

@@ -113,8 +113,10 @@ ShapePtr read_shape(const JsonDocument& doc, ObjectReader& r, int depth) {
     return std::make_unique<Metaballs>(std::move(balls), k);
   }
   // Top-level meshes are read by read_objects; a mesh may be open, so it has
-  // no inside for CSG to combine.
-  if (type == "mesh") fail_at(r.loc("type"), where + "/type: a mesh cannot be a CSG child");
+  // no inside for CSG to combine or a voxelizer to fill.
+  if (type == "mesh")
+    fail_at(r.loc("type"), where + "/type: a mesh can only be a top-level object (it has no inside to combine in a "
+                                   "CSG object or to voxelize)");
   if (type == "volume") fail_at(r.loc("type"), where + "/type: a volume is not a surface (only top-level objects)");
   if (type == "csg") {
     if (depth >= kMaxCsgDepth)
@@ -157,6 +159,7 @@ std::vector<SceneObject> read_objects(const JsonDocument& doc, const std::filesy
   for (std::size_t k = 0; k < n; ++k) {
     ObjectReader r(doc, fmt::format("/objects/{}", k));
     SceneObject o;
+    o.index = k;
     const nlohmann::json* type = r.find("type");
     if (type && type->is_string() && *type == "volume") {
       if (!volumes) fail_at(r.loc("type"), r.path() + ": volumes are not allowed here");

@@ -56,9 +56,13 @@ Bounds voxelize_region(const Shape& shape, int resolution, double margin_voxels)
   const double longest = std::max({extent[0], extent[1], extent[2]});
   if (b.is_empty() || !std::isfinite(longest))
     throw std::invalid_argument("the shape is unbounded: give the region's \"min\" and \"max\"");
-  // Grow by the margin measured in voxels of the grown region itself.
-  const double voxel = longest / std::max(1.0, resolution - 1 - 2 * margin_voxels);
-  const Vec3 pad = splat<3>(margin_voxels * voxel);
+  // Grow by the margin measured in voxels of the grown region itself. A
+  // coarse grid keeps at least half its voxels for the shape: the margin is at
+  // most a quarter of the grid on each side (else at resolution 8 the default
+  // 3.5 voxels a side left none, and the shape fell between the samples).
+  const double margin = std::min(margin_voxels, (resolution - 1) / 4.0);
+  const double voxel = longest / std::max(1.0, resolution - 1 - 2 * margin);
+  const Vec3 pad = splat<3>(margin * voxel);
   return {b.lo - pad, b.hi + pad};
 }
 
