@@ -44,6 +44,20 @@ TEST(VoxelizeCommand, WritesANrrdThatReadsBackAsTheShape) {
   EXPECT_FALSE(std::filesystem::exists(scratch_dir() / "x.nrrd"));
 }
 
+// A detached NRRD header's data file is an input too: voxelize must not
+// write over it (it did, when the scene named only the .nhdr).
+TEST(VoxelizeCommand, NeverWritesOverADetachedHeadersDataFile) {
+  write_file("data.nrrd", test::Bytes(27, 1));
+  const std::string header =
+      "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 3 3 3\nencoding: raw\ndata file: data.nrrd\n";
+  write_file("head.nhdr", test::Bytes(header.begin(), header.end()));
+  const auto scene = write_file("detached.json", text(R"({"objects": [{"type": "volume", "file": "head.nhdr"},
+      {"type": "sphere", "center": [0, 0, 0], "radius": 1}]})"));
+  EXPECT_EQ(run(scene.string() + " --object 1 -o " + (scratch_dir() / "data.nrrd").string()), 2);
+  EXPECT_NE(error_text().find("a file the scene reads"), std::string::npos) << error_text();
+  EXPECT_EQ(test::read_file(scratch_dir() / "data.nrrd"), test::Bytes(27, 1));
+}
+
 // --object K is /objects/K of the file: a volume before the shape counts.
 TEST(VoxelizeCommand, ObjectIndicesAreTheFilesWithVolumesCounted) {
   write_file("ones.raw", test::Bytes(27, 1));

@@ -153,6 +153,11 @@ TEST(VolumeLoader, ErrorsNameTheSceneKeyAndTheFile) {
   expect_error(R"({"type": "volume"})", "exactly one of \"file\" and \"source\"");
   expect_error(R"({"type": "volume", "file": "absent.nii.gz"})", "/objects/0/file: ");
   expect_error(R"({"type": "volume", "file": "absent.nii.gz"})", "absent.nii.gz: no such file");
+  std::filesystem::create_directories(scratch_dir() / "folder.nii.gz");
+  expect_error(R"({"type": "volume", "file": "folder.nii.gz"})", "folder.nii.gz: is a folder, not a volume file");
+  expect_error(R"({"type": "volume", "file": "folder.nii.gz", "raw": {"dimensions": [3, 3, 3], "type": "uint8"}})",
+               "folder.nii.gz: is a folder, not a volume file");
+  expect_error(R"({"type": "volume", "file": ""})", "/objects/0/file: must name a volume file");
   const Bytes good = read_file(small_nifti());
   write_file("cut_loader.nii", Bytes(good.begin(), good.end() - 10));
   expect_error(R"({"type": "volume", "file": "cut_loader.nii"})", "cut_loader.nii: truncated");

@@ -377,6 +377,7 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
     data = std::filesystem::path(data_file->value).is_absolute() ? std::filesystem::path(data_file->value)
                                                                   : file.parent_path() / data_file->value;
     start = 0;
+    if (options.files_read) options.files_read->push_back(data);
   } else if (!parsed.ended_by_blank_line) {
     fail_volume(file, "truncated: the header never ends (no blank line) and names no \"data file\"");
   }

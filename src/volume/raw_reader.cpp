@@ -11,6 +11,7 @@
 namespace deflect {
 
 VolumeGrid read_raw(const std::filesystem::path& file, const RawVolumeSpec& spec, const VolumeReadOptions& options) {
+  check_volume_path(file);
   VoxelLayout layout;
   layout.size = spec.size;
   layout.type = spec.type;
@@ -33,8 +34,7 @@ VolumeGrid read_volume_file(const std::filesystem::path& file, const VolumeReadO
     const std::string s(suffix);
     return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
   };
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) fail_volume(file, "no such file");
+  check_volume_path(file);
   if (ends_with(".nii") || ends_with(".nii.gz")) return read_nifti(file, options);
   if (ends_with(".nrrd") || ends_with(".nhdr")) return read_nrrd(file, options);
   fail_volume(file, "unsupported file type: use .nii or .nii.gz (NIfTI-1/2), .nrrd or .nhdr (NRRD), or give "

@@ -54,6 +54,15 @@ void check_volume_memory(const std::filesystem::path& file, const GridSize& size
 
 // zlib's inflate over the FILE*, accepting gzip streams only (windowBits 16 + 15);
 // concatenated members (as `cat a.gz b.gz` makes) are read one after the other.
+void check_volume_path(const std::filesystem::path& file) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(file, ec);
+  if (std::filesystem::is_regular_file(st)) return;
+  if (std::filesystem::is_directory(st)) fail_volume(file, "is a folder, not a volume file");
+  if (std::filesystem::exists(st)) fail_volume(file, "is not a regular file");
+  fail_volume(file, "no such file");
+}
+
 struct ByteStream::Inflater {
   z_stream z{};
   unsigned char buffer[1 << 16];

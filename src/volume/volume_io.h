@@ -32,7 +32,14 @@ struct VolumeReadOptions {
   std::uint64_t bytes_per_voxel = 4;
   // Shaded dvr adds values with gradients (ShadingVolume, which says its size).
   bool shading_volume = false;
+  // When set, files read besides the one named (a detached NRRD header's data
+  // file) are added here, so no output may replace them.
+  std::vector<std::filesystem::path>* files_read = nullptr;
 };
+
+// Refuses, with what is wrong, a path that is not a readable regular file:
+// "no such file", "is a folder, not a volume file", "is not a regular file".
+void check_volume_path(const std::filesystem::path& file);
 
 // Refuses, before allocation, a grid too large for the limit or for size_t.
 void check_volume_memory(const std::filesystem::path& file, const GridSize& size, const VolumeReadOptions& options);

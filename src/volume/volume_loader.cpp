@@ -238,8 +238,11 @@ SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, 
   if (r.has("file") == r.has("source"))
     fail_at(r.loc("type"), r.path() + ": a volume needs exactly one of \"file\" and \"source\"");
   if (r.has("file")) {
-    const std::filesystem::path file = resolve(base_dir, r.required_string("file"));
+    const std::string name = r.required_string("file");
+    if (name.empty()) r.fail("file", "must name a volume file");
+    const std::filesystem::path file = resolve(base_dir, name);
     if (inputs) inputs->push_back(file);
+    options.files_read = inputs;
     try {
       if (r.has("raw")) {
         ObjectReader raw(doc_of(r), r.pointer("raw"));
