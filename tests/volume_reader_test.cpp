@@ -449,7 +449,7 @@ TEST(RawReader, DimensionsTypeSpacingOriginAndGzip) {
   refuse("short.raw", Bytes(bytes.begin(), bytes.end() - 1), "truncated");
   refuse("short.raw.gz", Bytes(bytes.begin(), bytes.end() - 1), "truncated", true);
   const auto none = scratch_dir() / "absent.raw";
-  expect_refusal(none, "cannot read", [&] { (void)read_raw(none, spec, {}); });
+  expect_refusal(none, "absent.raw: no such file", [&] { (void)read_raw(none, spec, {}); });
   expect_nifti_refusal(write_file("what.vol", bytes), "unsupported file type");
 }
 

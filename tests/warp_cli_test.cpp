@@ -34,6 +34,9 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(WarpDeflectorArg, ParsesFiveNumbers) {
+  EXPECT_EQ(parse_deflector_arg("+1,+2.5,-3,+4e1,+5", 1).deflector.gravity, (Vec2{{-3, 40}}));
+  EXPECT_NE(error_of("++1,2,3,4,5").find("CX '++1' is not a number"), std::string::npos);
+  EXPECT_NE(error_of("+-1,2,3,4,5").find("CX '+-1' is not a number"), std::string::npos);
   const WarpDeflector d = parse_deflector_arg("10.5, -20,3e1,-4,7", 1);
   EXPECT_EQ(d.deflector.center, (Vec2{{10.5, -20}}));
   EXPECT_EQ(d.deflector.gravity, (Vec2{{30, -4}}));

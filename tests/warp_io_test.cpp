@@ -248,6 +248,35 @@ TEST_F(WarpIo, OversizedHeadersAreRefusedBeforeAllocating) {
   EXPECT_FALSE(fs::exists(dir_ / "o.png"));
 }
 
+// OpenEXR allocates an attribute at the size its header claims: a 317-byte
+// file claiming 1.7 GB took 15 s and 1.8 GB to refuse. The header's layout is
+// walked first, and an attribute larger than the rest of the file refused.
+TEST_F(WarpIo, ExrAttributesLargerThanTheFileAreRefusedBeforeOpenExrReadsThem) {
+  const fs::path good = make("good.exr", 8, 6, 4, TypeDesc::HALF);
+  std::ifstream in(good, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  // The first attribute: magic and version (8 bytes), its name, its type, then its size.
+  const std::size_t name_end = bytes.find('\0', 8), type_end = bytes.find('\0', name_end + 1);
+  ASSERT_LT(type_end + 4, bytes.size());
+  std::string claims = bytes;
+  claims.replace(type_end + 1, 4, std::string("\x00\x00\x00\x65", 4));  // 1.7e9 bytes
+  std::ofstream(dir_ / "claims.exr", std::ios::binary) << claims;
+  std::ofstream(dir_ / "cut.exr", std::ios::binary) << bytes.substr(0, type_end - 2);
+  (void)run_warp_job(job(good, dir_ / "o.exr", {kPull}));  // the file as written reads
+  for (const auto& [name, fragment] : std::vector<std::pair<std::string, std::string>>{
+           {"claims.exr", "not a valid OpenEXR file: attribute '" + bytes.substr(8, name_end - 8)},
+           {"claims.exr", "claims 1694498816 bytes"},
+           {"cut.exr", "not a valid OpenEXR file: attribute"}}) {
+    try {
+      (void)run_warp_job(job(dir_ / name, dir_ / "x.exr", {kPull}));
+      ADD_FAILURE() << name;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "x.exr"));
+}
+
 TEST_F(WarpIo, InputAndOutputMustFitTheMemoryBudget) {
   const fs::path in = make("in.png", 40, 30, 4, TypeDesc::UINT8);
   WarpJob j = job(in, dir_ / "o.png", {kPull});

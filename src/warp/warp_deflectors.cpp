@@ -42,7 +42,9 @@ WarpDeflector parse_deflector_arg(const std::string& text, int index) {
   for (int k = 0; k < 5; ++k) {
     const std::string& f = fields[static_cast<std::size_t>(k)];
     const char* end = f.data() + f.size();
-    const auto [ptr, ec] = std::from_chars(f.data(), end, v[k]);
+    // A leading '+' is a sign, as for '-' (from_chars takes only the minus).
+    const char* first = f.size() > 1 && f[0] == '+' && f[1] != '-' && f[1] != '+' ? f.data() + 1 : f.data();
+    const auto [ptr, ec] = std::from_chars(first, end, v[k]);
     if (f.empty() || ec != std::errc() || ptr != end)
       throw UsageError(fmt::format("{}: {} '{}' is not a number", name, kNames[k], f));
     if (!std::isfinite(v[k])) throw UsageError(fmt::format("{}: {} must be finite, got {}", name, kNames[k], f));

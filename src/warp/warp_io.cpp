@@ -11,6 +11,7 @@
 #include "core/located_error.h"
 #include "scene/json/input_error.h"
 #include "scene/memory_limit.h"
+#include "warp/exr_header_check.h"
 #include "warp/image_codec_loader.h"
 #include "warp/png_reader.h"
 #include "warp/png_writer.h"
@@ -54,6 +55,8 @@ ImageReader::ImageReader(const std::filesystem::path& path, bool add_alpha, std:
   // A plain PNG is read without the module; anything else (and any PNG our
   // reader does not take) goes to OpenImageIO, whose words say what is wrong.
   if (!read_png_header(path, header_)) {
+    if (looks_like_exr(path))
+      if (const auto problem = exr_header_problem(path)) fail_file(path, "not a valid OpenEXR file: " + *problem);
     std::string error;
     source_ = image_codec().open(path.string(), error);
     if (!source_) fail_file(path, "cannot read the image (" + error + ")");
