@@ -277,6 +277,80 @@ TEST_F(WarpIo, ExrAttributesLargerThanTheFileAreRefusedBeforeOpenExrReadsThem) {
   EXPECT_FALSE(fs::exists(dir_ / "x.exr"));
 }
 
+// What a PNG says of itself beside its pixels: its gamma, pixel density and
+// text (written here through libpng) stay in a warped PNG; a TIFF keeps the
+// description, with the run's provenance after it.
+TEST_F(WarpIo, PngGammaDensityAndTextAreKept) {
+  const fs::path in = dir_ / "tagged.png";
+  {
+    std::FILE* f = std::fopen(in.c_str(), "wb");
+    ASSERT_TRUE(f);
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    png_infop info = png_create_info_struct(png);
+    png_init_io(png, f);
+    png_set_IHDR(png, info, 8, 6, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                 PNG_FILTER_TYPE_DEFAULT);
+    png_set_gAMA(png, info, 1.0);
+    png_set_pHYs(png, info, 11811, 5906, PNG_RESOLUTION_METER);
+    std::vector<std::pair<std::string, std::string>> texts = {
+        {"Copyright", "ACME 2026"}, {"Author", "Jane"}, {"Description", "my picture"}, {"Software", "painter"}};
+    std::vector<png_text> chunks;
+    for (auto& [key, value] : texts) {
+      png_text t{};
+      t.compression = PNG_TEXT_COMPRESSION_NONE;
+      t.key = key.data();
+      t.text = value.data();
+      t.text_length = value.size();
+      chunks.push_back(t);
+    }
+    png_set_text(png, info, chunks.data(), static_cast<int>(chunks.size()));
+    png_write_info(png, info);
+    std::vector<png_byte> row(8 * 3, 100);
+    for (int y = 0; y < 6; ++y) png_write_row(png, row.data());
+    png_write_end(png, nullptr);
+    png_destroy_write_struct(&png, &info);
+    std::fclose(f);
+  }
+  WarpJob j = job(in, dir_ / "out.png", {kPull});
+  j.write.metadata = {{"Software", "deflect"}, {"deflect:command", "deflect warp"}};
+  (void)run_warp_job(j);
+  std::FILE* f = std::fopen((dir_ / "out.png").c_str(), "rb");
+  ASSERT_TRUE(f);
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  png_init_io(png, f);
+  png_read_info(png, info);
+  double gamma = 0;
+  EXPECT_TRUE(png_get_gAMA(png, info, &gamma));
+  EXPECT_NEAR(gamma, 1.0, 1e-5);
+  png_uint_32 x = 0, y = 0;
+  int unit = -1;
+  EXPECT_TRUE(png_get_pHYs(png, info, &x, &y, &unit));
+  EXPECT_EQ(x, 11811u);
+  EXPECT_EQ(y, 5906u);
+  EXPECT_EQ(unit, PNG_RESOLUTION_METER);
+  png_textp text = nullptr;
+  int count = 0;
+  png_get_text(png, info, &text, &count);
+  std::vector<std::pair<std::string, std::string>> got;
+  for (int k = 0; k < count; ++k) got.emplace_back(text[k].key, text[k].text);
+  png_destroy_read_struct(&png, &info, nullptr);
+  std::fclose(f);
+  const std::vector<std::pair<std::string, std::string>> expected = {{"Copyright", "ACME 2026"},
+                                                                     {"Author", "Jane"},
+                                                                     {"Description", "my picture"},
+                                                                     {"Software", "deflect"},
+                                                                     {"deflect:command", "deflect warp"}};
+  EXPECT_EQ(got, expected) << "the input's text, less its Software, then the run's";
+
+  j.output = dir_ / "out.tif";
+  (void)run_warp_job(j);
+  const Decoded tiff = decode(dir_ / "out.tif");
+  EXPECT_EQ(tiff.spec.get_string_attribute("ImageDescription"), "my picture\ndeflect:command: deflect warp\n");
+  EXPECT_EQ(tiff.spec.get_string_attribute("Copyright"), "ACME 2026");
+  EXPECT_EQ(tiff.spec.get_string_attribute("Artist"), "Jane");
+}
+
 TEST_F(WarpIo, InputAndOutputMustFitTheMemoryBudget) {
   const fs::path in = make("in.png", 40, 30, 4, TypeDesc::UINT8);
   WarpJob j = job(in, dir_ / "o.png", {kPull});

@@ -7,6 +7,7 @@
 // no exceptions across the boundary (errors come back as strings, and the
 // caller words and throws them).
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <utility>
@@ -26,7 +27,21 @@ struct ImageHeader {
   bool png = false;                    // a PNG, which png_reader may decode directly
   std::vector<unsigned char> icc;      // ICC profile, carried into PNG output
   bool srgb = false;                   // the file's colour space is sRGB
+  // What else PNG output carries over: descriptive text under PNG's keywords
+  // (Title, Author, Description, Copyright, ...; not Software, which says who
+  // wrote the file, nor deflect's own keys), the pixel density, and a gamma
+  // that is not sRGB's (PNG's gAMA: 0 when the file has none).
+  std::vector<std::pair<std::string, std::string>> text;
+  std::uint32_t density_x = 0, density_y = 0;  // pixels per unit; 0: not given
+  bool density_per_metre = false;             // else the unit is unknown (an aspect ratio)
+  double gamma = 0;
 };
+
+// Whether a text key of an input is carried into an output: neither Software
+// (the output's writer) nor deflect's provenance, which each run writes anew.
+inline bool carried_text_key(const std::string& key) {
+  return !key.empty() && key != "Software" && key.rfind("deflect:", 0) != 0;
+}
 
 // An input file, opened and its header read.
 class ImageSource {

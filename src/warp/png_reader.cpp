@@ -62,6 +62,11 @@ struct HeaderInfo {
   bool plain = false, srgb = false;
   png_bytep icc = nullptr;  // owned by libpng's info struct
   png_uint_32 icc_length = 0;
+  png_textp text = nullptr;  // owned by libpng's info struct too
+  int text_count = 0;
+  png_uint_32 density_x = 0, density_y = 0;
+  int density_unit = -1;  // -1: no pHYs chunk
+  double gamma = 0;
 };
 
 bool read_info(Decode& d, HeaderInfo& h) {
@@ -80,6 +85,9 @@ bool read_info(Decode& d, HeaderInfo& h) {
   png_charp name = nullptr;
   int compression = 0;
   if (!png_get_iCCP(d.png, d.info, &name, &compression, &h.icc, &h.icc_length)) h.icc = nullptr;
+  if (!h.srgb && gamma > 0) h.gamma = gamma;
+  if (!png_get_text(d.png, d.info, &h.text, &h.text_count)) h.text = nullptr, h.text_count = 0;
+  if (!png_get_pHYs(d.png, d.info, &h.density_x, &h.density_y, &h.density_unit)) h.density_unit = -1;
   return true;
 }
 
@@ -148,6 +156,15 @@ bool read_png_header(const std::filesystem::path& path, ImageHeader& header) {
     header.png = true;
     if (h.icc) header.icc.assign(h.icc, h.icc + h.icc_length);
     header.srgb = h.srgb;
+    header.gamma = h.gamma;
+    // libpng gives every kind of text chunk as NUL-ended strings (iTXt in UTF-8).
+    for (int k = 0; k < h.text_count; ++k)
+      if (h.text[k].key && carried_text_key(h.text[k].key))
+        header.text.emplace_back(h.text[k].key, h.text[k].text ? h.text[k].text : "");
+    if (h.density_unit >= 0) {
+      header.density_x = h.density_x, header.density_y = h.density_y;
+      header.density_per_metre = h.density_unit == PNG_RESOLUTION_METER;
+    }
   }
   png_destroy_read_struct(d.png ? &d.png : nullptr, d.info ? &d.info : nullptr, nullptr);
   std::fclose(file);

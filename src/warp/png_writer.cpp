@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -165,6 +166,17 @@ void write_header(File& file, const PixelLayout& layout, int level, const PngMet
   } else if (meta.srgb) {
     const unsigned char intent = 0;
     file.chunk("sRGB", &intent, 1);
+  } else if (meta.gamma > 0 && meta.gamma < 42949.0) {  // stored as gamma x 100000 in 32 bits
+    std::vector<unsigned char> gama;
+    put32(gama, static_cast<std::uint32_t>(std::lround(meta.gamma * 100000.0)));
+    file.chunk("gAMA", gama.data(), gama.size());
+  }
+  if (meta.density_x > 0 && meta.density_y > 0) {
+    std::vector<unsigned char> phys;
+    put32(phys, meta.density_x);
+    put32(phys, meta.density_y);
+    phys.push_back(meta.density_per_metre ? 1 : 0);
+    file.chunk("pHYs", phys.data(), phys.size());
   }
   for (const auto& [key, value] : meta.text) {
     const bool ascii = std::all_of(value.begin(), value.end(), [](char c) { return c != 0 && (c & 0x80) == 0; });

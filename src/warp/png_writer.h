@@ -24,6 +24,9 @@ struct PngMetadata {
   std::vector<std::pair<std::string, std::string>> text;
   std::vector<unsigned char> icc;  // an iCCP chunk when not empty
   bool srgb = false;              // an sRGB chunk (perceptual intent)
+  double gamma = 0;               // a gAMA chunk when neither of those and > 0
+  std::uint32_t density_x = 0, density_y = 0;  // a pHYs chunk when both > 0
+  bool density_per_metre = false;
 };
 
 // 8- or 16-bit samples with 1 to 4 channels (grey, grey+alpha, RGB, RGBA).

@@ -164,9 +164,14 @@ FrameWriter::FrameWriter(const OutputFormat& format, const std::filesystem::path
   const PixelLayout& layout = source.layout();
   if (format.oiio_name == "png" && png_writer_handles(layout)) {
     png_level_ = settings.png_level;
-    png_.text = settings.metadata;
-    png_.icc = source.header().icc;
-    png_.srgb = source.header().srgb;
+    // The input's own text first, then how this file was made.
+    const ImageHeader& in = source.header();
+    png_.text = in.text;
+    png_.text.insert(png_.text.end(), settings.metadata.begin(), settings.metadata.end());
+    png_.icc = in.icc;
+    png_.srgb = in.srgb;
+    png_.gamma = in.gamma;
+    png_.density_x = in.density_x, png_.density_y = in.density_y, png_.density_per_metre = in.density_per_metre;
     return;  // the parallel encoder, no OpenImageIO writer
   }
   // Channel names, sample types and carried attributes come from the input

@@ -4,7 +4,11 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <sstream>
 #include <string>
+#include <utility>
 
 #include "warp/image_codec.h"
 
@@ -16,6 +20,17 @@ std::string one_line(std::string s) {
   std::replace(s.begin(), s.end(), '\n', ' ');
   while (!s.empty() && s.back() == ' ') s.pop_back();
   return s.empty() ? "unknown error" : s;
+}
+
+// A description less the lines deflect wrote into it (its provenance, in
+// formats without free-form keys): those are written anew for each output.
+std::string without_provenance(const std::string& description) {
+  std::string kept, line;
+  std::istringstream lines(description);
+  while (std::getline(lines, line))
+    if (line.rfind("deflect:", 0) != 0) kept += (kept.empty() ? "" : "\n") + line;
+  while (!kept.empty() && (kept.back() == '\n' || kept.back() == ' ')) kept.pop_back();
+  return kept;
 }
 
 OIIO::TypeDesc oiio_type(SampleType t) {
@@ -55,6 +70,23 @@ class OiioSource final : public ImageSource {
       header_.icc.assign(bytes, bytes + icc->type().numelements() * static_cast<std::size_t>(icc->nvalues()));
     }
     header_.srgb = spec_.get_string_attribute("oiio:ColorSpace") == "sRGB";
+    // For PNG output, which our own writer encodes: OpenImageIO's names for
+    // the descriptive text, under PNG's keywords, and the resolution.
+    for (const auto& [attribute, keyword] : {std::pair{"DocumentName", "Title"}, std::pair{"Artist", "Author"},
+                                             std::pair{"ImageDescription", "Description"},
+                                             std::pair{"Copyright", "Copyright"}}) {
+      std::string value = spec_.get_string_attribute(attribute);
+      if (std::string(attribute) == "ImageDescription") value = without_provenance(value);
+      if (!value.empty()) header_.text.emplace_back(keyword, value);
+    }
+    const float x = spec_.get_float_attribute("XResolution"), y = spec_.get_float_attribute("YResolution", x);
+    const std::string unit = spec_.get_string_attribute("ResolutionUnit");
+    const double per_metre = unit == "in" || unit == "inch" ? 1.0 / 0.0254 : unit == "cm" ? 100.0 : 1.0;
+    if (x > 0 && y > 0 && x * per_metre < 4e9 && y * per_metre < 4e9) {
+      header_.density_x = static_cast<std::uint32_t>(std::lround(x * per_metre));
+      header_.density_y = static_cast<std::uint32_t>(std::lround(y * per_metre));
+      header_.density_per_metre = per_metre != 1.0;
+    }
   }
 
   const ImageHeader& header() const override { return header_; }
@@ -121,8 +153,10 @@ OIIO::ImageSpec output_spec(const SinkRequest& r, const OIIO::ImageSpec& in) {
   for (const auto& [key, value] : r.metadata) spec.attribute(key, value);
   // TIFF and JPEG writers keep only the attributes their formats define, so the
   // deflect:* keys go into the image description there, one "key: value" a line.
+  // The input's own description stays in front of them.
   if (r.format != "png" && r.format != "openexr") {
-    std::string description;
+    std::string description = without_provenance(in.get_string_attribute("ImageDescription"));
+    if (!description.empty()) description += "\n";
     for (const auto& [key, value] : r.metadata)
       if (key.rfind("deflect:", 0) == 0) description += key + ": " + value + "\n";
     if (!description.empty()) spec.attribute("ImageDescription", description);
