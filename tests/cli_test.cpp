@@ -141,6 +141,12 @@ TEST_F(Cli, BadUsageExitsTwoAndWritesNothing) {
   EXPECT_EQ(run("render " + scene.string()).code, 2);
   EXPECT_EQ(run("render " + scene.string() + " -o x.png --bogus").code, 2);
   EXPECT_EQ(run("frobnicate").code, 2);
+  const Result misspelt = run("rendr " + scene.string());
+  EXPECT_EQ(misspelt.code, 2);
+  EXPECT_NE(misspelt.err.find("unknown command 'rendr'; did you mean 'render'?"), std::string::npos) << misspelt.err;
+  const Result set = run("render " + scene.string() + " -o x.png --set camera");
+  EXPECT_EQ(set.code, 2);
+  EXPECT_NE(set.err.find("--set: expected PATH=JSON (no '=')"), std::string::npos) << set.err;
   const Result width = run("render " + scene.string() + " -o x.png --width -3");
   EXPECT_EQ(width.code, 2);
   EXPECT_NE(width.err.find("--width: must be greater than 0, got -3"), std::string::npos) << width.err;

@@ -68,7 +68,10 @@ void add_scene_options(CLI::App& app, SceneArgs& args) {
                "Accept deflectors that break the bound |G| < 0.6495 R (space folds over), with a warning");
   app.add_option("--set", args.overrides,
                  "Override a scene value, e.g. --set deflectors/0/gravity=[0,0.3,0] (repeatable)")
-      ->type_name("PATH=JSON");
+      ->type_name("PATH=JSON")
+      ->check(CLI::Validator(
+          [](const std::string& s) { return s.find('=') == std::string::npos ? "expected PATH=JSON (no '=')" : ""; },
+          "PATH=JSON"));
   add_max_memory_option(app, args.max_memory);
 }
 

@@ -1,9 +1,13 @@
 // deflect: render scenes through ray deflectors, map points through the field,
 // check scene files.
+#include <algorithm>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "cli/command.h"
 #include "core/signal_cleanup.h"
+#include "scene/json/did_you_mean.h"
 
 int main(int argc, char** argv) {
   using namespace deflect::cli;
@@ -23,6 +27,17 @@ int main(int argc, char** argv) {
       add_voxelize_command(app),
   };
 
+  // A first word that names no command is most likely a misspelt one.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const Subcommand& c : commands) names.push_back(c.app->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      const auto guess = deflect::closest_match(argv[1], names);
+      std::cerr << "deflect: error: unknown command '" << argv[1] << "'"
+                << (guess ? "; did you mean '" + *guess + "'?" : std::string()) << "\nRun 'deflect --help' for usage.\n";
+      return kExitUsage;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {  // --help, --version
