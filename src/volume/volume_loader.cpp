@@ -251,7 +251,7 @@ SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, 
         grid = std::make_shared<const VolumeGrid>(read_volume_file(file, options));
       }
     } catch (const VolumeFileError& e) {
-      fail_at(r.loc("file"), r.pointer("file") + ": " + e.what());
+      r.fail("file", e.what());  // at the value, as for meshes and every other bad value
     }
   } else {
     if (r.has("raw")) r.fail("raw", "only volumes read from a \"file\" take raw settings");
