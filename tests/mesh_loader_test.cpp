@@ -353,7 +353,7 @@ TEST_F(MeshLoader, SchemaErrorsAreNamed) {
   EXPECT_NE(error_of(R"({"type": "msh", "file": "sq.obj"})").find("did you mean \"mesh\""), std::string::npos);
   EXPECT_NE(error_of(R"({"type": "csg", "operation": "union", "children": [
       {"type": "sphere", "center": [0, 0, 0], "radius": 1}, {"type": "mesh", "file": "sq.obj"}]})")
-                .find("a mesh can only be a top-level object"),
+                .find("a mesh cannot be a CSG child (only a top-level object or a voxelize shape)"),
             std::string::npos);
 }
 

@@ -58,6 +58,35 @@ TEST(VoxelizeCommand, NeverWritesOverADetachedHeadersDataFile) {
   EXPECT_EQ(test::read_file(scratch_dir() / "data.nrrd"), test::Bytes(27, 1));
 }
 
+// A closed mesh voxelizes (its inside is ray-crossing parity); an open one is
+// refused, on the command line and as a scene's voxelize source alike.
+TEST(VoxelizeCommand, ClosedMeshesVoxelizeAndOpenOnesAreRefused) {
+  std::string cube = "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n";
+  const std::string faces[] = {"1 3 2", "1 4 3", "5 6 7", "5 7 8", "1 2 6", "1 6 5",
+                               "2 3 7", "2 7 6", "3 4 8", "3 8 7", "4 1 5", "4 5 8"};
+  std::string open = cube;
+  for (const std::string& f : faces) cube += "f " + f + "\n";
+  for (int k = 0; k < 11; ++k) open += "f " + faces[k] + "\n";
+  write_file("cube.obj", test::Bytes(cube.begin(), cube.end()));
+  write_file("open.obj", test::Bytes(open.begin(), open.end()));
+  const auto scene = write_file("meshes.json", text(R"({"objects": [{"type": "mesh", "file": "cube.obj"},
+      {"type": "mesh", "file": "open.obj"}]})"));
+  const auto out = scratch_dir() / "cube.nrrd";
+  ASSERT_EQ(run(scene.string() + " --object 0 --resolution 16 -o " + out.string()), 0) << error_text();
+  const VolumeGrid g = read_volume_file(out, {});
+  EXPECT_FLOAT_EQ(g.sample(g.world_to_index().apply({{0.2, -0.3, 0.1}})), 1.0f) << "inside";
+  EXPECT_NEAR(g.sample(g.world_to_index().apply({{1, 0, 0}})), 0.5, 0.05) << "on a face";
+  EXPECT_EQ(run(scene.string() + " --object 1 -o " + (scratch_dir() / "open.nrrd").string()), 1);
+  EXPECT_NE(error_text().find("object 1 is an open mesh"), std::string::npos) << error_text();
+  EXPECT_FALSE(std::filesystem::exists(scratch_dir() / "open.nrrd"));
+  const auto source = write_file("source.json", text(R"({"objects": [{"type": "volume", "mode": "iso",
+      "source": {"voxelize": {"shape": {"type": "mesh", "file": "open.obj"}}}}]})"));
+  const std::string cmd = std::string(DEFLECT_BINARY) + " validate " + source.string() + " >/dev/null 2>" +
+                          (scratch_dir() / "err.txt").string();
+  EXPECT_NE(std::system(cmd.c_str()), 0);
+  EXPECT_NE(error_text().find("/objects/0/source/voxelize/shape: an open mesh"), std::string::npos) << error_text();
+}
+
 // --object K is /objects/K of the file: a volume before the shape counts.
 TEST(VoxelizeCommand, ObjectIndicesAreTheFilesWithVolumesCounted) {
   write_file("ones.raw", test::Bytes(27, 1));

@@ -58,9 +58,9 @@ int run_voxelize(const VoxelizeArgs& args) {
       throw InputError(fmt::format("{}: error: object {} is a volume already; voxelize writes surface objects",
                                    args.scene.scene, args.object));
     const Shape& shape = *chosen->shape;
-    if (!shape.has_signed_distance())
-      throw InputError(fmt::format("{}: error: object {} is a mesh, which has no signed distance to voxelize (use an "
-                                   "analytic, implicit or CSG shape)",
+    if (!shape.has_inside())
+      throw InputError(fmt::format("{}: error: object {} is an open mesh (some edges belong to one triangle): it has "
+                                   "no inside to voxelize",
                                    args.scene.scene, args.object));
     const Bounds bounds = shape.bounds();
     if (bounds.is_empty() || !std::isfinite(length(bounds.hi - bounds.lo)))

@@ -71,6 +71,10 @@ class Shape {
   // Whether signed_distance() has a reliable sign on both sides of the surface:
   // the tracer then refines curved hits by its root. Open meshes say no.
   virtual bool has_signed_distance() const { return true; }
+  // Whether the shape bounds a solid, so inside() and the sign of
+  // signed_distance() hold everywhere: what voxelizing needs. Closed meshes
+  // do (though the tracer treats every mesh as open: has_signed_distance()).
+  virtual bool has_inside() const { return has_signed_distance(); }
   // Outward unit normal where `ray` meets the surface at t (a hit of intersect()).
   // Shapes whose normal depends on the primitive hit (meshes, with interpolated
   // normals) re-derive it from the ray; the rest use normal(p).

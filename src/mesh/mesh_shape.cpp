@@ -10,6 +10,7 @@
 
 #include "mesh/closest_point.h"
 #include "mesh/embree_device.h"
+#include "mesh/mesh_closed.h"
 
 namespace deflect {
 namespace {
@@ -257,6 +258,11 @@ bool MeshShape::inside(const Vec3& p) const {
     votes += crossings & 1;
   }
   return votes >= 2;
+}
+
+bool MeshShape::has_inside() const {
+  std::call_once(closed_once_, [&] { closed_ = open_edge_count(mesh_) == 0; });
+  return closed_;
 }
 
 double MeshShape::signed_distance(const Vec3& p) const {

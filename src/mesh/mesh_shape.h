@@ -7,6 +7,7 @@
 // normals, for point queries and for baking.
 #include <embree3/rtcore.h>
 
+#include <mutex>
 #include <optional>
 
 #include "geometry/shape.h"
@@ -54,6 +55,9 @@ class MeshShape final : public Shape {
   // Meshes may be open, so the sign is unreliable: the tracer refines curved
   // hits onto the hit triangle's plane (hit_triangle), or by shrinking chords.
   bool has_signed_distance() const override { return false; }
+  // Closed meshes (no edge with an odd number of triangles) have one; worked
+  // out at the first call, which only voxelizing makes.
+  bool has_inside() const override;
 
   const TriangleMesh& mesh() const { return mesh_; }
   // The committed Embree scene, for benchmarks that call Embree directly.
@@ -70,6 +74,8 @@ class MeshShape final : public Shape {
   TriangleMesh mesh_;
   Bounds bounds_;
   RTCScene scene_ = nullptr;
+  mutable std::once_flag closed_once_;
+  mutable bool closed_ = false;
 };
 
 }  // namespace deflect

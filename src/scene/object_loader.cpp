@@ -112,11 +112,11 @@ ShapePtr read_shape(const JsonDocument& doc, ObjectReader& r, int depth) {
     if (!(k >= 0)) fail_at(r.loc("smoothness"), where + "/smoothness: must not be negative");
     return std::make_unique<Metaballs>(std::move(balls), k);
   }
-  // Top-level meshes are read by read_objects; a mesh may be open, so it has
-  // no inside for CSG to combine or a voxelizer to fill.
+  // Top-level meshes and voxelize shapes are read by read_objects; a mesh may
+  // be open, and CSG classifies by signed distances it has no reliable sign for.
   if (type == "mesh")
-    fail_at(r.loc("type"), where + "/type: a mesh can only be a top-level object (it has no inside to combine in a "
-                                   "CSG object or to voxelize)");
+    fail_at(r.loc("type"), where + "/type: a mesh cannot be a CSG child (only a top-level object or a voxelize "
+                                   "shape)");
   if (type == "volume") fail_at(r.loc("type"), where + "/type: a volume is not a surface (only top-level objects)");
   if (type == "csg") {
     if (depth >= kMaxCsgDepth)
@@ -163,8 +163,13 @@ std::vector<SceneObject> read_objects(const JsonDocument& doc, const std::filesy
     const nlohmann::json* type = r.find("type");
     if (type && type->is_string() && *type == "volume") {
       if (!volumes) fail_at(r.loc("type"), r.path() + ": volumes are not allowed here");
-      volumes->push_back(
-          read_volume(r, base_dir, [&](ObjectReader& s) { return read_shape(doc, s, 0); }, max_memory, inputs));
+      // A voxelize source's shape may be a mesh (a closed one: the loader checks).
+      const auto shape_of = [&](ObjectReader& s) -> ShapePtr {
+        const nlohmann::json* t = s.find("type");
+        if (t && t->is_string() && *t == "mesh") return read_mesh_object(s, base_dir, max_memory, warnings, inputs);
+        return read_shape(doc, s, 0);
+      };
+      volumes->push_back(read_volume(r, base_dir, shape_of, max_memory, inputs));
       continue;
     }
     if (type && type->is_string() && *type == "mesh") o.shape = read_mesh_object(r, base_dir, max_memory, warnings, inputs);

@@ -59,6 +59,8 @@ std::shared_ptr<const VolumeGrid> read_voxelized(ObjectReader& r, const ShapeRea
   (void)spec_reader.required("shape");
   const ShapePtr shape = read_shape(shape_reader);
   shape_reader.finish();
+  if (!shape->has_inside())
+    spec_reader.fail("shape", "an open mesh (some edges belong to one triangle) has no inside to voxelize");
   VoxelizeSpec spec;
   spec.resolution = spec_reader.integer("resolution", spec.resolution);
   if (spec.resolution < 2 || spec.resolution > 2048) spec_reader.fail("resolution", "must lie in 2..2048");
