@@ -1,5 +1,6 @@
 // Renders checked against independent answers: a brute-force ray marcher written
 // here for the box-bump silhouette, bit-identity for zero gravity, thread independence.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -102,6 +103,23 @@ TEST(Render, SameBytesForAnyThreadCount) {
   const Image many = render(loaded.scene, {7, false});
   EXPECT_EQ(0, std::memcmp(one.rgba.data(), two.rgba.data(), one.rgba.size() * sizeof(float)));
   EXPECT_EQ(0, std::memcmp(one.rgba.data(), many.rgba.data(), one.rgba.size() * sizeof(float)));
+}
+
+// A point light's irradiance is intensity / d^2 from the surface point, the
+// same wherever the scene lies: it was measured from the shadow ray's lifted
+// origin, whose lift grows with the distance from the world's origin (at
+// x = 1000 this pixel came out 1.64 instead of 0.8).
+TEST(Render, PointLightFalloffDoesNotDependOnWhereTheSceneLies) {
+  for (const double x : {0.0, 10.0, 100.0, 1000.0, 1e5}) {
+    SCOPED_TRACE(x);
+    const LoadedScene s = load(fmt::format(R"({{"camera": {{"type": "orthographic", "position": [{0}, 0, 5],
+        "look_at": [{0}, 0, 0], "up": [0, 1, 0], "height": 2}}, "film": {{"width": 1, "height": 1}},
+        "objects": [{{"type": "plane", "point": [{0}, 0, 0], "normal": [0, 0, 1],
+          "material": {{"color": [1, 1, 1], "ambient": 0, "diffuse": 1, "specular": 0}}}}],
+        "lights": [{{"type": "point", "position": [{0}, 0, 0.2], "intensity": [0.04, 0.04, 0.04]}}]}})", x));
+    const Image image = render(s.scene, {1, false});
+    EXPECT_NEAR(image.rgba[0], 1.0, 1e-6) << "0.04 / 0.2^2, straight above";
+  }
 }
 
 // A pixel's samples: inside the pixel, one in each of spp equal columns once

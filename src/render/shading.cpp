@@ -46,7 +46,10 @@ Vec3 shade(const Scene& scene, const Tracer& tracer, const SurfaceHit& hit, cons
     double distance = std::numeric_limits<double>::infinity();
     Vec3 irradiance = light.intensity;
     if (light.type == Light::Type::Point) {
-      to_light = light.position - origin;
+      // Distance and direction from the surface point itself: the shadow
+      // ray's lifted origin would make the light's falloff depend on how far
+      // the scene lies from the world's origin (the lift grows with |p|).
+      to_light = light.position - hit.view_point;
       distance = length(to_light);
       if (distance <= 0) continue;
       to_light = to_light / distance;
@@ -56,8 +59,14 @@ Vec3 shade(const Scene& scene, const Tracer& tracer, const SurfaceHit& hit, cons
     }
     const double cosine = dot(n, to_light);
     if (cosine <= 0) continue;
-    const Ray shadow{origin, to_light};
-    if (tracer.occluded(shadow, {0.0, distance * (1 - 1e-9)}, shadow_tolerance, scratch)) continue;
+    // The shadow ray aims at the light from the lifted origin.
+    Vec3 towards = to_light;
+    double reach = std::numeric_limits<double>::infinity();
+    if (light.type == Light::Type::Point) {
+      reach = length(light.position - origin);
+      if (reach > 0) towards = (light.position - origin) / reach;
+    }
+    if (reach > 0 && tracer.occluded({origin, towards}, {0.0, reach * (1 - 1e-9)}, shadow_tolerance, scratch)) continue;
     color += hadamard(albedo, irradiance) * (m.diffuse * cosine);
     if (m.specular > 0) {
       const Vec3 half = normalize(to_light - view_direction);
