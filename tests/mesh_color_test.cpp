@@ -280,6 +280,14 @@ TEST_F(MeshColor, VertexColoursAreReadAndInterpolated) {
                                    hadamard(Vec3{{0, 1, 0}}, tint)};
   expect_near(color_seen_at(mesh_of(gltf), 0.3, 0.3), interpolate({corner[0], corner[1], corner[3]}, tinted, 0.3, 0.3),
               1e-6, "glTF");
+
+  // OFF: colours written as integers are 0..255, as floats 0..1 (Geomview's rule).
+  write("bytes.off", "COFF\n3 1 0\n0 0 0 51 128 230 255\n1 0 0 51 128 230 255\n0 1 0 51 128 230 255\n3 0 1 2\n");
+  const LoadedScene off_bytes = load(R"({"type": "mesh", "file": "bytes.off"})");
+  expect_near(color_seen_at(mesh_of(off_bytes), 0.25, 0.25), Vec3{{0.2, 128 / 255.0, 230 / 255.0}}, 1e-6, "OFF bytes");
+  write("floats.off", "COFF\n3 1 0\n0 0 0 0.2 0.5 0.9 1\n1 0 0 0.2 0.5 0.9 1\n0 1 0 0.2 0.5 0.9 1\n3 0 1 2\n");
+  const LoadedScene off_floats = load(R"({"type": "mesh", "file": "floats.off"})");
+  expect_near(color_seen_at(mesh_of(off_floats), 0.25, 0.25), Vec3{{0.2, 0.5, 0.9}}, 1e-6, "OFF floats");
 }
 
 TEST_F(MeshColor, BakedFilesReadBackWithTheirColours) {

@@ -161,6 +161,23 @@ void append_colors(TriangleMesh& mesh, const aiMesh& in, const std::optional<Vec
   }
 }
 
+// OFF colours are integers 0..255 or floats 0..1 (Geomview's rule, by how the
+// numbers are written); assimp passes either on as they are. Whole numbers
+// only, one of them above 1, can only be the integer form.
+void scale_byte_colors(TriangleMesh& mesh) {
+  bool whole = mesh.has_colors(), above_one = false;
+  for (const Vec3& c : mesh.colors) {
+    if (!TriangleMesh::is_color(c)) continue;
+    for (int k = 0; k < 3; ++k) {
+      whole = whole && c[k] == std::floor(c[k]) && c[k] <= 255;
+      above_one = above_one || c[k] > 1;
+    }
+  }
+  if (!whole || !above_one) return;
+  for (Vec3& c : mesh.colors)
+    if (TriangleMesh::is_color(c)) c = c / 255.0;
+}
+
 // Appends `in`'s texture coordinates to mesh.texcoords (TriangleMesh::texcoords),
 // on `use`'s texture (MaterialTextures::for_mesh: `in` has its UV set), or none;
 // the list is made at the first texture.
@@ -296,6 +313,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
                                                              : "all its triangles have no area (their corners lie on one line)"));
   }
 
+  if (ext == ".off") scale_byte_colors(mesh);
   if (!(trust_normals && all_normals && normalize_normals(mesh))) {
     mesh.normals.clear();
     generate_normals(mesh);  // which merges corners only where their normals and colours agree
