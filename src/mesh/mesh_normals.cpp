@@ -56,7 +56,11 @@ void generate_normals(TriangleMesh& mesh, double crease_degrees) {
   std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
   for (std::size_t c = 0; c < nt * 3; ++c) members[fill[corner_group[c]]++] = static_cast<std::uint32_t>(c);
 
-  const double cos_crease = std::cos(crease_degrees * std::numbers::pi / 180.0);
+  // With a hair of slack (7e-5 degrees): faces at exactly the crease angle
+  // (a hexagonal nut's 60 degrees) have normals rounded from float positions,
+  // whose dot products scatter around cos 60; they all count as within it,
+  // rather than some edges smooth and others sharp.
+  const double cos_crease = std::cos(crease_degrees * std::numbers::pi / 180.0) - 1e-6;
   TriangleMesh out;
   out.triangles.resize(nt);
   out.textures = mesh.textures;
