@@ -88,9 +88,14 @@ void BM_MeshStraightShapeIntersect(benchmark::State& state) {
 void BM_MeshStraightRawEmbree(benchmark::State& state) {
   const StraightCase& c = straight_case();
   const RTCScene scene = large_mesh_shape().embree_scene();
+  // The scene's vertices are measured from the mesh's centre: the same rays,
+  // measured from there too, before timing (a plain Embree user's scene would
+  // be in world coordinates, so the shift is ours, not theirs).
+  std::vector<Ray> rays = c.rays;
+  for (Ray& ray : rays) ray.origin = ray.origin - large_mesh_shape().embree_origin();
   std::size_t hits = 0;
   for (auto _ : state)
-    for (const Ray& ray : c.rays) {
+    for (const Ray& ray : rays) {
       RTCRayHit rh;
       rh.ray.org_x = static_cast<float>(ray.origin[0]);
       rh.ray.org_y = static_cast<float>(ray.origin[1]);

@@ -229,6 +229,36 @@ TEST(MeshIntersect, TracerHitsCarryTheirTriangleForTheNormal) {
   EXPECT_GT(straight, 50);
 }
 
+// Embree holds float vertices; measured from the world's origin, a unit quad
+// at x = 1e7 (where floats are 1 apart) collapsed and was never hit. Measured
+// from the mesh's centre, it is hit where it lies, however far out.
+TEST(MeshIntersect, MeshesFarFromTheOriginKeepTheirShape) {
+  for (const double x : {0.0, 1e7, 1e9, 1e12}) {
+    SCOPED_TRACE(x);
+    TriangleMesh quad;
+    quad.positions = {{{x - 0.5, -0.5, 0}}, {{x + 0.5, -0.5, 0}}, {{x + 0.5, 0.5, 0}}, {{x - 0.5, 0.5, 0}}};
+    quad.normals.assign(4, Vec3{{0, 0, 1}});
+    quad.triangles = {{0, 1, 2}, {0, 2, 3}};
+    const MeshShape shape(quad);
+    int hits = 0, misses = 0;
+    for (int i = 0; i < 12; ++i)
+      for (int j = 0; j < 12; ++j) {
+        const double u = -0.55 + 1.1 * (i + 0.5) / 12, v = -0.55 + 1.1 * (j + 0.5) / 12;
+        const auto t = shape.intersect({{{x + u, v, 5}}, {{0, 0, -1}}}, {0.0, 100.0});
+        const bool inside = std::abs(u) < 0.5 && std::abs(v) < 0.5;
+        EXPECT_EQ(t.has_value(), inside) << u << " " << v;
+        if (t) {
+          EXPECT_NEAR(*t, 5.0, 1e-5);
+        }
+        (inside ? hits : misses) += 1;
+      }
+    EXPECT_GT(hits, 80);
+    EXPECT_GT(misses, 20);
+    // The closest-triangle query measures from the centre too.
+    EXPECT_NEAR(shape.signed_distance({{x + 0.1, 0.2, 0.3}}), 0.3, 1e-6);
+  }
+}
+
 TEST(MeshIntersect, InsideAndSignedDistanceOfAClosedMesh) {
   const MeshShape sphere(icosphere({{0, 0, 0}}, 1.0, 3));
   EXPECT_TRUE(sphere.inside({{0.1, 0.2, -0.3}}));

@@ -23,12 +23,13 @@ float to_float(double x) { return x >= FLT_MAX ? kInf : static_cast<float>(x); }
 // way: rounding them to float must not open a gap between consecutive pieces
 // of a curved ray; hits are clamped back into the double range afterwards.
 // (A multiply rather than std::nextafter: this runs for every query.)
-void fill_ray(RTCRay& r, const Ray& ray, Interval range) {
+// `shift`: where the BVH's float vertices have their origin (MeshShape::origin_).
+void fill_ray(RTCRay& r, const Ray& ray, Interval range, const Vec3& shift) {
   constexpr float kWiden = 0x1.0p-22f;  // two float steps, relative
   const float lo = to_float(range.lo), hi = to_float(range.hi);
-  r.org_x = static_cast<float>(ray.origin[0]);
-  r.org_y = static_cast<float>(ray.origin[1]);
-  r.org_z = static_cast<float>(ray.origin[2]);
+  r.org_x = static_cast<float>(ray.origin[0] - shift[0]);
+  r.org_y = static_cast<float>(ray.origin[1] - shift[1]);
+  r.org_z = static_cast<float>(ray.origin[2] - shift[2]);
   r.dir_x = static_cast<float>(ray.direction[0]);
   r.dir_y = static_cast<float>(ray.direction[1]);
   r.dir_z = static_cast<float>(ray.direction[2]);
@@ -40,8 +41,8 @@ void fill_ray(RTCRay& r, const Ray& ray, Interval range) {
   r.flags = 0;
 }
 
-void fill_ray(RTCRayHit& rh, const Ray& ray, Interval range) {
-  fill_ray(rh.ray, ray, range);
+void fill_ray(RTCRayHit& rh, const Ray& ray, Interval range, const Vec3& shift) {
+  fill_ray(rh.ray, ray, range, shift);
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
 }
@@ -96,6 +97,10 @@ MeshShape::MeshShape(TriangleMesh mesh) : mesh_(std::move(mesh)) {
       throw std::invalid_argument("a mesh triangle names a vertex the mesh does not have");
   const RTCDevice device = embree_device();
   bounds_ = mesh_.bounds();
+  // Float vertices relative to the mesh's centre: their rounding then scales
+  // with the mesh's size, not with its distance from the world's origin (a
+  // unit quad moved to x = 1e7, where floats are 1 apart, lost its shape).
+  origin_ = (bounds_.lo + bounds_.hi) * 0.5;
   // The BVH holds float vertices, a rounding error away from the doubles.
   const Vec3 pad = splat<3>(1e-6 * (1.0 + length(bounds_.hi - bounds_.lo) +
                                     std::max(length(bounds_.lo), length(bounds_.hi))));
@@ -113,7 +118,7 @@ MeshShape::MeshShape(TriangleMesh mesh) : mesh_(std::move(mesh)) {
     throw std::runtime_error("Embree could not allocate the mesh buffers");
   }
   for (std::size_t i = 0; i < mesh_.positions.size(); ++i)
-    for (int k = 0; k < 3; ++k) vertices[3 * i + k] = static_cast<float>(mesh_.positions[i][k]);
+    for (int k = 0; k < 3; ++k) vertices[3 * i + k] = static_cast<float>(mesh_.positions[i][k] - origin_[k]);
   for (std::size_t i = 0; i < mesh_.triangles.size(); ++i)
     for (int k = 0; k < 3; ++k) indices[3 * i + k] = mesh_.triangles[i][k];
   rtcCommitGeometry(geometry);
@@ -166,7 +171,7 @@ bool MeshShape::occludes_segment(const Vec3& a, const Vec3& b, Interval fraction
 bool MeshShape::occludes(const Ray& ray, Interval range) const {
   if (range.empty()) return false;
   RTCRay r;
-  fill_ray(r, ray, range);
+  fill_ray(r, ray, range, origin_);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   rtcOccluded1(scene_, &context, &r);
@@ -176,7 +181,7 @@ bool MeshShape::occludes(const Ray& ray, Interval range) const {
 std::optional<ShapeHit> MeshShape::intersect_hit(const Ray& ray, Interval range) const {
   if (range.empty()) return std::nullopt;
   RTCRayHit rh;
-  fill_ray(rh, ray, range);
+  fill_ray(rh, ray, range, origin_);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   rtcIntersect1(scene_, &context, &rh);
@@ -196,9 +201,9 @@ Vec3 MeshShape::interpolated_normal(std::uint32_t triangle, double u, double v) 
 MeshShape::Closest MeshShape::closest(const Vec3& p) const {
   ClosestSearch search{&mesh_, p};
   RTCPointQuery query;
-  query.x = static_cast<float>(p[0]);
-  query.y = static_cast<float>(p[1]);
-  query.z = static_cast<float>(p[2]);
+  query.x = static_cast<float>(p[0] - origin_[0]);
+  query.y = static_cast<float>(p[1] - origin_[1]);
+  query.z = static_cast<float>(p[2] - origin_[2]);
   query.time = 0.0f;
   query.radius = kInf;
   RTCPointQueryContext context;

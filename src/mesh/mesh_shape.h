@@ -60,8 +60,10 @@ class MeshShape final : public Shape {
   bool has_inside() const override;
 
   const TriangleMesh& mesh() const { return mesh_; }
-  // The committed Embree scene, for benchmarks that call Embree directly.
+  // The committed Embree scene, for benchmarks that call Embree directly. Its
+  // vertices are the mesh's less embree_origin() (the mesh's centre).
   RTCScene embree_scene() const { return scene_; }
+  const Vec3& embree_origin() const { return origin_; }
 
  private:
   struct Closest {
@@ -73,6 +75,7 @@ class MeshShape final : public Shape {
 
   TriangleMesh mesh_;
   Bounds bounds_;
+  Vec3 origin_;  // where the BVH's float vertices are measured from
   RTCScene scene_ = nullptr;
   mutable std::once_flag closed_once_;
   mutable bool closed_ = false;
