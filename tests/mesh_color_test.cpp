@@ -290,6 +290,29 @@ TEST_F(MeshColor, VertexColoursAreReadAndInterpolated) {
   expect_near(color_seen_at(mesh_of(off_floats), 0.25, 0.25), Vec3{{0.2, 0.5, 0.9}}, 1e-6, "OFF floats");
 }
 
+// An OBJ material gives a colour only if its library defines it with a Kd:
+// assimp gave a missing library's, a missing material's and a Kd-less one's
+// a 0.6 grey that no file asked for. A missing library is warned about.
+TEST_F(MeshColor, ObjMaterialsWithoutAKdGiveNoColour) {
+  const std::string triangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  write("gone.obj", "mtllib gone.mtl\nusemtl m\n" + triangle);
+  write("nokd.mtl", "newmtl m\nNs 10\nnewmtl other\nKd 0.1 0.2 0.3\n");
+  write("nokd.obj", "mtllib nokd.mtl\nusemtl m\n" + triangle);
+  write("unnamed.obj", "mtllib nokd.mtl\nusemtl absent\n" + triangle);
+  write("kd.obj", "mtllib nokd.mtl\nusemtl other\n" + triangle);
+  for (const char* file : {"gone.obj", "nokd.obj", "unnamed.obj"}) {
+    SCOPED_TRACE(file);
+    const LoadedScene s = load(std::string(R"({"type": "mesh", "file": ")") + file + "\"}");
+    EXPECT_FALSE(mesh_of(s).mesh().has_colors()) << "the object's colour shows";
+    EXPECT_EQ(s.warnings.size(), std::string(file) == "gone.obj" ? 1u : 0u);
+    if (!s.warnings.empty()) {
+      EXPECT_NE(s.warnings[0].find("the material library 'gone.mtl' of mesh file"), std::string::npos) << s.warnings[0];
+    }
+  }
+  const LoadedScene kd = load(R"({"type": "mesh", "file": "kd.obj"})");
+  expect_near(color_seen_at(mesh_of(kd), 0.25, 0.25), Vec3{{0.1, 0.2, 0.3}}, 1e-6, "Kd");
+}
+
 TEST_F(MeshColor, BakedFilesReadBackWithTheirColours) {
   // Bake the painted squares through a deflector, write PLY and OBJ, read
   // them back: the colours at points of the baked surface are the same.

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/ascii_lower.h"
+#include "core/printable.h"
 #include "mesh/collada_data.h"
 #include "mesh/gltf_data.h"
 #include "mesh/join_vertices.h"
@@ -38,11 +39,14 @@ std::string lower_extension(const std::filesystem::path& file) {
 
 // The colour a file gives a material, or nothing when assimp invented the
 // material (it always adds one, with a grey or white diffuse, to files that name none).
-std::optional<Vec3> file_color(const aiMaterial& material, const std::string& ext) {
+// For OBJ, `mtl` says which materials a library defines with a Kd: assimp
+// gives the others (missing library, missing material, no Kd) a 0.6 grey.
+std::optional<Vec3> file_color(const aiMaterial& material, const std::string& ext, const MtlColors* mtl) {
   if (ext == ".stl" || ext == ".off" || ext == ".ply") return std::nullopt;  // no materials in these formats
   aiString name;
   material.Get(AI_MATKEY_NAME, name);
   const std::string n = name.C_Str();
+  if (mtl && !mtl->with_kd.count(n)) return std::nullopt;
   // glTF materials need no name: there an unnamed one is the file's own.
   const bool gltf = ext == ".gltf" || ext == ".glb";
   if ((n.empty() && !gltf) || n == AI_DEFAULT_MATERIAL_NAME) return std::nullopt;
@@ -219,6 +223,14 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
   check_collada_data(file);
   const std::vector<std::filesystem::path> libraries = check_obj_data(file);
   if (options.files_read) options.files_read->insert(options.files_read->end(), libraries.begin(), libraries.end());
+  std::optional<MtlColors> mtl;
+  if (ext == ".obj") {
+    mtl = read_mtl_colors(libraries);
+    if (!libraries.empty() && !mtl->any_library && options.warnings)
+      options.warnings->push_back(fmt::format("the material library '{}' of mesh file '{}' is missing; its materials' "
+                                              "colours are left off",
+                                              printable(libraries.front().filename().string()), name));
+  }
   const std::optional<std::size_t> gltf_materials = check_gltf_data(file);
 
   Assimp::Importer importer;
@@ -282,7 +294,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
     const bool own_material =
         in.mMaterialIndex < scene->mNumMaterials && !(gltf_materials && in.mMaterialIndex >= *gltf_materials);
     const std::optional<Vec3> material =
-        own_material ? file_color(*scene->mMaterials[in.mMaterialIndex], ext) : std::nullopt;
+        own_material ? file_color(*scene->mMaterials[in.mMaterialIndex], ext, mtl ? &*mtl : nullptr) : std::nullopt;
     append_colors(mesh, in, material, vertex_colors, name);
     append_texcoords(mesh, in, own_material ? textures.for_mesh(in, mesh) : std::nullopt);
     for (unsigned v = 0; v < in.mNumVertices; ++v) {

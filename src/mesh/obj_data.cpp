@@ -134,4 +134,26 @@ std::vector<std::filesystem::path> check_obj_data(const std::filesystem::path& f
   return libraries;
 }
 
+MtlColors read_mtl_colors(const std::vector<std::filesystem::path>& libraries) {
+  MtlColors out;
+  for (const std::filesystem::path& library : libraries) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(library, ec)) continue;
+    std::ifstream in(library, std::ios::binary);
+    if (!in) continue;
+    out.any_library = true;
+    std::string line, current;
+    while (std::getline(in, line)) {
+      std::string_view rest = line;
+      while (!rest.empty() && (rest.back() == '\r' || is_blank(rest.back()))) rest.remove_suffix(1);
+      const auto [keyword, after] = split_keyword(rest);
+      std::string_view value = after;
+      while (!value.empty() && is_blank(value.front())) value.remove_prefix(1);
+      if (keyword == "newmtl") current = std::string(value);
+      else if (keyword == "Kd" && !current.empty()) out.with_kd.insert(current);
+    }
+  }
+  return out;
+}
+
 }  // namespace deflect

@@ -7,6 +7,8 @@
 // "v", "v/vt", "v//vn" or "v/vt/vn" must name lines the file has (negative
 // indices count back from the line, as OBJ defines them).
 #include <filesystem>
+#include <set>
+#include <string>
 #include <vector>
 
 namespace deflect {
@@ -16,5 +18,15 @@ namespace deflect {
 // Returns the material libraries the file names ("mtllib"), beside it:
 // the whole rest of each line, and each of its words.
 std::vector<std::filesystem::path> check_obj_data(const std::filesystem::path& file);
+
+// What the material libraries that exist among `libraries` define: the names
+// of their materials ("newmtl") that give a diffuse colour ("Kd"), and
+// whether any library was found at all. assimp gives every other material
+// its own 0.6 grey, which no file asked for.
+struct MtlColors {
+  std::set<std::string> with_kd;
+  bool any_library = false;
+};
+MtlColors read_mtl_colors(const std::vector<std::filesystem::path>& libraries);
 
 }  // namespace deflect
