@@ -105,6 +105,45 @@ TEST(Render, SameBytesForAnyThreadCount) {
   EXPECT_EQ(0, std::memcmp(one.rgba.data(), many.rgba.data(), one.rgba.size() * sizeof(float)));
 }
 
+// A curved ray through a torus crosses it up to four times, and a piece of
+// it can hold more than one crossing: refinement must land on the first,
+// next to the chord's hit. (Bracketed by the piece's ends, it found the far
+// tube, hidden behind the near one, in 11 pixels of 32 x 32, and the near
+// tube's inside in 4.) Reference: the torus's implicit function along the
+// true curve, written out here, marched in steps of 1e-3 and bisected.
+TEST(Render, CurvedHitsOnATorusAreTheFirstCrossing) {
+  const LoadedScene s = load(R"({"camera": {"position": [0, 1.2, 5], "look_at": [0, 0, 0], "fov": 30},
+      "film": {"width": 32, "height": 32},
+      "objects": [{"type": "torus", "center": [0, 0, 0], "axis": [0, 1, 0], "major_radius": 1, "minor_radius": 0.3}],
+      "deflectors": [{"center": [0, 0, 0], "gravity": [0.05, 0, 0], "radius": 2.5}]})");
+  const auto field = [](const Vec3& p) {  // the deflector, then the torus's function
+    const double r2 = length_squared(p), w = 1 - r2 / (2.5 * 2.5);
+    const Vec3 q = r2 < 2.5 * 2.5 ? p + Vec3{{0.05 * w * w, 0, 0}} : p;
+    const double ring = std::sqrt(q[0] * q[0] + q[2] * q[2]) - 1.0;
+    return ring * ring + q[1] * q[1] - 0.3 * 0.3;
+  };
+  const Tracer tracer(s.scene);
+  TraceScratch scratch;
+  int hits = 0, wrong = 0;
+  for (int j = 0; j < 32; ++j)
+    for (int i = 0; i < 32; ++i) {
+      const Ray ray = s.scene.camera.generate(i + 0.5, j + 0.5, 32, 32);
+      std::optional<double> want;
+      for (double t = 3; t < 8 && !want; t += 1e-3)
+        if (field(ray.at(t)) > 0 && field(ray.at(t + 1e-3)) <= 0) {
+          double lo = t, hi = t + 1e-3;
+          for (int k = 0; k < 60; ++k) (field(ray.at(0.5 * (lo + hi))) > 0 ? lo : hi) = 0.5 * (lo + hi);
+          want = lo;
+        }
+      const auto got = tracer.first_hit(ray, {}, s.scene.flattening_tolerance(), scratch);
+      if (!want || !got) continue;  // silhouettes: coverage is tested elsewhere
+      ++hits;
+      wrong += std::abs(got->t - *want) > 1e-3;
+    }
+  EXPECT_GT(hits, 250);
+  EXPECT_LE(wrong, 1) << "of " << hits << " pixels that hit";
+}
+
 // A point light's irradiance is intensity / d^2 from the surface point, the
 // same wherever the scene lies: it was measured from the shadow ray's lifted
 // origin, whose lift grows with the distance from the world's origin (at

@@ -250,8 +250,11 @@ std::optional<double> refine_on_triangle(const PartFlattener& curve, const std::
 }  // namespace
 
 // The chord hit is within the tolerance of the curve; move it onto the curve.
-// Shapes with a signed distance: its root along q(t), bracketed by the piece's
-// ends (or by the chord estimate). Triangles (meshes): where the curve crosses
+// Shapes with a signed distance: its root along q(t) nearest the chord's
+// estimate t, in a bracket grown from t until the sign changes across it (a
+// piece can cross a surface more than twice, a torus's or a union's: its ends
+// could bracket a later crossing, even a hidden one; and a clipped quadric's
+// distance changes sign at the clip box, which is no surface). Triangles (meshes): where the curve crosses
 // the plane of the triangle the chord hit, if that crossing lies in the
 // triangle; else, near an edge, ever shorter chords (refine_by_chords).
 // Without a sign change the chord estimate stands: it is within tolerance.
@@ -264,18 +267,21 @@ double Tracer::refine_on_curve(const PartFlattener& curve, std::uint32_t object,
     return refine_by_chords(curve, shape, t, t1 - t0, detail);
   }
   const auto f = [&](double u) { return shape.signed_distance(curve.point(u)); };
-  double lo = t0, hi = t1, f_lo = f(t0), f_hi = f(t1);
-  if ((f_lo > 0) == (f_hi > 0)) {
-    const double f_t = f(t);
-    if ((f_lo > 0) != (f_t > 0)) {
-      hi = t, f_hi = f_t;
-    } else if ((f_t > 0) != (f_hi > 0)) {
-      lo = t, f_lo = f_t;
-    } else {
-      return t;
-    }
+  const double f_t = f(t);
+  if (f_t == 0) return t;
+  // The crossing may lie either side of t (an entry or, from inside, an
+  // exit); at equal reach the earlier one is the first hit.
+  const bool positive = f_t > 0;
+  for (double w = (t1 - t0) / 64; w > 0;) {
+    const double lo = std::max(t0, t - w), hi = std::min(t1, t + w);
+    const double f_lo = lo < t ? f(lo) : f_t;
+    if ((f_lo > 0) != positive) return illinois_root(f, lo, t, f_lo, f_t);
+    const double f_hi = hi > t ? f(hi) : f_t;
+    if ((f_hi > 0) != positive) return illinois_root(f, t, hi, f_t, f_hi);
+    if (lo == t0 && hi == t1) break;
+    w *= 4;
   }
-  return illinois_root(f, lo, hi, f_lo, f_hi);
+  return t;  // no crossing on the curve beside the estimate: it stands (within the tolerance)
 }
 
 // For shapes without a reliable inside/outside (open meshes): intersect the shape
