@@ -212,6 +212,26 @@ TEST(DeflectorField, FieldsStrongEnoughToPushPointsOutStillComposeInOrder) {
   EXPECT_EQ((Deflector{{{0, 0, 0}}, {{0, 0.9, 0}}, 1.0}).image_radius(), 1.9);
 }
 
+// Where a ray passes through a field, also for balls far smaller than their
+// distance from the ray's origin (radius 1e-9 is a valid scene value): the
+// textbook discriminant lost R^2 against |origin - C|^2 and missed them.
+TEST(Deflector, RayOverlapOfTinyAndOrdinaryBalls) {
+  for (const double r : {1.0, 1e-3, 1e-8, 1e-9}) {
+    SCOPED_TRACE(r);
+    const Deflector d{{{1, 0, 0}}, {{0, 0.1 * r, 0}}, r};
+    const double offset = 0.6 * r;  // the ray passes 0.6 R from the centre
+    for (const Vec3& dir : {Vec3{{0, 0, -1}}, Vec3{{0, 0, -3}}}) {
+      const auto o = d.ray_overlap({{{1, offset, 5}}, dir});
+      ASSERT_TRUE(o.has_value());
+      const double half = std::sqrt(r * r - offset * offset) / length(dir), mid = 5 / length(dir);
+      const double slack = 1e-6 * half + 4e-15;  // a few ulps of 5
+      EXPECT_NEAR(o->lo, mid - half, slack);
+      EXPECT_NEAR(o->hi, mid + half, slack);
+    }
+    EXPECT_FALSE(d.ray_overlap({{{1, 1.01 * r, 5}}, {{0, 0, -1}}}).has_value()) << "passes outside";
+  }
+}
+
 // Fields spread wider than any grid can hold (1e200 apart, far past what the
 // scene loader accepts) still answer exactly, through the BVH.
 TEST(DeflectorField, FieldsTooFarApartForTheGridStillAnswer) {

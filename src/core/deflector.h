@@ -97,8 +97,13 @@ struct DeflectorN {
     const double a = length_squared(ray.direction);
     const double b = dot(oc, ray.direction);
     const double c = length_squared(oc) - radius * radius;
-    const double disc = b * b - a * c;
-    if (disc <= 0 || a == 0) return std::nullopt;
+    if (a == 0) return std::nullopt;
+    // b^2 - a c, without its cancellation: a (R^2 - |oc_perp|^2), from the
+    // part of oc across the ray. A ball 1e-8 across seen from 5 away had
+    // R^2 lost against |oc|^2 and was never entered.
+    const Vec<N> across = oc - ray.direction * (b / a);
+    const double disc = a * (radius * radius - length_squared(across));
+    if (disc <= 0) return std::nullopt;
     const double sq = std::sqrt(disc);
     // Numerically stable roots.
     const double q = b >= 0 ? -(b + sq) : -(b - sq);
