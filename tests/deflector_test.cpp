@@ -197,7 +197,7 @@ TEST(DeflectorField, FieldsStrongEnoughToPushPointsOutStillComposeInOrder) {
       EXPECT_LT(length(field.transform(p) - brute_force_composite(ds, p)), 1e-12);
     }
   }
-  // On the axis of G the point R/3 behind the centre goes furthest out.
+  // On the axis of G the point R/3 ahead of the centre goes furthest out.
   const auto furthest = [](double g) {
     double most = 0;
     for (int k = 0; k <= 200000; ++k) {

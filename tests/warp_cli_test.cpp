@@ -237,8 +237,11 @@ TEST_F(WarpCli, AnInterruptedAnimationLeavesNoTemporaryFile) {
   // Wait for a frame's temporary file (at most 60 s), then stop the run.
   const std::string script = "cd " + dir_.string() + " && (" + warp +
                              " 2>err.txt & pid=$!; n=0; until ls -A | grep -q '^[.]anim_'; do sleep 0.02; "
-                             "n=$((n+1)); [ $n -gt 3000 ] && break; done; kill -TERM $pid; wait $pid; echo $? > code.txt)";
+                             "n=$((n+1)); [ $n -gt 3000 ] && break; done; ls -A | grep -q '^[.]anim_' && touch seen.txt; "
+                             "kill -TERM $pid; wait $pid; echo $? > code.txt)";
   ASSERT_EQ(std::system(script.c_str()), 0);
+  EXPECT_TRUE(fs::exists(dir_ / "seen.txt")) << "the run was stopped while a frame's temporary file existed";
+  fs::remove(dir_ / "seen.txt");
   EXPECT_EQ(read_file(dir_ / "code.txt"), "143\n");
   EXPECT_EQ(read_file(dir_ / "err.txt"), "deflect: interrupted; no output written\n");
   fs::remove(dir_ / "code.txt");

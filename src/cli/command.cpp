@@ -29,7 +29,7 @@ bool takes_a_value(std::string_view option) {
 // A word as a POSIX shell reads it back.
 std::string shell_quoted(std::string_view word) {
   const bool plain = !word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                                             "0123456789_-+=/.,:@%^[]") == std::string_view::npos;
+                                                             "0123456789_-+=/.,:@%") == std::string_view::npos;
   if (plain) return std::string(word);
   std::string quoted = "'";
   for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);

@@ -29,7 +29,7 @@ struct DeflectorN {
   bool folds_over() const { return strength() >= kFoldoverBound; }
   // How far from the centre T can carry a point of the ball. Up to
   // |G| = 27/32 R, T maps the ball into itself (on the axis of G, the point at
-  // R/3 behind the centre goes furthest: x + |G| (1 - x^2/R^2)^2 <= R exactly
+  // R/3 ahead of the centre goes furthest: x + |G| (1 - x^2/R^2)^2 <= R exactly
   // then); stronger fields, allowed only past the foldover bound, can push a
   // point out by up to |G|.
   double image_radius() const {

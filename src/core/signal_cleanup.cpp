@@ -9,15 +9,13 @@
 
 namespace deflect {
 
-// The handler may only read memory that no thread frees or moves under it, so
-// entries form a list that only grows (reachable from `head` for as long as
-// the process runs): a released entry is reused, never freed. A path is
-// copied in before its entry is marked live. As many entries exist as paths
-// were ever registered at once (an animation's frames wait together).
+// The handler may only read memory that no thread frees, moves or rewrites
+// under it, so entries form a list that only grows (reachable from `head` for
+// as long as the process runs) and are never reused: a path is copied in
+// before its entry is marked live, and a released entry only turns dead.
 struct detail::SignalCleanupEntry {
-  enum : int { kFree = 0, kFilling = 1, kLive = 2 };
-  std::atomic<int> state{kFilling};
-  std::size_t capacity = 0;
+  enum : int { kLive = 1, kDead = 2 };
+  std::atomic<int> state{kLive};
   char* path = nullptr;
   SignalCleanupEntry* next = nullptr;
 };
@@ -26,10 +24,13 @@ namespace {
 
 using Entry = detail::SignalCleanupEntry;
 std::atomic<Entry*> head{nullptr};
+// While outputs are being renamed into place (DeferredSignals), a signal only
+// records itself here; the last one to finish acts on it.
+std::atomic<int> renaming{0}, pending{0};
 static_assert(std::atomic<int>::is_always_lock_free && std::atomic<void*>::is_always_lock_free,
               "the signal handler needs lock-free atomics");
 
-extern "C" void remove_and_exit(int signal) {
+[[noreturn]] void remove_and_exit(int signal) {
   for (Entry* e = head.load(std::memory_order_acquire); e; e = e->next)
     if (e->state.load(std::memory_order_acquire) == Entry::kLive) ::unlink(e->path);
   static const char message[] = "deflect: interrupted; no output written\n";
@@ -37,37 +38,48 @@ extern "C" void remove_and_exit(int signal) {
   ::_exit(128 + signal);
 }
 
-}  // namespace
-
-RemovedOnSignal::RemovedOnSignal(const std::filesystem::path& path) : entry_(nullptr) {
-  const std::string& text = path.native();
-  for (Entry* e = head.load(std::memory_order_acquire); e && !entry_; e = e->next) {
-    int expected = Entry::kFree;
-    if (e->capacity > text.size() && e->state.compare_exchange_strong(expected, Entry::kFilling)) entry_ = e;
-  }
-  if (!entry_) {
-    entry_ = new Entry;
-    entry_->capacity = std::max<std::size_t>(256, text.size() + 1);
-    entry_->path = new char[entry_->capacity];
-    entry_->next = head.load(std::memory_order_relaxed);
-    std::memcpy(entry_->path, text.c_str(), text.size() + 1);
-    entry_->state.store(Entry::kLive, std::memory_order_release);
-    while (!head.compare_exchange_weak(entry_->next, entry_, std::memory_order_release)) {
-    }
+extern "C" void on_signal(int signal) {
+  if (renaming.load(std::memory_order_acquire) > 0) {
+    pending.store(signal, std::memory_order_release);
     return;
   }
-  std::memcpy(entry_->path, text.c_str(), text.size() + 1);
-  entry_->state.store(Entry::kLive, std::memory_order_release);
+  remove_and_exit(signal);
 }
 
-RemovedOnSignal::~RemovedOnSignal() { entry_->state.store(Entry::kFree, std::memory_order_release); }
+void install(int signal) {
+  struct sigaction old {};
+  // A signal the parent told us to ignore stays ignored: a shell starts
+  // `cmd &` with SIGINT ignored, so a Ctrl-C for the foreground job spares it.
+  if (sigaction(signal, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) return;
+  struct sigaction action {};
+  action.sa_handler = on_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(signal, &action, nullptr);
+}
+
+}  // namespace
+
+RemovedOnSignal::RemovedOnSignal(const std::filesystem::path& path) : entry_(new Entry) {
+  const std::string& text = path.native();
+  entry_->path = new char[text.size() + 1];
+  std::memcpy(entry_->path, text.c_str(), text.size() + 1);
+  entry_->next = head.load(std::memory_order_relaxed);
+  while (!head.compare_exchange_weak(entry_->next, entry_, std::memory_order_release)) {
+  }
+}
+
+RemovedOnSignal::~RemovedOnSignal() { entry_->state.store(Entry::kDead, std::memory_order_release); }
+
+DeferredSignals::DeferredSignals() { renaming.fetch_add(1, std::memory_order_acq_rel); }
+
+DeferredSignals::~DeferredSignals() {
+  if (renaming.fetch_sub(1, std::memory_order_acq_rel) == 1)
+    if (const int signal = pending.exchange(0, std::memory_order_acq_rel)) remove_and_exit(signal);
+}
 
 void install_cleanup_on_signal() {
-  struct sigaction action {};
-  action.sa_handler = remove_and_exit;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  install(SIGINT);
+  install(SIGTERM);
 }
 
 }  // namespace deflect

@@ -26,8 +26,21 @@ class RemovedOnSignal {
   detail::SignalCleanupEntry* entry_;
 };
 
+// While one lives, SIGINT and SIGTERM wait: around the renames that put
+// finished outputs in place (and move earlier files aside), which a signal
+// must not cut in half. When the last one ends, a signal that came meanwhile
+// takes effect (removing what is still temporary, exiting).
+class DeferredSignals {
+ public:
+  DeferredSignals();
+  ~DeferredSignals();
+  DeferredSignals(const DeferredSignals&) = delete;
+  DeferredSignals& operator=(const DeferredSignals&) = delete;
+};
+
 // Handlers for SIGINT and SIGTERM that remove every registered path, say so on
-// standard error and _exit(128 + signal).
+// standard error and _exit(128 + signal), as render's stop does. A signal the
+// process inherited as ignored stays ignored.
 void install_cleanup_on_signal();
 
 }  // namespace deflect

@@ -37,6 +37,7 @@ void TemporaryFile::discard() noexcept {
 
 void TemporaryFile::commit() {
   if (committed_) return;
+  const DeferredSignals renaming;
   // Without fsync a crash shortly after the rename can leave the target
   // empty on some file systems: the rename reached the disk, the data not.
   const int fd = ::open(temp_.c_str(), O_RDONLY | O_CLOEXEC);

@@ -249,7 +249,10 @@ bool MeshShape::inside(const Vec3& p) const {
   static const Vec3 kDirections[3] = {normalize(Vec3{{0.5381, 0.6729, 0.5077}}),
                                       normalize(Vec3{{-0.7433, 0.2281, 0.6289}}),
                                       normalize(Vec3{{0.1937, -0.8417, 0.5041}})};
-  const double step = 1e-6 * (1.0 + length(p) + length(bounds_.hi - bounds_.lo));
+  // Measured from the mesh's centre, as its BVH is: from the world's origin
+  // a step past each crossing would grow with the mesh's distance and skip
+  // the next crossing of a small mesh far out.
+  const double step = 1e-6 * (1.0 + length(p - origin_) + length(bounds_.hi - bounds_.lo));
   int votes = 0;
   for (const Vec3& d : kDirections) {
     int crossings = 0;

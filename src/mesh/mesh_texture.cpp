@@ -143,6 +143,7 @@ Texture read_texture_bytes(const void* data, std::size_t size, const std::string
   std::string name = (std::filesystem::temp_directory_path() / ("deflect-texture-XXXXXX." + ext)).string();
   const int fd = ::mkstemps(name.data(), static_cast<int>(ext.size() + 1));
   if (fd < 0) throw std::runtime_error("cannot create a temporary file for the embedded texture");
+  const RemovedOnSignal removed_on_signal(name);  // outlives `temp`: registered until the file is gone
   struct Removed {
     std::filesystem::path path;
     ~Removed() {
@@ -150,7 +151,6 @@ Texture read_texture_bytes(const void* data, std::size_t size, const std::string
       std::filesystem::remove(path, ec);
     }
   } temp{name};
-  const RemovedOnSignal removed_on_signal(temp.path);
   const auto* bytes = static_cast<const char*>(data);
   for (std::size_t done = 0; done < size;) {
     const ssize_t n = ::write(fd, bytes + done, size - done);

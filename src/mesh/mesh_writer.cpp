@@ -276,6 +276,7 @@ void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::fi
     file.flush();
     if (!file) throw LocatedError(fmt::format("{}: error: writing the mesh failed (disk full?)", out.string()));
   }
+  const DeferredSignals renaming;  // the sidecars and the mesh appear together
   for (auto& file : staged) file->commit();
   temp.commit();
 }

@@ -149,8 +149,10 @@ MtlColors read_mtl_colors(const std::vector<std::filesystem::path>& libraries) {
       const auto [keyword, after] = split_keyword(rest);
       std::string_view value = after;
       while (!value.empty() && is_blank(value.front())) value.remove_prefix(1);
-      if (keyword == "newmtl") current = std::string(value);
-      else if (keyword == "Kd" && !current.empty()) out.with_kd.insert(current);
+      // Any case, as assimp reads them ("kd", "NEWMTL").
+      const std::string word = ascii_lower(std::string(keyword));
+      if (word == "newmtl") current = std::string(value);
+      else if (word == "kd" && !current.empty()) out.with_kd.insert(current);
     }
   }
   return out;

@@ -17,8 +17,13 @@ void install_interrupt_handlers() {
   struct sigaction action {};
   action.sa_handler = record_signal;
   sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  for (const int signal : {SIGINT, SIGTERM}) {
+    // An ignored signal stays ignored (`cmd &` in a script: Ctrl-C is for the
+    // foreground job). The cleanup handler main() set is not "ignored".
+    struct sigaction old {};
+    if (sigaction(signal, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    sigaction(signal, &action, nullptr);
+  }
 }
 
 int interrupt_signal() { return received.load(std::memory_order_relaxed); }

@@ -69,7 +69,8 @@ std::optional<std::string> exr_header_problem(const std::filesystem::path& file)
       const long at = std::ftell(f.get());
       if (at < 0) return std::nullopt;
       const std::uintmax_t left = size - static_cast<std::uintmax_t>(at);
-      if (bytes > 0x7fffffffu || bytes > left)
+      if (bytes > 0x7fffffffu) return fmt::format("attribute '{}' ({}) claims {} bytes, 2 GiB or more", name, type, bytes);
+      if (bytes > left)
         return fmt::format("attribute '{}' ({}) claims {} bytes, but only {} follow", name, type, bytes, left);
       if (std::fseek(f.get(), static_cast<long>(bytes), SEEK_CUR) != 0) return std::nullopt;
     }

@@ -5,6 +5,7 @@
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
+#include <string>
 #include <vector>
 
 namespace deflect::warp {
@@ -91,6 +92,20 @@ bool read_info(Decode& d, HeaderInfo& h) {
   return true;
 }
 
+std::string utf8_from_latin1(const std::string& latin1) {
+  std::string out;
+  for (const char ch : latin1) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x80) {
+      out += ch;
+    } else {
+      out += static_cast<char>(0xc0 | (c >> 6));
+      out += static_cast<char>(0x80 | (c & 0x3f));
+    }
+  }
+  return out;
+}
+
 // Decodes every row; false on a libpng error.
 struct Rows {
   PixelBuffer* out;
@@ -157,10 +172,16 @@ bool read_png_header(const std::filesystem::path& path, ImageHeader& header) {
     if (h.icc) header.icc.assign(h.icc, h.icc + h.icc_length);
     header.srgb = h.srgb;
     header.gamma = h.gamma;
-    // libpng gives every kind of text chunk as NUL-ended strings (iTXt in UTF-8).
+    // libpng gives every kind of text chunk as NUL-ended strings: iTXt in
+    // UTF-8, tEXt and zTXt in Latin-1, which the writer's iTXt must not carry
+    // as it is.
     for (int k = 0; k < h.text_count; ++k)
-      if (h.text[k].key && carried_text_key(h.text[k].key))
-        header.text.emplace_back(h.text[k].key, h.text[k].text ? h.text[k].text : "");
+      if (h.text[k].key && carried_text_key(h.text[k].key)) {
+        const std::string value = h.text[k].text ? h.text[k].text : "";
+        header.text.emplace_back(h.text[k].key, h.text[k].compression < PNG_ITXT_COMPRESSION_NONE
+                                                    ? utf8_from_latin1(value)
+                                                    : value);
+      }
     if (h.density_unit >= 0) {
       header.density_x = h.density_x, header.density_y = h.density_y;
       header.density_per_metre = h.density_unit == PNG_RESOLUTION_METER;

@@ -62,6 +62,7 @@ void warp_frame(const PixelBuffer& in, PixelBuffer& out, RowProgress& in_ready, 
 // Targets that are not files are refused before anything moves.
 std::vector<std::filesystem::path> commit_all(std::vector<std::unique_ptr<FrameWriter>>& writers) {
   namespace fs = std::filesystem;
+  const DeferredSignals renaming;  // a signal must not leave targets moved aside
   for (const auto& w : writers) {
     std::error_code ec;
     const fs::file_status st = fs::symlink_status(w->target(), ec);

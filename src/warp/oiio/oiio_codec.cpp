@@ -99,11 +99,13 @@ class OiioSource final : public ImageSource {
         input_->read_scanlines(0, 0, spec_.y + y0, spec_.y + y1, spec_.z, 0, spec_.nchannels, oiio_type(type), data,
                                static_cast<OIIO::stride_t>(pixel_stride), static_cast<OIIO::stride_t>(row_stride));
     // A reader can succeed and still leave a message: libjpeg's "Premature
-    // end of JPEG file" (a cut file, its missing rows filled with grey) and
-    // "Corrupt JPEG data" are warnings to it. The rows are not the file's, so
-    // they fail the read like any other error.
+    // end of JPEG file" (a cut file, its missing rows filled with grey) is a
+    // warning to it. Those rows are not the file's, so that fails the read;
+    // other warnings (a camera's "extraneous bytes before marker") do not.
     const std::string message = input_->geterror();
-    if (read && message.empty()) return true;
+    const bool data_missing = message.find("Premature end") != std::string::npos ||
+                              message.find("premature end") != std::string::npos;
+    if (read && !data_missing) return true;  // other warnings ("extraneous bytes") decode every pixel
     error = one_line(message);
     return false;
   }
@@ -147,6 +149,11 @@ OIIO::ImageSpec output_spec(const SinkRequest& r, const OIIO::ImageSpec& in) {
     if (const OIIO::ParamValue* p = in.find_attribute(key)) {
       // OpenImageIO 2.4's JPEG writer asserts on empty strings (IPTC): skip them.
       if (p->type() == OIIO::TypeDesc::STRING && p->get_string().empty()) continue;
+      if (std::string(key) == "ImageDescription") {  // an earlier run's provenance is not this file's
+        if (const std::string kept = without_provenance(p->get_string()); !kept.empty())
+          spec.attribute(key, kept);
+        continue;
+      }
       spec.attribute(key, p->type(), p->data());
     }
   spec.attribute("oiio:UnassociatedAlpha", 1);  // the values are written as they were read
