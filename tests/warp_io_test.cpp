@@ -27,6 +27,9 @@ namespace {
 namespace fs = std::filesystem;
 using OIIO::TypeDesc;
 
+const Deflector2 kNoGravity{Vec2{{20, 15}}, Vec2{{0, 0}}, 12};
+const Deflector2 kPull{Vec2{{20, 15}}, Vec2{{4, -3}}, 12};
+
 class WarpIo : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -83,6 +86,16 @@ class WarpIo : public ::testing::Test {
     return names;
   }
 
+  // Warping dir_/input to dir_/output is refused with a message holding `fragment`.
+  void expect_refused(const std::string& input, const std::string& output, const std::string& fragment) const {
+    try {
+      (void)run_warp_job(job(dir_ / input, dir_ / output, {kPull}));
+      ADD_FAILURE() << input;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  }
+
   static WarpJob job(const fs::path& in, const fs::path& out, std::vector<Deflector2> ds) {
     WarpJob j;
     j.input = in;
@@ -94,8 +107,6 @@ class WarpIo : public ::testing::Test {
   fs::path dir_;
 };
 
-const Deflector2 kNoGravity{Vec2{{20, 15}}, Vec2{{0, 0}}, 12};
-const Deflector2 kPull{Vec2{{20, 15}}, Vec2{{4, -3}}, 12};
 
 TEST_F(WarpIo, ZeroGravityGivesTheInputBackBitForBit) {
   struct Case {
@@ -236,15 +247,8 @@ TEST_F(WarpIo, OversizedHeadersAreRefusedBeforeAllocating) {
   };
   std::ofstream(dir_ / "wide.png", std::ios::binary) << png_header(70000, 4);
   std::ofstream(dir_ / "big.png", std::ios::binary) << png_header(20000, 20000);
-  for (const auto& [name, fragment] : std::vector<std::pair<std::string, std::string>>{
-           {"wide.png", "each side must lie in 1..65536"}, {"big.png", "exceeds the limit of 268435456 pixels"}}) {
-    try {
-      (void)run_warp_job(job(dir_ / name, dir_ / "o.png", {kPull}));
-      ADD_FAILURE() << name;
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-    }
-  }
+  expect_refused("wide.png", "o.png", "each side must lie in 1..65536");
+  expect_refused("big.png", "o.png", "exceeds the limit of 268435456 pixels");
   EXPECT_FALSE(fs::exists(dir_ / "o.png"));
 }
 
@@ -263,17 +267,9 @@ TEST_F(WarpIo, ExrAttributesLargerThanTheFileAreRefusedBeforeOpenExrReadsThem) {
   std::ofstream(dir_ / "claims.exr", std::ios::binary) << claims;
   std::ofstream(dir_ / "cut.exr", std::ios::binary) << bytes.substr(0, type_end - 2);
   (void)run_warp_job(job(good, dir_ / "o.exr", {kPull}));  // the file as written reads
-  for (const auto& [name, fragment] : std::vector<std::pair<std::string, std::string>>{
-           {"claims.exr", "not a valid OpenEXR file: attribute '" + bytes.substr(8, name_end - 8)},
-           {"claims.exr", "claims 1694498816 bytes"},
-           {"cut.exr", "not a valid OpenEXR file: attribute"}}) {
-    try {
-      (void)run_warp_job(job(dir_ / name, dir_ / "x.exr", {kPull}));
-      ADD_FAILURE() << name;
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-    }
-  }
+  expect_refused("claims.exr", "x.exr", "not a valid OpenEXR file: attribute '" + bytes.substr(8, name_end - 8));
+  expect_refused("claims.exr", "x.exr", "claims 1694498816 bytes");
+  expect_refused("cut.exr", "x.exr", "not a valid OpenEXR file: attribute");
   EXPECT_FALSE(fs::exists(dir_ / "x.exr"));
 }
 
