@@ -40,19 +40,15 @@ bool read_name(std::FILE* f, std::size_t limit, std::string& out) {
 
 }  // namespace
 
-bool looks_like_exr(const std::filesystem::path& file) {
-  const File f(std::fopen(file.c_str(), "rb"));
-  unsigned char b[4];
-  return f && std::fread(b, 1, 4, f.get()) == 4 && std::equal(b, b + 4, kMagic);
-}
-
 std::optional<std::string> exr_header_problem(const std::filesystem::path& file) {
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(file, ec);
   const File f(std::fopen(file.c_str(), "rb"));
   if (ec || !f) return std::nullopt;  // the reader says why it cannot open it
-  std::uint32_t magic = 0, version = 0;
-  if (!read_u32(f.get(), magic) || !read_u32(f.get(), version)) return "the header ends before its version";
+  unsigned char magic[4];
+  if (std::fread(magic, 1, 4, f.get()) != 4 || !std::equal(magic, magic + 4, kMagic)) return std::nullopt;  // not EXR
+  std::uint32_t version = 0;
+  if (!read_u32(f.get(), version)) return "the header ends before its version";
   // Names are up to 31 bytes, or 255 with the long-names flag.
   const std::size_t limit = (version & kLongNames) ? 255 : 31;
   const bool parts = (version & kMultiPart) != 0;

@@ -9,10 +9,8 @@
 
 namespace deflect::warp {
 
-// Whether the file starts with OpenEXR's magic number.
-bool looks_like_exr(const std::filesystem::path& file);
-
-// What is wrong with the header's layout (an attribute larger than the rest
+// For a file that starts with OpenEXR's magic number (others: nothing), what
+// is wrong with the header's layout (an attribute larger than the rest
 // of the file, a name without its end, a header that never ends), or nothing.
 // Says nothing of the values: OpenEXR checks those.
 std::optional<std::string> exr_header_problem(const std::filesystem::path& file);

@@ -55,8 +55,7 @@ ImageReader::ImageReader(const std::filesystem::path& path, bool add_alpha, std:
   // A plain PNG is read without the module; anything else (and any PNG our
   // reader does not take) goes to OpenImageIO, whose words say what is wrong.
   if (!read_png_header(path, header_)) {
-    if (looks_like_exr(path))
-      if (const auto problem = exr_header_problem(path)) fail_file(path, "not a valid OpenEXR file: " + *problem);
+    if (const auto problem = exr_header_problem(path)) fail_file(path, "not a valid OpenEXR file: " + *problem);
     std::string error;
     source_ = image_codec().open(path.string(), error);
     if (!source_) fail_file(path, "cannot read the image (" + error + ")");
