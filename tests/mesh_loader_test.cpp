@@ -385,5 +385,49 @@ TEST_F(MeshLoader, GeneratedNormalsAreSmoothBelowTheCreaseAngleOnly) {
   EXPECT_NEAR(std::abs(ridge[2]), 1.0, 1e-3);  // the average of the two slopes: straight up
 }
 
+// glTF 2.0 (section 3.7.2.1): a primitive without NORMAL is shaded flat, a
+// primitive with it keeps its normals, in one file.
+TEST_F(MeshLoader, GltfPrimitivesWithoutNormalsAreFlat) {
+  // A shallow roof, 33 degrees across its ridge (x = 0): smoothing would blend the two halves.
+  const std::vector<Vec3> left = {{{-1, 0, 0}}, {{0, 0.3, 0}}, {{0, 0.3, -2}}, {{-1, 0, 0}}, {{0, 0.3, -2}}, {{-1, 0, -2}}};
+  const std::vector<Vec3> right = {{{0, 0.3, 0}}, {{1, 0, 0}}, {{1, 0, -2}}, {{0, 0.3, 0}}, {{1, 0, -2}}, {{0, 0.3, -2}}};
+  std::string bin;
+  const auto put = [&bin](const std::vector<Vec3>& points) {
+    for (const Vec3& p : points)
+      for (double c : p.v) {
+        const float f = static_cast<float>(c);
+        bin.append(reinterpret_cast<const char*>(&f), sizeof f);
+      }
+  };
+  put(left);
+  put(right);
+  put(std::vector<Vec3>(6, Vec3{{0, 1, 0}}));  // the right half's own normals: straight up, not its face's
+  write("roof.bin", bin);
+  const std::string head = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+    "buffers": [{"byteLength": 216, "uri": "roof.bin"}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 72}, {"buffer": 0, "byteOffset": 72, "byteLength": 72},
+                    {"buffer": 0, "byteOffset": 144, "byteLength": 72}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 6, "type": "VEC3", "min": [-1, 0, -2], "max": [0, 0.3, 0]},
+                  {"bufferView": 1, "componentType": 5126, "count": 6, "type": "VEC3", "min": [0, 0, -2], "max": [1, 0.3, 0]},
+                  {"bufferView": 2, "componentType": 5126, "count": 6, "type": "VEC3"}],)";
+  write("both.gltf", head + R"("meshes": [{"primitives": [{"attributes": {"POSITION": 0}},
+                                             {"attributes": {"POSITION": 1, "NORMAL": 2}}]}]})");
+  write("bare.gltf", head + R"("meshes": [{"primitives": [{"attributes": {"POSITION": 0}},
+                                             {"attributes": {"POSITION": 1}}]}]})");
+  const Vec3 left_face = normalize(Vec3{{-0.3, 1, 0}}), right_face = normalize(Vec3{{0.3, 1, 0}});
+  for (const char* file : {"both.gltf", "bare.gltf"}) {
+    SCOPED_TRACE(file);
+    const LoadedScene s = load(fmt::format(R"({{"type": "mesh", "file": "{}"}})", file));
+    const TriangleMesh& m = mesh_of(s).mesh();
+    ASSERT_EQ(m.triangles.size(), 4u);
+    for (const auto& tri : m.triangles) {
+      const bool on_left = m.positions[tri[0]][0] + m.positions[tri[1]][0] + m.positions[tri[2]][0] < 0;
+      const Vec3 expected = on_left || std::string(file) == "bare.gltf" ? (on_left ? left_face : right_face)
+                                                                       : Vec3{{0, 1, 0}};
+      for (std::uint32_t v : tri) EXPECT_NEAR(std::abs(dot(m.normals[v], expected)), 1.0, 1e-6) << on_left;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace deflect

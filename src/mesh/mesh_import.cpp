@@ -278,8 +278,12 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
   }
 
   const bool trust_normals = ext != ".stl";  // STL stores one normal per facet, not per vertex
+  // glTF 2.0 (section 3.7.2.1): a primitive without normals is shaded flat, whatever its
+  // neighbours have. Its vertices hold a zero normal until shade_flat gives its corners theirs.
+  const bool gltf = ext == ".gltf" || ext == ".glb";
+  std::vector<char> flat_triangles;  // glTF only: per triangle, whether its primitive has no normals
   TriangleMesh mesh;
-  bool all_normals = true;
+  bool all_normals = true, any_normals = false;
   // Not STL's: its facet attribute words are no colours assimp decodes
   // faithfully (it turns "use the object's colour" into black). OBJ's only
   // when every vertex has one.
@@ -303,8 +307,10 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
         throw MeshImportError(non_finite_vertex_message(name));
       mesh.positions.push_back(Vec3{{p.x, p.y, p.z}});
       if (in.HasNormals()) mesh.normals.push_back(Vec3{{in.mNormals[v].x, in.mNormals[v].y, in.mNormals[v].z}});
+      else if (gltf) mesh.normals.push_back(Vec3{});
     }
     all_normals = all_normals && in.HasNormals();
+    any_normals = any_normals || in.HasNormals();
     for (unsigned f = 0; f < in.mNumFaces; ++f) {
       const aiFace& face = in.mFaces[f];
       if (face.mNumIndices != 3) continue;
@@ -317,6 +323,7 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
         continue;
       }
       mesh.triangles.push_back(t);
+      if (gltf) flat_triangles.push_back(!in.HasNormals());
     }
   }
   if (mesh.triangles.empty()) {
@@ -326,9 +333,12 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
   }
 
   if (ext == ".off") scale_byte_colors(mesh);
-  if (!(trust_normals && all_normals && normalize_normals(mesh))) {
+  if (gltf && any_normals && !all_normals) shade_flat(mesh, flat_triangles);
+  const bool file_normals = trust_normals && (all_normals || (gltf && any_normals));
+  if (!(file_normals && normalize_normals(mesh))) {
     mesh.normals.clear();
-    generate_normals(mesh);  // which merges corners only where their normals and colours agree
+    // which merges corners only where their normals and colours agree; 0 degrees: flat
+    generate_normals(mesh, gltf && !any_normals ? 0.0 : kCreaseAngleDegrees);
   } else if (colors_skip_join) {
     join_identical_vertices(mesh);
   }

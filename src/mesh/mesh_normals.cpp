@@ -33,6 +33,37 @@ bool normalize_normals(TriangleMesh& mesh) {
   return true;
 }
 
+void shade_flat(TriangleMesh& mesh, const std::vector<char>& flat) {
+  TriangleMesh out;
+  out.textures = mesh.textures;
+  out.triangles.reserve(mesh.triangles.size());
+  constexpr std::uint32_t kUnset = ~std::uint32_t{0};
+  std::vector<std::uint32_t> kept(mesh.positions.size(), kUnset);
+  const auto copy = [&](std::uint32_t v, const Vec3& normal) {
+    out.positions.push_back(mesh.positions[v]);
+    out.normals.push_back(normal);
+    if (mesh.has_colors()) out.colors.push_back(mesh.colors[v]);
+    if (mesh.has_textures()) out.texcoords.push_back(mesh.texcoords[v]);
+    return static_cast<std::uint32_t>(out.positions.size() - 1);
+  };
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    std::array<std::uint32_t, 3> next{};
+    if (flat[t]) {
+      const Vec3 n = normalize(cross(mesh.positions[tri[1]] - mesh.positions[tri[0]],
+                                     mesh.positions[tri[2]] - mesh.positions[tri[0]]));
+      for (int k = 0; k < 3; ++k) next[k] = copy(tri[k], n);
+    } else {
+      for (int k = 0; k < 3; ++k) {
+        if (kept[tri[k]] == kUnset) kept[tri[k]] = copy(tri[k], mesh.normals[tri[k]]);
+        next[k] = kept[tri[k]];
+      }
+    }
+    out.triangles.push_back(next);
+  }
+  mesh = std::move(out);
+}
+
 void generate_normals(TriangleMesh& mesh, double crease_degrees) {
   const std::size_t nt = mesh.triangles.size();
   std::vector<Vec3> face(nt);

@@ -15,6 +15,12 @@ inline constexpr double kCreaseAngleDegrees = 60.0;
 // position that end up with different normals get vertices of their own.
 void generate_normals(TriangleMesh& mesh, double crease_degrees = kCreaseAngleDegrees);
 
+// Gives each corner of the triangles marked in `flat` a vertex of its own
+// with the triangle's face normal (glTF's rule for a primitive without
+// normals); the other triangles keep their vertices and normals. Vertices no
+// triangle uses are dropped.
+void shade_flat(TriangleMesh& mesh, const std::vector<char>& flat);
+
 // Whether every normal is finite and non-zero (then they are normalised in place).
 bool normalize_normals(TriangleMesh& mesh);
 
