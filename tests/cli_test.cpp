@@ -149,7 +149,13 @@ TEST_F(Cli, BadUsageExitsTwoAndWritesNothing) {
   EXPECT_NE(set.err.find("--set: expected PATH=JSON (no '=')"), std::string::npos) << set.err;
   const Result width = run("render " + scene.string() + " -o x.png --width -3");
   EXPECT_EQ(width.code, 2);
-  EXPECT_NE(width.err.find("--width: must be greater than 0, got -3"), std::string::npos) << width.err;
+  EXPECT_NE(width.err.find("--width: must be from 1 to 65536, got -3"), std::string::npos) << width.err;
+  // Past the scene file's limits: a usage error about the option, not about the scene.
+  for (const char* option : {"--width", "--height", "--spp"}) {
+    const Result big = run("render " + scene.string() + " -o x.png " + option + " 70000");
+    EXPECT_EQ(big.code, 2) << option;
+    EXPECT_NE(big.err.find(std::string(option) + ": must be from 1 to 65536, got 70000"), std::string::npos) << big.err;
+  }
   const Result threads = run("render " + scene.string() + " -o x.png --threads many");
   EXPECT_EQ(threads.code, 2);
   EXPECT_NE(threads.err.find("--threads: 'many' is not a number"), std::string::npos) << threads.err;

@@ -10,6 +10,7 @@
 #include "core/utf8.h"
 #include "render/interrupt.h"
 #include "scene/json/input_error.h"
+#include "scene/scene_limits.h"
 
 namespace deflect::cli {
 
@@ -146,6 +147,20 @@ const CLI::Validator& positive_number() {
 const CLI::Validator& thread_count() {
   static const CLI::Validator check =
       number_check([](double v) { return v >= 1 && v <= kMaxThreads; }, "from 1 to 1024", "1..1024");
+  return check;
+}
+
+static_assert(kMaxFilmSide == 65536 && kMaxSpp == 65536, "the messages below say 65536");
+
+const CLI::Validator& film_side() {
+  static const CLI::Validator check =
+      number_check([](double v) { return v >= 1 && v <= kMaxFilmSide; }, "from 1 to 65536", "1..65536");
+  return check;
+}
+
+const CLI::Validator& spp_count() {
+  static const CLI::Validator check =
+      number_check([](double v) { return v >= 1 && v <= kMaxSpp; }, "from 1 to 65536", "1..65536");
   return check;
 }
 

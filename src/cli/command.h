@@ -49,6 +49,9 @@ const CLI::Validator& non_negative_number();
 // --threads: 1 to kMaxThreads (TBB's arena crashed at some 70,000).
 inline constexpr int kMaxThreads = 1024;
 const CLI::Validator& thread_count();
+// --width, --height: 1 to kMaxFilmSide; --spp: 1 to kMaxSpp (the scene file's limits).
+const CLI::Validator& film_side();
+const CLI::Validator& spp_count();
 
 // Options every scene-reading command shares.
 struct SceneArgs {
