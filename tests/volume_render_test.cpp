@@ -243,7 +243,19 @@ TEST(VolumeDeflection, ConstantVolumeIsInvariantUnderDeflection) {
   const Image deflected = render(scene, {});
   EXPECT_GT(coverage(straight), 0.2);
   EXPECT_GE(psnr(deflected, straight), 55.0);  // about 48 dB without the correction
-  if (std::getenv("VOLUME_TEST_DUMP")) std::printf("constant %.2f\n", psnr(deflected, straight));
+  // Fields pushing along the view, so chords stretch and squeeze the ray
+  // against the volume's space most: each sample must stand for the t between
+  // its neighbours (the chords' slopes alone left a sample's worth of error
+  // where chords are short, 12% of the optical depth at step 0.5).
+  scene.field = DeflectorField({{{{0.0, 0.0, 0.2}}, {{0.0, 0.0, 0.3}}, 0.5}, {{{0.2, 0.1, -0.2}}, {{0.0, 0.0, -0.25}}, 0.45}});
+  const Image along = render(scene, {});
+  double worst = 0;
+  for (std::size_t k = 3; k < along.rgba.size(); k += 4) worst = std::max(worst, static_cast<double>(std::abs(along.rgba[k] - straight.rgba[k])));
+  EXPECT_LT(worst, 5e-3);  // what is left: where the lattice meets the box
+  EXPECT_GE(psnr(along, straight), 70.0);  // 65 dB with the chords' slopes
+  if (std::getenv("VOLUME_TEST_DUMP"))
+    std::printf("constant %.2f, along the view %.2f (alpha off by %.4f at most)\n", psnr(deflected, straight),
+                psnr(along, straight), worst);
 }
 
 }  // namespace

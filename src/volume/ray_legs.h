@@ -27,6 +27,14 @@ struct RayLegStats {
   bool truncated = false;  // a curved part ran out of flattening pieces
 };
 
+// The sight-ray length that a sample at arc length `s` on legs[j] stands
+// for: the t that its cell of the lattice, [s - h/2, s + h/2] in arc length,
+// covers along the chain (deflectors.md: the length between one sample and
+// the next). The cells tile the chain, so the lengths of a ray's samples add
+// up to the t it runs through, however short its chords are against h.
+// Beyond the chain's ends the end legs' rates go on.
+double ray_length_of_cell(const std::vector<RayLeg>& legs, std::size_t j, double s, double h);
+
 // The legs of `ray` (unit direction) over [0, t_end). Curved parts are
 // flattened within `tolerance`, at most `max_pieces` chords for the whole ray.
 // `straight`: the caller knows the ray crosses no deflector's ball (a tile the

@@ -68,6 +68,17 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
   float r = 0, g = 0, b = 0, a = 0;
   const CellMask::View mask = volume.cell_mask().view();
   const bool skip_empty = volume.settings().skip_empty;
+  const double h = volume.world_step();
+  const bool chained = legs.size() > 1;  // one leg: every sample stands for one step
+  // The sight-ray length a sample stands for, over h: the leg's dt/ds while
+  // its cell of the lattice lies on one leg, else what the cell covers along
+  // the chain (a chord shorter than h, or a straight leg's end beside one).
+  const auto length_over_step = [&](const RayLeg& leg, double t) {
+    const double rate = leg.curved ? (leg.t1 - leg.t0) / leg.length : 1.0;
+    const double u = rate > 0 ? (t - leg.t0) / rate : 0.0;  // arc length into the leg
+    if (u >= 0.5 * h && u + 0.5 * h <= leg.length) return rate;
+    return ray_length_of_cell(legs, static_cast<std::size_t>(&leg - legs.data()), leg.s0 + u, h) / h;
+  };
   constexpr int kSize = SampleBatch::kSize;
   // Two passes over a batch of samples in cells that can show: (1) their
   // values and transfer entries, keeping those of non-zero opacity (the list
@@ -134,10 +145,12 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
       for (int l = 0; l < m; ++l) {
         const int q = shown[c0 + l], i = entry[c0 + l];
         const RayLeg& leg = *s.leg[q];
-        // A sample standing for a ray-space length other than one step.
-        const float alpha = leg.curved
-                                ? -std::expm1(-table.optical_depth(i) * static_cast<float>((leg.t1 - leg.t0) / leg.length))
-                                : table.entry(i).alpha;
+        // A sample standing for a ray-space length other than one step (paper, 4.3).
+        float alpha = table.entry(i).alpha;
+        if (leg.curved || chained) {
+          const double ratio = length_over_step(leg, s.t[q]);
+          if (leg.curved || ratio != 1.0) alpha = -std::expm1(-table.optical_depth(i) * static_cast<float>(ratio));
+        }
         if (a == 0) out.t_first = s.t[q];
         const float w = (1.0f - a) * alpha;
         r += w * cr[l], g += w * cg[l], b += w * cb[l];
