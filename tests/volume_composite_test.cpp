@@ -67,5 +67,41 @@ TEST(VolumeComposite, SurfaceEndsTheIntegrationAndAlphaIsTheOpacity) {
   EXPECT_FLOAT_EQ(px(full, 0, 0)[0], 0.5f);
 }
 
+// An iso-surface a fraction of a step in front of a surface still shows: the
+// stretch from the last sample to the surface hit is searched too.
+TEST(VolumeComposite, IsoSurfaceJustInFrontOfASurfaceShows) {
+  // Values rising with z, over z in [-1, 1]; the box's face is at z = 0.
+  const int n = 21;
+  std::vector<float> ramp(static_cast<std::size_t>(n * n * n));
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) ramp[static_cast<std::size_t>((k * n + j) * n + i)] = static_cast<float>(-1 + k * kVoxel);
+  Affine3 a;
+  for (int k = 0; k < 3; ++k) a.linear(k, k) = kVoxel;
+  a.offset = {{-1, -1, -1}};
+  for (const double eye : {5.0, 5.013, 5.031}) {       // three phases of the sample lattice against the face
+    for (const double iso : {0.004, 0.02, 0.045, -0.02}) {  // z of the iso-surface; the last one is behind the face
+      SCOPED_TRACE(::testing::Message() << "eye " << eye << ", iso at z = " << iso);
+      Scene scene = scene_with(-1.0, true);
+      scene.camera.position = {{0, 0, eye}};
+      VolumeSettings v;
+      v.mode = VolumeMode::Iso;
+      v.iso_value = iso;
+      v.transfer = TransferFunction({{-1.0, {{0, 0, 1}}}, {1.0, {{0, 0, 1}}}}, {{-1.0, 1.0}, {1.0, 1.0}});
+      scene.volumes = {};
+      scene.volumes.emplace_back(std::make_shared<const VolumeGrid>(GridSize{n, n, n}, ramp, a), v);
+      const auto centre = render(scene, {}).pixel(15, 15);
+      // What it must show: the iso-surface alone, or (behind the face) the box alone.
+      Scene alone = scene_with(-1.0, iso < 0);
+      alone.camera = scene.camera;
+      if (iso < 0) alone.volumes = {};
+      else alone.volumes = std::move(scene.volumes);
+      const auto expected = render(alone, {}).pixel(15, 15);
+      EXPECT_FLOAT_EQ(centre[3], 1.0f);
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(centre[c], expected[c], 1e-5) << c;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace deflect

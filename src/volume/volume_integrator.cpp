@@ -204,60 +204,69 @@ VolumeLayer integrate_iso(const Scene& scene, const SceneVolume& volume, const s
   int side = -1;  // unknown; then 0 below the iso-value, 1 at or above
   double t_prev = 0, t_hit = 0;
   bool found = false, curved = false;  // curved: whether to carry the gradient through J^T
+  // Whether the curve crosses the iso-value between sight-ray parameters lo
+  // and hi (samples on different sides: `now` is hi's), not past `limit`; if
+  // so, t_hit is where.
+  const auto crossing = [&](double lo, double hi, int now, double limit) {
+    // Illinois regula falsi on f(t) = V(q(t)) - iso between the samples.
+    const auto f = [&](double t) { return grid.sample(index_point(t)) - iso; };
+    double f_lo = f(lo), f_hi = f(hi);
+    // On a curved leg the samples lie on its chords, and the curve may
+    // cross the iso-value a little before or after them: move the
+    // bracket a sample spacing at a time until the curve's own values
+    // straddle it. If they never do, the chords crossed where the curve
+    // does not: march on.
+    const double spacing = hi - lo;
+    for (int k = 0; k < 4 && (f_lo >= 0) == (f_hi >= 0); ++k) {
+      if ((f_lo >= 0) == (now == 1)) {  // the curve is past the iso-value already at lo
+        hi = lo, f_hi = f_lo;
+        lo = std::max(0.0, lo - spacing), f_lo = f(lo);
+      } else if (hi < limit) {  // not yet at hi
+        lo = hi, f_lo = f_hi;
+        hi = std::min(hi + spacing, limit), f_hi = f(hi);
+      }
+    }
+    if ((f_lo >= 0) == (f_hi >= 0)) return false;
+    int last = 0;
+    for (int it = 0; it < 40 && hi - lo > 1e-7 * (1.0 + hi); ++it) {
+      const double m = f_lo == f_hi ? 0.5 * (lo + hi) : (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+      const double mid = m > lo && m < hi ? m : 0.5 * (lo + hi);
+      const double f_mid = f(mid);
+      if ((f_mid >= 0) == (f_lo >= 0)) {
+        lo = mid, f_lo = f_mid;
+        if (last == -1) f_hi *= 0.5;
+        last = -1;
+      } else {
+        hi = mid, f_hi = f_mid;
+        if (last == 1) f_lo *= 0.5;
+        last = 1;
+      }
+    }
+    t_hit = 0.5 * (lo + hi);
+    found = true;
+    curved = !scene.field.empty();  // J is the identity outside the fields
+    return true;
+  };
+  const double t_end = legs.empty() ? 0.0 : legs.back().t1;  // a surface's hit, or infinity
   march_volume(
       volume, volume.region(), legs, ray,
       [&](std::size_t brick) { return side == 0 ? bricks.max(brick) < iso : side == 1 && bricks.min(brick) >= iso; },
       [&](const MarchSample& s) __attribute__((always_inline)) {
         const int now = grid.sample(s.x, s.y, s.z) >= iso ? 1 : 0;
-        if (side >= 0 && now != side) {
-          // Illinois regula falsi on f(t) = V(q(t)) - iso between the samples.
-          const auto f = [&](double t) { return grid.sample(index_point(t)) - iso; };
-          double lo = t_prev, hi = s.t;
-          double f_lo = f(lo), f_hi = f(hi);
-          // On a curved leg the samples lie on its chords, and the curve may
-          // cross the iso-value a little before or after them: move the
-          // bracket a sample spacing at a time until the curve's own values
-          // straddle it. If they never do, the chords crossed where the curve
-          // does not: march on.
-          const double spacing = hi - lo;
-          for (int k = 0; k < 4 && (f_lo >= 0) == (f_hi >= 0); ++k) {
-            if ((f_lo >= 0) == (now == 1)) {  // the curve is past the iso-value already at lo
-              hi = lo, f_hi = f_lo;
-              lo = std::max(0.0, lo - spacing), f_lo = f(lo);
-            } else {  // not yet at hi
-              lo = hi, f_lo = f_hi;
-              hi += spacing, f_hi = f(hi);
-            }
-          }
-          if ((f_lo >= 0) == (f_hi >= 0)) {
-            side = now;
-            t_prev = s.t;
-            return true;
-          }
-          int last = 0;
-          for (int it = 0; it < 40 && hi - lo > 1e-7 * (1.0 + hi); ++it) {
-            const double m = f_lo == f_hi ? 0.5 * (lo + hi) : (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-            const double mid = m > lo && m < hi ? m : 0.5 * (lo + hi);
-            const double f_mid = f(mid);
-            if ((f_mid >= 0) == (f_lo >= 0)) {
-              lo = mid, f_lo = f_mid;
-              if (last == -1) f_hi *= 0.5;
-              last = -1;
-            } else {
-              hi = mid, f_hi = f_mid;
-              if (last == 1) f_lo *= 0.5;
-              last = 1;
-            }
-          }
-          t_hit = 0.5 * (lo + hi);
-          found = true;
-          curved = !scene.field.empty();  // J is the identity outside the fields
-          return false;
-        }
+        if (side >= 0 && now != side && crossing(t_prev, s.t, now, t_end)) return false;
         side = now;
         t_prev = s.t;
         return true;
       });
+  // A surface inside the volume ends the march: the iso-surface may lie
+  // between the last sample and it, in front of the surface.
+  if (!found && side >= 0 && std::isfinite(t_end) && t_end > t_prev) {
+    const Vec3 p = grid.world_to_index().apply(scene.field.transform(ray.at(t_end)));
+    const bool inside = p[0] >= 0 && p[1] >= 0 && p[2] >= 0 && p[0] <= extent[0] && p[1] <= extent[1] &&
+                        p[2] <= extent[2];
+    const int now = inside && grid.sample(p) >= iso ? 1 : 0;
+    if (inside && now != side) crossing(t_prev, t_end, now, t_end);
+  }
   VolumeLayer out;
   if (!found) return out;
   const Vec3 albedo = volume.settings().transfer.color(iso);
