@@ -92,7 +92,8 @@ void BM_MeshStraightRawEmbree(benchmark::State& state) {
   // measured from there too, before timing (a plain Embree user's scene would
   // be in world coordinates, so the shift is ours, not theirs).
   std::vector<Ray> rays = c.rays;
-  for (Ray& ray : rays) ray.origin = ray.origin - large_mesh_shape().embree_origin();
+  const MeshShape::BvhFrame& frame = large_mesh_shape().embree_frame();
+  for (Ray& ray : rays) ray = {(ray.origin - frame.origin) * frame.scale, ray.direction * frame.scale};
   std::size_t hits = 0;
   for (auto _ : state)
     for (const Ray& ray : rays) {

@@ -259,6 +259,30 @@ TEST(MeshIntersect, MeshesFarFromTheOriginKeepTheirShape) {
   }
 }
 
+// Meshes too big for Embree's float triangle test (it multiplies three
+// lengths: a quad 2e13 across overflowed, hit at t = infinity) are traced in a
+// frame scaled down by a power of two, and hit where they are.
+TEST(MeshIntersect, HugeMeshesAreHitWhereTheyAre) {
+  for (const double size : {1e6, 2e13, 1e16, 1e18}) {
+    SCOPED_TRACE(size);
+    const double z = -0.1 * size;
+    TriangleMesh quad;
+    quad.positions = {{{-size, -size, z}}, {{size, -size, z}}, {{size, size, z}}, {{-size, size, z}}};
+    quad.normals.assign(4, Vec3{{0, 0, 1}});
+    quad.triangles = {{0, 1, 2}, {0, 2, 3}};
+    const MeshShape shape(quad);
+    for (const double x : {0.0, 0.3, -0.7}) {
+      const Ray ray{{{x * size, 0.2 * size, 5}}, {{0, 0, -1}}};
+      const auto hit = shape.intersect(ray, {0.0, std::numeric_limits<double>::infinity()});
+      ASSERT_TRUE(hit.has_value()) << x;
+      EXPECT_NEAR(*hit, 5 - z, 1e-6 * (5 - z)) << x;
+      EXPECT_TRUE(shape.occludes(ray, {0.0, std::numeric_limits<double>::infinity()}));
+      EXPECT_FALSE(shape.intersect({{{1.5 * size, 0, 5}}, {{0, 0, -1}}}, {0.0, std::numeric_limits<double>::infinity()}));
+    }
+    EXPECT_NEAR(shape.signed_distance({{0.1 * size, 0.2 * size, z + 0.3 * size}}), 0.3 * size, 1e-6 * size);
+  }
+}
+
 TEST(MeshIntersect, InsideAndSignedDistanceOfAClosedMesh) {
   const MeshShape sphere(icosphere({{0, 0, 0}}, 1.0, 3));
   EXPECT_TRUE(sphere.inside({{0.1, 0.2, -0.3}}));

@@ -23,16 +23,17 @@ float to_float(double x) { return x >= FLT_MAX ? kInf : static_cast<float>(x); }
 // way: rounding them to float must not open a gap between consecutive pieces
 // of a curved ray; hits are clamped back into the double range afterwards.
 // (A multiply rather than std::nextafter: this runs for every query.)
-// `shift`: where the BVH's float vertices have their origin (MeshShape::origin_).
-void fill_ray(RTCRay& r, const Ray& ray, Interval range, const Vec3& shift) {
+// `frame`: how the BVH's float vertices are placed (MeshShape::BvhFrame). The
+// direction is scaled with the positions, so t means what it meant.
+void fill_ray(RTCRay& r, const Ray& ray, Interval range, const MeshShape::BvhFrame& frame) {
   constexpr float kWiden = 0x1.0p-22f;  // two float steps, relative
   const float lo = to_float(range.lo), hi = to_float(range.hi);
-  r.org_x = static_cast<float>(ray.origin[0] - shift[0]);
-  r.org_y = static_cast<float>(ray.origin[1] - shift[1]);
-  r.org_z = static_cast<float>(ray.origin[2] - shift[2]);
-  r.dir_x = static_cast<float>(ray.direction[0]);
-  r.dir_y = static_cast<float>(ray.direction[1]);
-  r.dir_z = static_cast<float>(ray.direction[2]);
+  r.org_x = static_cast<float>((ray.origin[0] - frame.origin[0]) * frame.scale);
+  r.org_y = static_cast<float>((ray.origin[1] - frame.origin[1]) * frame.scale);
+  r.org_z = static_cast<float>((ray.origin[2] - frame.origin[2]) * frame.scale);
+  r.dir_x = static_cast<float>(ray.direction[0] * frame.scale);
+  r.dir_y = static_cast<float>(ray.direction[1] * frame.scale);
+  r.dir_z = static_cast<float>(ray.direction[2] * frame.scale);
   r.tnear = lo > 0.0f ? lo - lo * kWiden : 0.0f;  // Embree wants tnear >= 0
   r.tfar = hi + std::abs(hi) * kWiden + FLT_MIN;  // infinity stays infinity
   r.time = 0.0f;
@@ -41,8 +42,8 @@ void fill_ray(RTCRay& r, const Ray& ray, Interval range, const Vec3& shift) {
   r.flags = 0;
 }
 
-void fill_ray(RTCRayHit& rh, const Ray& ray, Interval range, const Vec3& shift) {
-  fill_ray(rh.ray, ray, range, shift);
+void fill_ray(RTCRayHit& rh, const Ray& ray, Interval range, const MeshShape::BvhFrame& frame) {
+  fill_ray(rh.ray, ray, range, frame);
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
 }
@@ -50,6 +51,7 @@ void fill_ray(RTCRayHit& rh, const Ray& ray, Interval range, const Vec3& shift) 
 struct ClosestSearch {
   const TriangleMesh* mesh;
   Vec3 p;
+  double scale;  // the BVH's units per scene unit, for the query radius
   std::uint32_t triangle = 0;
   double u = 0, v = 0, distance = std::numeric_limits<double>::infinity();
 };
@@ -63,7 +65,7 @@ bool closest_callback(RTCPointQueryFunctionArguments* args) {
   const double d = length(c.point - s.p);
   if (!(d < s.distance)) return false;
   s.triangle = args->primID, s.u = c.u, s.v = c.v, s.distance = d;
-  args->query->radius = std::nextafter(static_cast<float>(d), kInf);
+  args->query->radius = std::nextafter(static_cast<float>(d * s.scale), kInf);
   return true;
 }
 
@@ -100,7 +102,14 @@ MeshShape::MeshShape(TriangleMesh mesh) : mesh_(std::move(mesh)) {
   // Float vertices relative to the mesh's centre: their rounding then scales
   // with the mesh's size, not with its distance from the world's origin (a
   // unit quad moved to x = 1e7, where floats are 1 apart, lost its shape).
-  origin_ = (bounds_.lo + bounds_.hi) * 0.5;
+  frame_.origin = (bounds_.lo + bounds_.hi) * 0.5;
+  // And scaled down, by a power of two (exact), when the mesh is more than
+  // about 1e9 across: Embree's triangle test multiplies three lengths in
+  // float, which overflowed for a quad 2e13 across (hits at t = infinity,
+  // then an assertion inside Embree). Meshes of ordinary sizes keep scale 1.
+  const Vec3 size = bounds_.hi - bounds_.lo;
+  const double half = 0.5 * std::max({size[0], size[1], size[2]});
+  while (half * frame_.scale > 0x1.0p30) frame_.scale *= 0.5;
   // The BVH holds float vertices, a rounding error away from the doubles.
   const Vec3 pad = splat<3>(1e-6 * (1.0 + length(bounds_.hi - bounds_.lo) +
                                     std::max(length(bounds_.lo), length(bounds_.hi))));
@@ -118,7 +127,8 @@ MeshShape::MeshShape(TriangleMesh mesh) : mesh_(std::move(mesh)) {
     throw std::runtime_error("Embree could not allocate the mesh buffers");
   }
   for (std::size_t i = 0; i < mesh_.positions.size(); ++i)
-    for (int k = 0; k < 3; ++k) vertices[3 * i + k] = static_cast<float>(mesh_.positions[i][k] - origin_[k]);
+    for (int k = 0; k < 3; ++k)
+      vertices[3 * i + k] = static_cast<float>((mesh_.positions[i][k] - frame_.origin[k]) * frame_.scale);
   for (std::size_t i = 0; i < mesh_.triangles.size(); ++i)
     for (int k = 0; k < 3; ++k) indices[3 * i + k] = mesh_.triangles[i][k];
   rtcCommitGeometry(geometry);
@@ -171,7 +181,7 @@ bool MeshShape::occludes_segment(const Vec3& a, const Vec3& b, Interval fraction
 bool MeshShape::occludes(const Ray& ray, Interval range) const {
   if (range.empty()) return false;
   RTCRay r;
-  fill_ray(r, ray, range, origin_);
+  fill_ray(r, ray, range, frame_);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   rtcOccluded1(scene_, &context, &r);
@@ -181,11 +191,12 @@ bool MeshShape::occludes(const Ray& ray, Interval range) const {
 std::optional<ShapeHit> MeshShape::intersect_hit(const Ray& ray, Interval range) const {
   if (range.empty()) return std::nullopt;
   RTCRayHit rh;
-  fill_ray(rh, ray, range, origin_);
+  fill_ray(rh, ray, range, frame_);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   rtcIntersect1(scene_, &context, &rh);
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  // (A hit beyond float range would be an overflow inside Embree's test, not a surface.)
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID || !(rh.ray.tfar < kInf)) return std::nullopt;
   return ShapeHit{std::clamp(static_cast<double>(rh.ray.tfar), range.lo, range.hi), {rh.hit.primID, rh.hit.u, rh.hit.v}};
 }
 
@@ -199,11 +210,11 @@ Vec3 MeshShape::interpolated_normal(std::uint32_t triangle, double u, double v) 
 }
 
 MeshShape::Closest MeshShape::closest(const Vec3& p) const {
-  ClosestSearch search{&mesh_, p};
+  ClosestSearch search{&mesh_, p, frame_.scale};
   RTCPointQuery query;
-  query.x = static_cast<float>(p[0] - origin_[0]);
-  query.y = static_cast<float>(p[1] - origin_[1]);
-  query.z = static_cast<float>(p[2] - origin_[2]);
+  query.x = static_cast<float>((p[0] - frame_.origin[0]) * frame_.scale);
+  query.y = static_cast<float>((p[1] - frame_.origin[1]) * frame_.scale);
+  query.z = static_cast<float>((p[2] - frame_.origin[2]) * frame_.scale);
   query.time = 0.0f;
   query.radius = kInf;
   RTCPointQueryContext context;
@@ -252,7 +263,7 @@ bool MeshShape::inside(const Vec3& p) const {
   // Measured from the mesh's centre, as its BVH is: from the world's origin
   // a step past each crossing would grow with the mesh's distance and skip
   // the next crossing of a small mesh far out.
-  const double step = 1e-6 * (1.0 + length(p - origin_) + length(bounds_.hi - bounds_.lo));
+  const double step = 1e-6 * (1.0 + length(p - frame_.origin) + length(bounds_.hi - bounds_.lo));
   int votes = 0;
   for (const Vec3& d : kDirections) {
     int crossings = 0;

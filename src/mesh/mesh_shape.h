@@ -60,10 +60,17 @@ class MeshShape final : public Shape {
   bool has_inside() const override;
 
   const TriangleMesh& mesh() const { return mesh_; }
-  // The committed Embree scene, for benchmarks that call Embree directly. Its
-  // vertices are the mesh's less embree_origin() (the mesh's centre).
+  // Where the BVH's float vertices are: (p - origin) * scale for the mesh's
+  // p, origin its centre (float rounding then scales with the mesh's size,
+  // not its distance from the world's origin) and scale a power of two, 1
+  // unless the mesh is more than about 1e9 across.
+  struct BvhFrame {
+    Vec3 origin;
+    double scale = 1;
+  };
+  // The committed Embree scene, for benchmarks that call Embree directly, and its frame.
   RTCScene embree_scene() const { return scene_; }
-  const Vec3& embree_origin() const { return origin_; }
+  const BvhFrame& embree_frame() const { return frame_; }
 
  private:
   struct Closest {
@@ -75,7 +82,7 @@ class MeshShape final : public Shape {
 
   TriangleMesh mesh_;
   Bounds bounds_;
-  Vec3 origin_;  // where the BVH's float vertices are measured from
+  BvhFrame frame_;
   RTCScene scene_ = nullptr;
   mutable std::once_flag closed_once_;
   mutable bool closed_ = false;
