@@ -291,7 +291,7 @@ TEST_F(Cli, TransformPrintsTheCompositeAndItsInverse) {
   EXPECT_NE(bad.err.find("<stdin>:2:1: error"), std::string::npos) << bad.err;
 }
 
-// Shell text that waits until process $pid catches SIGTERM (bit 15 of SigCgt
+// Shell text that waits until process $pid catches SIGTERM (bit 15 of SigCgt; SIGHUP's handler goes in first
 // in /proc): on a loaded machine, loading the binary's libraries alone can take
 // longer than a fixed sleep, and a signal sent before then would just kill it.
 const std::string kWaitForHandler =
@@ -305,7 +305,7 @@ TEST_F(Cli, InterruptStopsQuicklyAndWritesNothing) {
     "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}],
     "deflectors": [{"center": [1, 0, 0], "gravity": [-0.5, 0, 0], "radius": 0.8}]})");
   const fs::path out = write("keep.png", "previous image");
-  for (const auto& [signal, code] : {std::pair{"TERM", 143}}) {
+  for (const auto& [signal, code] : {std::pair{"TERM", 143}, std::pair{"HUP", 129}}) {
     const std::string script = std::string(DEFLECT_BINARY) + " render " + scene.string() + " -o " + out.string() +
                                " -q & pid=$!; " + kWaitForHandler + "sleep 1; start=$(date +%s%N); kill -" + signal +
                                " $pid; wait $pid; echo $? $(( ($(date +%s%N) - start) / 1000000 ))";

@@ -234,19 +234,23 @@ TEST_F(WarpCli, AnInterruptedAnimationLeavesNoTemporaryFile) {
   }
   const std::string warp = std::string(DEFLECT_BINARY) +
                            " warp big.ppm -o anim.png --frames 400 --filter aa --deflector 700,700,200,0,600 -q";
-  // Wait for a frame's temporary file (at most 60 s), then stop the run.
-  const std::string script = "cd " + dir_.string() + " && (" + warp +
-                             " 2>err.txt & pid=$!; n=0; until ls -A | grep -q '^[.]anim_'; do sleep 0.02; "
-                             "n=$((n+1)); [ $n -gt 3000 ] && break; done; ls -A | grep -q '^[.]anim_' && touch seen.txt; "
-                             "kill -TERM $pid; wait $pid; echo $? > code.txt)";
-  ASSERT_EQ(std::system(script.c_str()), 0);
-  EXPECT_TRUE(fs::exists(dir_ / "seen.txt")) << "the run was stopped while a frame's temporary file existed";
-  fs::remove(dir_ / "seen.txt");
-  EXPECT_EQ(read_file(dir_ / "code.txt"), "143\n");
-  EXPECT_EQ(read_file(dir_ / "err.txt"), "deflect: interrupted; no output written\n");
-  fs::remove(dir_ / "code.txt");
-  fs::remove(dir_ / "err.txt");
-  EXPECT_EQ(files(), (std::vector<std::string>{"big.ppm", "in.ppm"}));
+  // SIGHUP too: a closed terminal or a dropped ssh session.
+  for (const auto& [signal, code] : {std::pair{"TERM", "143\n"}, std::pair{"HUP", "129\n"}}) {
+    SCOPED_TRACE(signal);
+    // Wait for a frame's temporary file (at most 60 s), then stop the run.
+    const std::string script = "cd " + dir_.string() + " && (" + warp +
+                               " 2>err.txt & pid=$!; n=0; until ls -A | grep -q '^[.]anim_'; do sleep 0.02; "
+                               "n=$((n+1)); [ $n -gt 3000 ] && break; done; ls -A | grep -q '^[.]anim_' && touch seen.txt; "
+                               "kill -" + std::string(signal) + " $pid; wait $pid; echo $? > code.txt)";
+    ASSERT_EQ(std::system(script.c_str()), 0);
+    EXPECT_TRUE(fs::exists(dir_ / "seen.txt")) << "the run was stopped while a frame's temporary file existed";
+    fs::remove(dir_ / "seen.txt");
+    EXPECT_EQ(read_file(dir_ / "code.txt"), code);
+    EXPECT_EQ(read_file(dir_ / "err.txt"), "deflect: interrupted; no output written\n");
+    fs::remove(dir_ / "code.txt");
+    fs::remove(dir_ / "err.txt");
+    EXPECT_EQ(files(), (std::vector<std::string>{"big.ppm", "in.ppm"}));
+  }
 }
 
 TEST_F(WarpCli, OutputsSayHowTheyWereMade) {

@@ -27,7 +27,9 @@ struct RenderArgs {
   bool write_partial = false;
 };
 
-const char* signal_name(int signal) { return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a signal"; }
+const char* signal_name(int signal) {
+  return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : signal == SIGHUP ? "SIGHUP" : "a signal";
+}
 
 int run_render(const RenderArgs& args, const std::string& command_line) {
   const std::filesystem::path output(args.output);

@@ -78,8 +78,9 @@ DeferredSignals::~DeferredSignals() {
 }
 
 void install_cleanup_on_signal() {
+  install(SIGHUP);  // a closed terminal or a dropped ssh session
   install(SIGINT);
-  install(SIGTERM);
+  install(SIGTERM);  // last: tests wait for this one's handler as the sign that all are in
 }
 
 }  // namespace deflect

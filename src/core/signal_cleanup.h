@@ -14,7 +14,7 @@ namespace detail {
 struct SignalCleanupEntry;  // signal_cleanup.cpp
 }
 
-// While it lives, the path is removed if SIGINT or SIGTERM ends the process.
+// While it lives, the path is removed if SIGINT, SIGTERM or SIGHUP ends the process.
 class RemovedOnSignal {
  public:
   explicit RemovedOnSignal(const std::filesystem::path& path);
@@ -26,7 +26,7 @@ class RemovedOnSignal {
   detail::SignalCleanupEntry* entry_;
 };
 
-// While one lives, SIGINT and SIGTERM wait: around the renames that put
+// While one lives, SIGINT, SIGTERM and SIGHUP wait: around the renames that put
 // finished outputs in place (and move earlier files aside), which a signal
 // must not cut in half. When the last one ends, a signal that came meanwhile
 // takes effect (removing what is still temporary, exiting).
@@ -38,7 +38,7 @@ class DeferredSignals {
   DeferredSignals& operator=(const DeferredSignals&) = delete;
 };
 
-// Handlers for SIGINT and SIGTERM that remove every registered path, say so on
+// Handlers for SIGINT, SIGTERM and SIGHUP that remove every registered path, say so on
 // standard error and _exit(128 + signal), as render's stop does. A signal the
 // process inherited as ignored stays ignored.
 void install_cleanup_on_signal();

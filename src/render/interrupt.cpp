@@ -17,7 +17,7 @@ void install_interrupt_handlers() {
   struct sigaction action {};
   action.sa_handler = record_signal;
   sigemptyset(&action.sa_mask);
-  for (const int signal : {SIGINT, SIGTERM}) {
+  for (const int signal : {SIGHUP, SIGINT, SIGTERM}) {  // SIGTERM last: tests wait for it
     // An ignored signal stays ignored (`cmd &` in a script: Ctrl-C is for the
     // foreground job). The cleanup handler main() set is not "ignored".
     struct sigaction old {};

@@ -16,7 +16,7 @@ class Interrupted : public std::runtime_error {
   int signal_;
 };
 
-// Installs handlers for SIGINT and SIGTERM (idempotent).
+// Installs handlers for SIGINT, SIGTERM and SIGHUP (idempotent).
 void install_interrupt_handlers();
 // The signal received since installation, or 0.
 int interrupt_signal();
