@@ -151,6 +151,22 @@ TEST_F(MeshLoader, Utf16TextFilesAreRefusedSayingHowToConvertThem) {
   }
   write("square.obj", square);
   EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "square.obj"})")).mesh().triangle_count(), 3u);
+  // A UTF-8 mark: assimp's OBJ reader dropped the first statement ("v ...":
+  // every face then named the wrong corners) and its PLY reader refuses the
+  // file. Refused, unless the first line is a comment, which it may drop.
+  write("bom.obj", "\xEF\xBB\xBF" + square);
+  const std::string obj = error_of(R"({"type": "mesh", "file": "bom.obj"})");
+  EXPECT_NE(obj.find("starts with a UTF-8 byte-order mark, which assimp's OBJ reader reads as part of the first "
+                     "statement, which it then drops; remove the mark"),
+            std::string::npos)
+      << obj;
+  write("bom.ply", "\xEF\xBB\xBFply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                   "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                   "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  const std::string ply = error_of(R"({"type": "mesh", "file": "bom.ply"})");
+  EXPECT_NE(ply.find("assimp's PLY reader does not accept; remove the mark"), std::string::npos) << ply;
+  write("commented.obj", "\xEF\xBB\xBF# made by hand\n" + square);
+  EXPECT_EQ(mesh_of(load(R"({"type": "mesh", "file": "commented.obj"})")).mesh().triangle_count(), 3u);
   // A binary STL's free-form header may start with those bytes: it is no text.
   std::string stl = "\xFF\xFE" + std::string(78, 'x') + std::string("\x01\0\0\0", 4);
   const float facet[12] = {0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0};

@@ -11,6 +11,32 @@
 
 namespace deflect {
 
+namespace {
+
+// A UTF-8 byte-order mark: assimp's PLY reader refuses the file ("Incorrect
+// magic number"), and its OBJ reader takes the mark for part of the first
+// statement's keyword and skips that statement: "v 0 0 0" went missing and
+// every face shifted to the wrong corners, without a word. Harmless before a
+// comment or a blank line (a common first line), so only then let through.
+void check_utf8_mark(const std::filesystem::path& file, const std::string& ext, std::ifstream& in) {
+  if (ext != ".obj" && ext != ".ply") return;  // the other readers skip the mark
+  if (ext == ".obj") {
+    in.clear();
+    in.seekg(3);
+    std::string first;
+    std::getline(in, first);
+    const auto start = first.find_first_not_of(" \t\r");
+    if (start == std::string::npos || first[start] == '#') return;
+  }
+  throw MeshImportError(fmt::format(
+      "mesh file '{}' starts with a UTF-8 byte-order mark, which assimp's {} reader {}; remove the mark "
+      "(for example: sed -i '1s/^\\xEF\\xBB\\xBF//' FILE)",
+      file.string(), ext == ".obj" ? "OBJ" : "PLY",
+      ext == ".obj" ? "reads as part of the first statement, which it then drops" : "does not accept"));
+}
+
+}  // namespace
+
 void check_text_encoding(const std::filesystem::path& file) {
   const std::string ext = ascii_lower(file.extension().string());
   if (ext != ".obj" && ext != ".ply" && ext != ".off" && ext != ".stl" && ext != ".dae" && ext != ".gltf") return;
@@ -24,6 +50,7 @@ void check_text_encoding(const std::filesystem::path& file) {
   else if (got >= 4 && bom[0] == 0 && bom[1] == 0 && bom[2] == 0xFE && bom[3] == 0xFF) encoding = "UTF-32BE";
   else if (got >= 2 && bom[0] == 0xFF && bom[1] == 0xFE) encoding = "UTF-16LE";
   else if (got >= 2 && bom[0] == 0xFE && bom[1] == 0xFF) encoding = "UTF-16BE";
+  if (got >= 3 && bom[0] == 0xEF && bom[1] == 0xBB && bom[2] == 0xBF) return check_utf8_mark(file, ext, in);
   if (!encoding) return;
   // A binary STL's 80-byte header is free-form: one whose size fits its
   // triangle count (84 + 50 n bytes) is not text, whatever its first bytes.
