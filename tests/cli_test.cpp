@@ -150,6 +150,13 @@ TEST_F(Cli, BadUsageExitsTwoAndWritesNothing) {
   const Result width = run("render " + scene.string() + " -o x.png --width -3");
   EXPECT_EQ(width.code, 2);
   EXPECT_NE(width.err.find("--width: must be from 1 to 65536, got -3"), std::string::npos) << width.err;
+  // Integers are decimal and whole: CLI11 alone read "010" as octal 8 (an 8-pixel image).
+  const Result hex = run("render " + scene.string() + " -o x.png --width 0x10");
+  EXPECT_EQ(hex.code, 2);
+  EXPECT_NE(hex.err.find("--width: '0x10' is not a number"), std::string::npos) << hex.err;
+  const Result half = run("render " + scene.string() + " -o x.png --spp 1.5");
+  EXPECT_EQ(half.code, 2);
+  EXPECT_NE(half.err.find("--spp: must be a whole number, got 1.5"), std::string::npos) << half.err;
   // Past the scene file's limits: a usage error about the option, not about the scene.
   for (const char* option : {"--width", "--height", "--spp"}) {
     const Result big = run("render " + scene.string() + " -o x.png " + option + " 70000");
@@ -241,6 +248,14 @@ TEST_F(Cli, SetOverridesValues) {
   r = run("validate " + scene.string() + " --set film/width=33");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("33x16"), std::string::npos) << r.out;
+  // Decimal, whatever the leading zeros or exponent (CLI11 alone took "010" for octal 8).
+  for (const char* width : {"010", "1e1", "+10"}) {
+    r = run("render " + scene.string() + " -q -o " + (dir_ / "w.png").string() + " --width " + width);
+    ASSERT_EQ(r.code, 0) << width << r.err;
+    const auto in = OIIO::ImageInput::open((dir_ / "w.png").string());
+    ASSERT_TRUE(in);
+    EXPECT_EQ(in->spec().width, 10) << width;
+  }
 }
 
 TEST_F(Cli, TransformPrintsTheCompositeAndItsInverse) {

@@ -80,7 +80,7 @@ Subcommand add_bake_command(CLI::App& parent, int argc, char** argv) {
   app->add_option("-o,--output", args->output, "Output mesh, .obj or .ply")->required();
   app->add_option("--max-triangles", args->max_triangles,
                   "Budget for the refined meshes, all together (default 4000000)")
-      ->check(positive_number());
+      ->transform(positive_whole_number());
   app->add_flag("-q,--quiet", args->quiet, "No summary line");
   const std::string command_line = joined_command_line(argc, argv);
   return {app, [args, command_line] { return run_bake(*args, command_line); }};

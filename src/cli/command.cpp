@@ -1,8 +1,12 @@
 #include "cli/command.h"
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -124,48 +128,61 @@ int check_output_path(const std::string& output,
 
 namespace {
 
-// A validator from a test on the option's value as a number.
-CLI::Validator number_check(bool (*holds)(double), const char* wanted, const char* name) {
+// strtod's reading of the whole text, or nothing. Hexadecimal ("0x10"),
+// which strtod takes, is refused: options are decimal.
+std::optional<double> decimal(const std::string& text) {
+  if (text.empty() || text.find_first_of("xX") != std::string::npos) return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size()) return std::nullopt;
+  return v;
+}
+
+// A validator for an integer option from lo to hi. It rewrites the text as
+// plain decimal before CLI11 converts it: CLI11 reads "010" as octal (8) and
+// refuses "1e3"; here they are 10 and 1000, and "1.5" is no whole number.
+CLI::Validator whole_number(long long lo, long long hi, std::string wanted, std::string name) {
   return CLI::Validator(
-      [holds, wanted](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || end != text.c_str() + text.size()) return "'" + text + "' is not a number";
-        if (!holds(v)) return std::string("must be ") + wanted + ", got " + text;
+      [lo, hi, wanted](std::string& text) -> std::string {
+        const std::optional<double> v = decimal(text);
+        if (!v || std::isnan(*v)) return "'" + text + "' is not a number";
+        if (!(*v >= static_cast<double>(lo) && *v <= static_cast<double>(hi))) return "must be " + wanted + ", got " + text;
+        if (*v != std::floor(*v)) return "must be a whole number, got " + text;
+        text = std::to_string(static_cast<long long>(*v));
         return {};
       },
-      name);
+      std::move(name));
 }
 
 }  // namespace
 
-const CLI::Validator& positive_number() {
-  static const CLI::Validator check = number_check([](double v) { return v > 0; }, "greater than 0", "POSITIVE");
+const CLI::Validator& positive_whole_number() {
+  static const CLI::Validator check = whole_number(1, 1LL << 53, "greater than 0", "POSITIVE");
   return check;
 }
 
-const CLI::Validator& thread_count() {
-  static const CLI::Validator check =
-      number_check([](double v) { return v >= 1 && v <= kMaxThreads; }, "from 1 to 1024", "1..1024");
+const CLI::Validator& non_negative_whole_number() {
+  static const CLI::Validator check = whole_number(0, 1LL << 53, "0 or more", "NONNEGATIVE");
   return check;
 }
 
-static_assert(kMaxFilmSide == 65536 && kMaxSpp == 65536, "the messages below say 65536");
-
-const CLI::Validator& film_side() {
-  static const CLI::Validator check =
-      number_check([](double v) { return v >= 1 && v <= kMaxFilmSide; }, "from 1 to 65536", "1..65536");
-  return check;
+CLI::Validator whole_number_from(int lo, int hi) {
+  return whole_number(lo, hi, fmt::format("from {} to {}", lo, hi), fmt::format("{}..{}", lo, hi));
 }
 
-const CLI::Validator& spp_count() {
-  static const CLI::Validator check =
-      number_check([](double v) { return v >= 1 && v <= kMaxSpp; }, "from 1 to 65536", "1..65536");
-  return check;
-}
+CLI::Validator thread_count() { return whole_number_from(1, kMaxThreads); }
+CLI::Validator film_side() { return whole_number_from(1, kMaxFilmSide); }
+CLI::Validator spp_count() { return whole_number_from(1, kMaxSpp); }
 
 const CLI::Validator& non_negative_number() {
-  static const CLI::Validator check = number_check([](double v) { return v >= 0; }, "0 or more", "NONNEGATIVE");
+  static const CLI::Validator check = CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::optional<double> v = decimal(text);
+        if (!v) return "'" + text + "' is not a number";
+        if (!(*v >= 0)) return "must be 0 or more, got " + text;
+        return {};
+      },
+      "NONNEGATIVE");
   return check;
 }
 

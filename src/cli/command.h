@@ -43,15 +43,20 @@ Subcommand add_warp_command(CLI::App& parent, int argc, char** argv);  // warp_c
 Subcommand add_voxelize_command(CLI::App& parent);                     // voxelize_command.cpp (volumes)
 
 // Checks for numeric options that say what is wrong in plain words (CLI11's
-// own print their range with 300 digits): "--width: must be greater than 0, got 0".
-const CLI::Validator& positive_number();
+// own print their range with 300 digits): "--width: must be from 1 to 65536,
+// got 0". Integer options take decimal only, whole, and written any way
+// strtod reads ("010" is 10, not CLI11's octal 8; "1e3" is 1000). They
+// rewrite the text, so an integer option takes them with ->transform(), not ->check().
+const CLI::Validator& positive_whole_number();
+const CLI::Validator& non_negative_whole_number();
+CLI::Validator whole_number_from(int lo, int hi);
 const CLI::Validator& non_negative_number();
 // --threads: 1 to kMaxThreads (TBB's arena crashed at some 70,000).
 inline constexpr int kMaxThreads = 1024;
-const CLI::Validator& thread_count();
+CLI::Validator thread_count();
 // --width, --height: 1 to kMaxFilmSide; --spp: 1 to kMaxSpp (the scene file's limits).
-const CLI::Validator& film_side();
-const CLI::Validator& spp_count();
+CLI::Validator film_side();
+CLI::Validator spp_count();
 
 // Options every scene-reading command shares.
 struct SceneArgs {

@@ -88,10 +88,10 @@ Subcommand add_render_command(CLI::App& parent, int argc, char** argv) {
       "render", "Render a scene (.png: 8-bit sRGB RGBA, alpha = coverage; .exr: linear float RGBA)");
   add_scene_options(*app, args->scene);
   app->add_option("-o,--output", args->output, "Output image, .png or .exr")->required();
-  app->add_option("--width", args->width, "Override film/width (pixels)")->check(film_side());
-  app->add_option("--height", args->height, "Override film/height (pixels)")->check(film_side());
-  app->add_option("--spp", args->spp, "Override film/spp (samples per pixel)")->check(spp_count());
-  app->add_option("--threads", args->threads, "Worker threads, 1 to 1024 (default: all cores)")->check(thread_count());
+  app->add_option("--width", args->width, "Override film/width (pixels)")->transform(film_side());
+  app->add_option("--height", args->height, "Override film/height (pixels)")->transform(film_side());
+  app->add_option("--spp", args->spp, "Override film/spp (samples per pixel)")->transform(spp_count());
+  app->add_option("--threads", args->threads, "Worker threads, 1 to 1024 (default: all cores)")->transform(thread_count());
   app->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary line");
   app->add_flag("--write-partial", args->write_partial,
                 "On Ctrl-C or SIGTERM, write the tiles finished so far (marked \"deflect:partial\" in the file's "

@@ -98,9 +98,10 @@ Subcommand add_voxelize_command(CLI::App& parent) {
   auto* app = parent.add_subcommand("voxelize", "Write a surface object of a scene as a volume (.nrrd, iso-value 0.5)");
   add_scene_options(*app, args->scene);
   app->add_option("-o,--output", args->output, "Output volume, .nrrd")->required();
-  app->add_option("--object", args->object, "Index of the object in the scene's objects (default 0)");
+  app->add_option("--object", args->object, "Index of the object in the scene's objects (default 0)")
+      ->transform(whole_number_from(0, std::numeric_limits<int>::max()));
   app->add_option("--resolution", args->resolution, "Voxels along the longest side (default 64)")
-      ->check(CLI::Range(2, 2048));
+      ->transform(whole_number_from(2, 2048));
   app->add_option("--softness", args->softness, "Width of the soft edge in voxels (default 1.5)")
       ->check(non_negative_number());
   app->add_flag("-q,--quiet", args->quiet, "No summary line");

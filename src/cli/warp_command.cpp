@@ -157,13 +157,14 @@ Subcommand add_warp_command(CLI::App& parent, int argc, char** argv) {
                   "if missing), wrap (tile)")
       ->check(CLI::IsMember({"clamp", "transparent", "wrap"}));
   app->add_option("--frames", args->frames,
-                  fmt::format("Write N frames OUT_0000.ext ... with gravity grown from 0 to full (1..{})", kMaxFrames));
+                  fmt::format("Write N frames OUT_0000.ext ... with gravity grown from 0 to full (1..{})", kMaxFrames))
+      ->transform(whole_number_from(1, kMaxFrames));
   app->add_flag("--allow-foldover", args->allow_foldover,
                 "Accept deflectors with |G| >= 0.6495 R (space folds over), with a warning");
   app->add_option("--png-level", args->png_level, "zlib level for PNG output, 0 (none) to 9 (smallest); default 1")
-      ->check(CLI::Range(0, 9));
+      ->transform(whole_number_from(0, 9));
   add_max_memory_option(*app, args->max_memory);
-  app->add_option("--threads", args->threads, "Worker threads, 1 to 1024 (default: all cores)")->check(thread_count());
+  app->add_option("--threads", args->threads, "Worker threads, 1 to 1024 (default: all cores)")->transform(thread_count());
   app->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
   const std::string command_line = joined_command_line(argc, argv);
   return {app, [args, command_line] { return run_warp(*args, command_line); }};
