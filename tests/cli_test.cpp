@@ -147,6 +147,10 @@ TEST_F(Cli, BadUsageExitsTwoAndWritesNothing) {
   const Result set = run("render " + scene.string() + " -o x.png --set camera");
   EXPECT_EQ(set.code, 2);
   EXPECT_NE(set.err.find("--set: expected PATH=JSON (no '=')"), std::string::npos) << set.err;
+  EXPECT_NE(set.err.find("Run 'deflect render --help' for usage."), std::string::npos) << set.err;
+  const Result no_path = run("render " + scene.string() + " -o x.png --set =5");
+  EXPECT_EQ(no_path.code, 2);
+  EXPECT_NE(no_path.err.find("--set: expected PATH=JSON (no path before '=')"), std::string::npos) << no_path.err;
   const Result width = run("render " + scene.string() + " -o x.png --width -3");
   EXPECT_EQ(width.code, 2);
   EXPECT_NE(width.err.find("--width: must be from 1 to 65536, got -3"), std::string::npos) << width.err;
@@ -304,6 +308,11 @@ TEST_F(Cli, TransformPrintsTheCompositeAndItsInverse) {
   const Result bad = run("transform " + scene.string(), "1 2 3\n1 two 3\n");
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("<stdin>:2:1: error"), std::string::npos) << bad.err;
+  // Results that could not be written are no success (a full disk behind stdout).
+  const Result full = run("--version >/dev/null; sh -c 'echo 1 2 3 | " + std::string(DEFLECT_BINARY) + " transform " +
+                          scene.string() + " >/dev/full; echo $?'");
+  EXPECT_EQ(full.out, "1\n") << full.err;
+  EXPECT_NE(full.err.find("deflect: error: cannot write to standard output"), std::string::npos) << full.err;
 }
 
 // Shell text that waits until process $pid catches SIGTERM (bit 15 of SigCgt; SIGHUP's handler goes in first

@@ -75,8 +75,13 @@ void add_scene_options(CLI::App& app, SceneArgs& args) {
                  "Override a scene value, e.g. --set deflectors/0/gravity=[0,0.3,0] (repeatable)")
       ->type_name("PATH=JSON")
       ->check(CLI::Validator(
-          [](const std::string& s) { return s.find('=') == std::string::npos ? "expected PATH=JSON (no '=')" : ""; },
-          "PATH=JSON"));
+          [](const std::string& s) -> std::string {
+            const std::size_t equals = s.find('=');
+            if (equals == std::string::npos) return "expected PATH=JSON (no '=')";
+            if (equals == 0 || s.compare(0, equals, "/") == 0) return "expected PATH=JSON (no path before '=')";
+            return "";
+          },
+          ""));  // no name: the help would say PATH=JSON:PATH=JSON
   add_max_memory_option(app, args.max_memory);
 }
 

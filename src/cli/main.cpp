@@ -43,10 +43,24 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {  // --help, --version
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "deflect: error: " << e.what() << "\nRun 'deflect --help' for usage.\n";
+    // The command's own help, where the error is in one.
+    std::string help = "deflect --help";
+    for (const Subcommand& c : commands)
+      if (argc > 1 && c.app->get_name() == argv[1]) help = "deflect " + c.app->get_name() + " --help";
+    std::cerr << "deflect: error: " << e.what() << "\nRun '" << help << "' for usage.\n";
     return kExitUsage;
   }
   for (const Subcommand& c : commands)
-    if (*c.app) return c.run();
+    if (*c.app) {
+      const int code = c.run();
+      // Results nobody received are no success: transform and validate print
+      // theirs, and a full disk behind stdout loses them.
+      std::cout.flush();
+      if (code == kExitOk && !std::cout) {
+        std::cerr << "deflect: error: cannot write to standard output\n";
+        return kExitBadInput;
+      }
+      return code;
+    }
   return kExitUsage;
 }
