@@ -219,6 +219,22 @@ TEST_F(Cli, UnwritableOutputIsNamedOnce) {
   EXPECT_TRUE(fs::is_directory(dir_ / "taken.png"));
   EXPECT_TRUE(fs::is_empty(dir_ / "taken.png"));
   EXPECT_EQ(files(), (std::vector<std::string>{"good.json", "stderr.txt", "stdin.txt", "stdout.txt", "taken.png"}));
+  // A file where a folder of the path should be is named as such.
+  const Result under = run("render " + scene.string() + " -o " + (dir_ / "good.json" / "x.png").string() + " -q");
+  EXPECT_EQ(under.code, 1);
+  EXPECT_NE(under.err.find("the output folder '" + (dir_ / "good.json").string() + "' is not a folder"),
+            std::string::npos)
+      << under.err;
+}
+
+// A name as long as a file name may be (255 bytes) is written: the temporary
+// file beside it keeps within the limit too.
+TEST_F(Cli, OutputsMayHaveTheLongestNames) {
+  const auto scene = write("good.json", kGood);
+  const std::string name = std::string(251, 'a') + ".png";
+  const Result r = run("render " + scene.string() + " -o " + (dir_ / name).string() + " -q");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(files(), (std::vector<std::string>{name, "good.json", "stderr.txt", "stdin.txt", "stdout.txt"}));
 }
 
 TEST_F(Cli, MaxMemoryRefusesWhatDoesNotFitAndBadSizesAreUsageErrors) {

@@ -125,7 +125,8 @@ int check_output_path(const std::string& output,
   }
   const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
   if (!std::filesystem::is_directory(folder)) {
-    std::cerr << output << ": error: the output folder '" << folder.string() << "' does not exist\n";
+    std::cerr << output << ": error: the output folder '" << folder.string()
+              << (std::filesystem::exists(folder) ? "' is not a folder\n" : "' does not exist\n");
     return kExitBadInput;
   }
   return kExitOk;

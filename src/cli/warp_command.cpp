@@ -103,7 +103,8 @@ int run_warp(const WarpArgs& args, const std::string& command_line) {
     job.write.metadata = provenance(command_line, deflectors_json(job.deflectors));
     const fs::path folder = job.output.has_parent_path() ? job.output.parent_path() : fs::path(".");
     if (!fs::is_directory(folder))
-      throw InputError(fmt::format("{}: error: the output folder '{}' does not exist", args.output, folder.string()));
+      throw InputError(fmt::format("{}: error: the output folder '{}' {}", args.output, folder.string(),
+                                   fs::exists(folder) ? "is not a folder" : "does not exist"));
 
     const auto start = std::chrono::steady_clock::now();
     WarpReport report;

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
@@ -18,9 +19,13 @@ namespace deflect {
 
 std::filesystem::path temporary_sibling(const std::filesystem::path& target) {
   static std::atomic<unsigned long> counter{0};
-  const std::string name =
-      fmt::format(".{}.tmp-{}-{}", target.filename().string(), ::getpid(), counter++);
-  return target.parent_path() / name;
+  const std::string suffix = fmt::format(".tmp-{}-{}", ::getpid(), counter++);
+  // Within a file name's 255 bytes: a valid output name of 250 could not be
+  // written because its temporary sibling's name was too long.
+  constexpr std::size_t kNameMax = 255;
+  std::string name = target.filename().string();
+  name.resize(std::min(name.size(), kNameMax - 1 - suffix.size()));
+  return target.parent_path() / ("." + name + suffix);
 }
 
 TemporaryFile::TemporaryFile(std::filesystem::path target)
