@@ -324,6 +324,10 @@ TEST_F(Cli, TransformPrintsTheCompositeAndItsInverse) {
   const Result bad = run("transform " + scene.string(), "1 2 3\n1 two 3\n");
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("<stdin>:2:1: error"), std::string::npos) << bad.err;
+  // A budget too small for the film does not matter to a command that renders nothing.
+  const Result small = run("transform " + scene.string() + " --set film/width=4000 --max-memory 1M", "1 2 3\n");
+  EXPECT_EQ(small.code, 0) << small.err;
+  EXPECT_EQ(run("render " + scene.string() + " --set film/width=4000 --max-memory 1M -o x.png").code, 1);
   // Results that could not be written are no success (a full disk behind stdout).
   const Result full = run("--version >/dev/null; sh -c 'echo 1 2 3 | " + std::string(DEFLECT_BINARY) + " transform " +
                           scene.string() + " >/dev/full; echo $?'");
@@ -394,9 +398,12 @@ TEST_F(Cli, FilesAreTheSameBytesForAnyThreadCountAndName) {
     const std::string a = (dir_ / (std::string("a") + ext)).string(), b = (dir_ / (std::string("b") + ext)).string();
     ASSERT_EQ(run("render " + scene.string() + " -o " + a + " --threads 1 -q --width 40 --height 30").code, 0);
     ASSERT_EQ(run("render " + scene.string() + " --width 40 --threads=3 --height 30 --quiet -o" + b).code, 0);
+    const std::string c = (dir_ / (std::string("c") + ext)).string();
+    ASSERT_EQ(run("render " + scene.string() + " --width 40 --height 30 -qo " + c).code, 0);  // flags run together
     const std::string bytes_a = slurp(a), bytes_b = slurp(b);
     EXPECT_GT(bytes_a.size(), 100u);
     EXPECT_TRUE(bytes_a == bytes_b) << "the files differ";
+    EXPECT_TRUE(bytes_a == slurp(c)) << "-qo changed the file";
   }
 }
 

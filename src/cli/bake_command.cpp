@@ -32,7 +32,7 @@ int run_bake(const BakeArgs& args, const std::string& command_line) {
     return kExitUsage;
   }
   return report_errors([&] {
-    const LoadedScene loaded = load_scene(args.scene.scene, args.scene.load_options());
+    const LoadedScene loaded = load_scene(args.scene.scene, args.scene.load_options(/*film_memory=*/false));
     print_warnings(loaded.warnings);
     if (const int code = refuse_overwriting_inputs(args.output, loaded)) return code;
     const auto start = std::chrono::steady_clock::now();

@@ -52,7 +52,16 @@ std::string joined_command_line(int argc, char** argv) {
       if (option == word && takes_a_value(option)) ++k;  // "--threads 4", not "--threads=4"
       continue;
     }
-    if (word.size() > 2 && word.rfind("-o", 0) == 0 && word[2] != '-') continue;  // "-oout.png"
+    // Short flags run together: "-qo out.png", "-qoout.png", "-oout.png" (-q and -o are all there are, with -h).
+    if (word.size() > 2 && word[0] == '-' && word[1] != '-') {
+      std::size_t i = 1;
+      while (i < word.size() && word[i] == 'q') ++i;
+      if (i == word.size()) continue;  // "-qq"
+      if (word[i] == 'o') {
+        if (i + 1 == word.size()) ++k;  // the name is the next word
+        continue;
+      }
+    }
     line += ' ';
     line += shell_quoted(word);
   }

@@ -65,9 +65,11 @@ struct SceneArgs {
   std::vector<std::string> overrides;
   std::uint64_t max_memory = default_memory_limit();
 
-  LoadOptions load_options() const {
+  // film_memory: false for commands that render nothing (the film is never allocated).
+  LoadOptions load_options(bool film_memory = true) const {
     LoadOptions options(allow_foldover, overrides);
     options.max_memory = max_memory;
+    options.film_memory = film_memory;
     return options;
   }
 };

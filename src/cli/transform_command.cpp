@@ -20,7 +20,7 @@ struct TransformArgs {
 
 int run_transform(const TransformArgs& args) {
   return report_errors([&] {
-    const LoadedScene loaded = load_scene(args.scene.scene, args.scene.load_options());
+    const LoadedScene loaded = load_scene(args.scene.scene, args.scene.load_options(/*film_memory=*/false));
     print_warnings(loaded.warnings);
     const DeflectorField& field = loaded.scene.field;
     std::string line, out;

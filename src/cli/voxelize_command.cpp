@@ -43,7 +43,7 @@ int run_voxelize(const VoxelizeArgs& args) {
     return kExitUsage;
   }
   return report_errors([&] {
-    const LoadedScene loaded = load_scene(args.scene.scene, args.scene.load_options());
+    const LoadedScene loaded = load_scene(args.scene.scene, args.scene.load_options(/*film_memory=*/false));
     if (const int code = refuse_overwriting_inputs(args.output, loaded)) return code;
     // --object K is /objects/K of the file, where volumes count too.
     const auto& objects = loaded.scene.objects;

@@ -1,5 +1,6 @@
 #include "scene/scene_loader.h"
 
+#include <limits>
 #include <fmt/format.h>
 
 #include <cmath>
@@ -163,7 +164,7 @@ LoadedScene build(JsonDocument& doc, const std::filesystem::path& base_dir, cons
   root.finish();
 
   s.camera = read_camera(doc);
-  s.film = read_film(doc, options.max_memory);
+  s.film = read_film(doc, options.film_memory ? options.max_memory : std::numeric_limits<std::uint64_t>::max());
   s.lights = read_lights(doc, s.camera);
   try {
     s.field = DeflectorField(read_deflectors(doc, options, loaded.warnings));

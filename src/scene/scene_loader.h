@@ -22,6 +22,9 @@ struct LoadOptions {
   std::optional<int> film_width, film_height, film_spp;
   // --max-memory: the budget for the film, volumes and meshes (memory_limit.h).
   std::uint64_t max_memory = default_memory_limit();
+  // Whether the film counts against max_memory: commands that render
+  // nothing (transform, bake, voxelize) never allocate it.
+  bool film_memory = true;
 };
 
 struct LoadedScene {
