@@ -325,9 +325,10 @@ TEST_F(Cli, TransformPrintsTheCompositeAndItsInverse) {
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("<stdin>:2:1: error"), std::string::npos) << bad.err;
   // A budget too small for the film does not matter to a command that renders nothing.
-  const Result small = run("transform " + scene.string() + " --set film/width=4000 --max-memory 1M", "1 2 3\n");
+  const std::string big_film = " --set 'film={\"width\": 4000, \"height\": 4000}' --max-memory 1M";
+  const Result small = run("transform " + scene.string() + big_film, "1 2 3\n");
   EXPECT_EQ(small.code, 0) << small.err;
-  EXPECT_EQ(run("render " + scene.string() + " --set film/width=4000 --max-memory 1M -o x.png").code, 1);
+  EXPECT_EQ(run("render " + scene.string() + big_film + " -o x.png").code, 1);
   // Results that could not be written are no success (a full disk behind stdout).
   const Result full = run("--version >/dev/null; sh -c 'echo 1 2 3 | " + std::string(DEFLECT_BINARY) + " transform " +
                           scene.string() + " >/dev/full; echo $?'");
