@@ -91,6 +91,9 @@ TEST(VolumeLoader, ImportsParaViewColourMaps) {
   expect_error(volume(R"("transfer_function": {"paraview": "maps.json", "name": "Nope"})"),
                "no colour map named \"Nope\" (the file has \"Other\", \"Test\")");
   expect_error(volume(R"("transfer_function": {"paraview": "maps.json", "name": "Other"})"), "has no opacities");
+  write_file("unsorted.json", text(R"([{"Name": "U", "RGBPoints": [1, 0, 0, 0, 0, 1, 1, 1], "Points": [0, 0, 0.5, 0]}])"));
+  expect_error(volume(R"("transfer_function": {"paraview": "unsorted.json"})"),
+               "\"RGBPoints\": value 0 (point 1) comes after 1; list the points in order of value");
 }
 
 TEST(VolumeLoader, VoxelizesShapes) {
@@ -148,6 +151,13 @@ TEST(VolumeLoader, ErrorsNameTheSceneKeyAndTheFile) {
                "opacity 1.5 lies outside [0, 1]");
   expect_error(volume(R"("transfer_function": {"color": [[0, 1, 1]], "opacity": [[0, 1]]})"),
                "expected [value, r, g, b]");
+  // Points out of order are refused (they were sorted without a word); equal values make a step.
+  expect_error(volume(R"("transfer_function": {"color": [[0, 1, 1, 1]], "opacity": [[0.8, 0.5], [0.2, 0.1]]})"),
+               "/transfer_function/opacity/1: value 0.2 comes after 0.8; list the points in order of value");
+  expect_error(volume(R"("transfer_function": {"color": [[1, 0, 0, 0], [0, 1, 1, 1]], "opacity": [[0, 1]]})"),
+               "/transfer_function/color/1: value 0 comes after 1");
+  EXPECT_NO_THROW(load(volume(R"("transfer_function": {"color": [[0, 0, 0, 0], [0.5, 0, 0, 0], [0.5, 1, 1, 1]],
+                                                        "opacity": [[0, 0], [0.5, 0], [0.5, 1]]})")));
   expect_error(volume(R"("transfer_function": {"preset": "bone", "color": [[0, 1, 1, 1]]})"), "exactly one of");
   expect_error(volume(R"("mode": "mip", "shading": true)"), "mip volumes are not shaded");
   expect_error(R"({"type": "volume"})", "exactly one of \"file\" and \"source\"");

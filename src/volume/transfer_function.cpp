@@ -108,14 +108,24 @@ ParaViewColorMap parse_paraview_colormap(const std::string& json_text, const std
       throw std::invalid_argument(fmt::format("\"{}\" must hold groups of {} numbers", key, group));
     return out;
   };
+  // In order of value, as ParaView writes them (equal values make a step).
+  const auto in_order = [](const std::vector<double>& groups, const char* key) {
+    for (std::size_t k = 4; k < groups.size(); k += 4)
+      if (groups[k] < groups[k - 4])
+        throw std::invalid_argument(fmt::format("\"{}\": value {} (point {}) comes after {}; list the points in order "
+                                                "of value",
+                                                key, groups[k], k / 4, groups[k - 4]));
+  };
   ParaViewColorMap map;
   map.name = entry->value("Name", std::string());
   const std::vector<double> rgb = numbers("RGBPoints", 4);
   if (rgb.empty()) throw std::invalid_argument("the colour map has no \"RGBPoints\" (indexed maps are not supported)");
+  in_order(rgb, "RGBPoints");
   for (std::size_t k = 0; k < rgb.size(); k += 4)
     map.colors.push_back({rgb[k], {{srgb_to_linear(rgb[k + 1]), srgb_to_linear(rgb[k + 2]),
                                     srgb_to_linear(rgb[k + 3])}}});
   const std::vector<double> points = numbers("Points", 4);
+  in_order(points, "Points");
   for (std::size_t k = 0; k < points.size(); k += 4) map.opacities.push_back({points[k], points[k + 1]});
   return map;
 }

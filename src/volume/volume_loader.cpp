@@ -94,12 +94,22 @@ std::vector<double> numbers_at(const ObjectReader& r, const std::string& at, std
   return out;
 }
 
+// Points come in order of value (equal values make a step): a list out of
+// order is more likely a typing slip than a wish to have it sorted.
+void check_in_order(const ObjectReader& tf, const std::string& point, double value, double before) {
+  if (value < before)
+    fail_at(doc_of(tf).location(point + "/0"),
+            fmt::format("{}: value {} comes after {}; list the points in order of value", point, value, before));
+}
+
 std::vector<ColorPoint> read_colors(ObjectReader& tf) {
   std::vector<ColorPoint> out;
   const std::string at = tf.pointer("color");
   (void)tf.required("color");
   for (std::size_t k = 0, n = read_array_size(doc_of(tf), at); k < n; ++k) {
-    const auto v = numbers_at(tf, fmt::format("{}/{}", at, k), 4, "[value, r, g, b]");
+    const std::string point = fmt::format("{}/{}", at, k);
+    const auto v = numbers_at(tf, point, 4, "[value, r, g, b]");
+    if (!out.empty()) check_in_order(tf, point, v[0], out.back().value);
     out.push_back({v[0], {{v[1], v[2], v[3]}}});
   }
   return out;
@@ -110,7 +120,9 @@ std::vector<OpacityPoint> read_opacities(ObjectReader& tf) {
   const std::string at = tf.pointer("opacity");
   (void)tf.required("opacity");
   for (std::size_t k = 0, n = read_array_size(doc_of(tf), at); k < n; ++k) {
-    const auto v = numbers_at(tf, fmt::format("{}/{}", at, k), 2, "[value, alpha]");
+    const std::string point = fmt::format("{}/{}", at, k);
+    const auto v = numbers_at(tf, point, 2, "[value, alpha]");
+    if (!out.empty()) check_in_order(tf, point, v[0], out.back().value);
     out.push_back({v[0], v[1]});
   }
   return out;
