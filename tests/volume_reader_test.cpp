@@ -291,6 +291,9 @@ TEST(NrrdReader, UnitsBecomeMillimetres) {
                 metres);
   const double microns[3][4] = {{0.002, 0, 0, 0}, {0, 0.001, 0, 0}, {0, 0, 0.004, 0}};
   expect_affine(read("um.nrrd", "spacings: 2 1 4\nunits: um um um\n"), microns);
+  // The micro sign and the Greek mu, as other writers spell microns (they were read as millimetres).
+  expect_affine(read("micro.nrrd", "spacings: 2 1 4\nunits: \"\u00b5m\" \"\u00b5m\" \"\u00b5m\"\n"), microns);
+  expect_affine(read("mu.nrrd", "spacings: 2 1 4\nunits: \"\u03bcm\" \"\u03bcm\" \"\u03bcm\"\n"), microns);
   const double as_is[3][4] = {{2, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 4, 0}};
   expect_affine(read("mm.nrrd", "spacings: 2 1 4\nunits: \"mm\" \"mm\" \"mm\"\n"), as_is);
   expect_refusal("mixed.nrrd", "line 9: units: \"mm\" \"m\" \"mm\" mixes units",
@@ -364,6 +367,14 @@ TEST(NrrdReader, DataFileNameWithSpaces) {
   EXPECT_FLOAT_EQ(g.at(1, 2, 0), 21);
   expect_nifti_refusal(write_file("list2.nhdr", text(nrrd_header("short", "raw", "endian: big\ndata file: LIST 2\n"))),
                        "several files");
+  // A LIST's names follow on their own lines: the refusal comes before they are read as fields.
+  expect_nifti_refusal(
+      write_file("list.nhdr", text(nrrd_header("short", "raw", "endian: big\ndata file: LIST\nn_a.raw\nn_b.raw\n"))),
+      "unsupported: data split over several files (data file: LIST)");
+  // A field given twice is refused (the last copy used to win without a word).
+  expect_nifti_refusal(write_file("twice.nhdr", text(nrrd_header("short", "raw", "endian: big\nspace origin: (1,1,1)\n"
+                                                                               "space origin: (5,5,5)\ndata file: my scan.raw\n"))),
+                       "the field \"space origin\" is given twice (first on line");
   expect_nifti_refusal(
       write_file("template.nhdr", text(nrrd_header("short", "raw", "endian: big\ndata file: slice%03d.raw 1 5 1\n"))),
       "several files");

@@ -110,7 +110,17 @@ ParsedHeader parse_header(const std::filesystem::path& file) {
     if (key == "datafile") key = "data file";
     if (key == "lineskip") key = "line skip";
     if (key == "byteskip") key = "byte skip";
-    out.fields[key] = {trim(line.substr(colon + 2)), number};
+    const std::string value = trim(line.substr(colon + 2));
+    // teem refuses a field set twice; taking the last copy would guess.
+    if (const auto seen = out.fields.find(key); seen != out.fields.end())
+      fail_volume(file, fmt::format("line {}: inconsistent: the field \"{}\" is given twice (first on line {})", number,
+                                    key, seen->second.line));
+    // The names of a LIST follow the header: they are not fields.
+    if (key == "data file" && (value == "LIST" || value.rfind("LIST ", 0) == 0))
+      fail_volume(file, fmt::format("line {}: unsupported: data split over several files (data file: LIST); use a "
+                                    "single data file",
+                                    number));
+    out.fields[key] = {value, number};
   }
   return out;  // ended by EOF: fine for a detached header
 }
@@ -254,7 +264,9 @@ double millimetres_per_unit(const HeaderReader& r, const Field& units) {
   }
   const auto scale = [](const std::string& n) {
     if (n == "m" || n == "meter" || n == "meters" || n == "metre" || n == "metres") return 1000.0;
-    if (n == "um" || n == "micron" || n == "microns" || n == "micrometer" || n == "micrometers") return 1e-3;
+    if (n == "um" || n == "\u00b5m" || n == "\u03bcm" || n == "micron" || n == "microns" || n == "micrometer" ||
+        n == "micrometers")  // with the micro sign or the Greek mu
+      return 1e-3;
     if (n == "cm") return 10.0;
     return 1.0;  // mm, or unknown
   };
@@ -303,8 +315,9 @@ VolumeGrid read_nrrd(const std::filesystem::path& file, const VolumeReadOptions&
   const Field& sizes_field = r.required("sizes");
   const std::vector<double> sizes = r.numbers(sizes_field, 3, "sizes");
   for (int a = 0; a < 3; ++a) {
-    if (!(sizes[a] >= 1) || sizes[a] != std::floor(sizes[a]) || sizes[a] > 9.2e18)
+    if (!(sizes[a] >= 1) || sizes[a] != std::floor(sizes[a]))
       r.fail(sizes_field, fmt::format("sizes: {} is not a positive whole number", sizes[a]));
+    if (sizes[a] > 9.2e18) r.fail(sizes_field, fmt::format("sizes: {} is too large for any volume", sizes[a]));
     layout.size[a] = static_cast<std::int64_t>(sizes[a]);
   }
 
