@@ -84,13 +84,40 @@ TEST(VolumeLoader, ImportsParaViewColourMaps) {
   // sRGB 0.5 is linear 0.2140; 0.04045 is the segment joint, linear 0.04045 / 12.92.
   EXPECT_NEAR(tf.color(100)[1], 0.21404114, 1e-6);
   EXPECT_NEAR(tf.color(100)[2], 0.04045 / 12.92, 1e-9);
-  EXPECT_NEAR(tf.color(50)[0], 0.5, 1e-9);        // -1..1 rescaled onto 0..100
+  // -1..1 rescaled onto 0..100; halfway, ParaView's RGB blend of the display values: sRGB 0.5.
+  EXPECT_NEAR(tf.color(50)[0], 0.21404114, 1e-6);
   EXPECT_NEAR(tf.opacity(100), 0.6, 1e-12);
   const LoadedScene first = load(volume(R"("transfer_function": {"paraview": "maps.json", "opacity": [[0, 0.1]]})"));
   EXPECT_NEAR(first.scene.volumes[0].settings().transfer.color(0.5)[0], 1.0, 1e-12);
   expect_error(volume(R"("transfer_function": {"paraview": "maps.json", "name": "Nope"})"),
                "no colour map named \"Nope\" (the file has \"Other\", \"Test\")");
   expect_error(volume(R"("transfer_function": {"paraview": "maps.json", "name": "Other"})"), "has no opacities");
+  // Between the points, each ColorSpace as ParaView blends it. Diverging (Moreland's
+  // Msh): "Cool to Warm" is white of L* 88 halfway, display 0.865 (linear 0.7206);
+  // Lab: black to white is L* 50 halfway (linear 0.1842); HSV: red to blue the
+  // short way round is magenta.
+  write_file("spaces.json", text(R"([
+    {"Name": "Cool to Warm", "ColorSpace": "Diverging", "RGBPoints": [0, 0.23, 0.299, 0.754, 1, 0.706, 0.016, 0.15]},
+    {"Name": "L", "ColorSpace": "Lab", "RGBPoints": [0, 0, 0, 0, 1, 1, 1, 1]},
+    {"Name": "H", "ColorSpace": "HSV", "RGBPoints": [0, 1, 0, 0, 1, 0, 0, 1]},
+    {"Name": "S", "ColorSpace": "Step", "RGBPoints": [0, 1, 0, 0, 1, 0, 0, 1]},
+    {"Name": "X", "ColorSpace": "Munsell", "RGBPoints": [0, 1, 0, 0, 1, 0, 0, 1]}])"));
+  const auto halfway = [&](const char* name, double at) {
+    return load(volume(fmt::format(R"("transfer_function": {{"paraview": "spaces.json", "name": "{}",
+                                        "opacity": [[0, 1]]}})", name)))
+        .scene.volumes[0].settings().transfer.color(at);
+  };
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(halfway("Cool to Warm", 0.5)[c], 0.7206, 2e-3) << c;
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(halfway("L", 0.5)[c], 0.1842, 2e-3) << c;
+  EXPECT_NEAR(halfway("H", 0.5)[0], 1.0, 1e-9);
+  EXPECT_NEAR(halfway("H", 0.5)[1], 0.0, 1e-9);
+  EXPECT_NEAR(halfway("H", 0.5)[2], 1.0, 1e-9);
+  EXPECT_NEAR(halfway("S", 0.9)[0], 1.0, 1e-9);  // red up to the next point
+  EXPECT_NEAR(halfway("S", 0.9)[2], 0.0, 1e-9);
+  // The ends stay the points' own colours, linearised.
+  EXPECT_NEAR(halfway("Cool to Warm", 0)[2], srgb_to_linear(0.754), 1e-9);
+  expect_error(volume(R"("transfer_function": {"paraview": "spaces.json", "name": "X", "opacity": [[0, 1]]})"),
+               "\"ColorSpace\": \"Munsell\" is not one deflect knows");
   write_file("unsorted.json", text(R"([{"Name": "U", "RGBPoints": [1, 0, 0, 0, 0, 1, 1, 1], "Points": [0, 0, 0.5, 0]}])"));
   expect_error(volume(R"("transfer_function": {"paraview": "unsorted.json"})"),
                "\"RGBPoints\": value 0 (point 1) comes after 1; list the points in order of value");

@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
+
+#include "volume/paraview_color_space.h"
 
 namespace deflect {
 namespace {
@@ -121,9 +124,35 @@ ParaViewColorMap parse_paraview_colormap(const std::string& json_text, const std
   const std::vector<double> rgb = numbers("RGBPoints", 4);
   if (rgb.empty()) throw std::invalid_argument("the colour map has no \"RGBPoints\" (indexed maps are not supported)");
   in_order(rgb, "RGBPoints");
-  for (std::size_t k = 0; k < rgb.size(); k += 4)
-    map.colors.push_back({rgb[k], {{srgb_to_linear(rgb[k + 1]), srgb_to_linear(rgb[k + 2]),
-                                    srgb_to_linear(rgb[k + 3])}}});
+  // Between its points ParaView blends the display colours in the map's
+  // ColorSpace (RGB when it names none). Each segment is sampled that way,
+  // 16 pieces, so the linear-light function kept shows the same colours.
+  const std::string space_name = entry->contains("ColorSpace") && (*entry)["ColorSpace"].is_string()
+                                     ? (*entry)["ColorSpace"].get<std::string>()
+                                     : std::string("RGB");
+  const std::optional<ParaViewColorSpace> space = paraview_color_space(space_name);
+  if (!space)
+    throw std::invalid_argument(fmt::format("\"ColorSpace\": \"{}\" is not one deflect knows (RGB, Lab, Diverging, "
+                                            "HSV, Step)",
+                                            space_name));
+  const auto linear = [](const Vec3& display) {
+    return Vec3{{srgb_to_linear(display[0]), srgb_to_linear(display[1]), srgb_to_linear(display[2])}};
+  };
+  constexpr int kPieces = 16;
+  for (std::size_t k = 0; k < rgb.size(); k += 4) {
+    const Vec3 here{{rgb[k + 1], rgb[k + 2], rgb[k + 3]}};
+    map.colors.push_back({rgb[k], linear(here)});
+    if (k + 4 >= rgb.size() || !(rgb[k + 4] > rgb[k])) continue;  // the last point, or a step
+    const Vec3 next{{rgb[k + 5], rgb[k + 6], rgb[k + 7]}};
+    if (*space == ParaViewColorSpace::Step) {
+      map.colors.push_back({rgb[k + 4], linear(here)});
+      continue;
+    }
+    for (int j = 1; j < kPieces; ++j) {
+      const double f = static_cast<double>(j) / kPieces;
+      map.colors.push_back({rgb[k] + (rgb[k + 4] - rgb[k]) * f, linear(blend_display_colors(*space, here, next, f))});
+    }
+  }
   const std::vector<double> points = numbers("Points", 4);
   in_order(points, "Points");
   for (std::size_t k = 0; k < points.size(); k += 4) map.opacities.push_back({points[k], points[k + 1]});
