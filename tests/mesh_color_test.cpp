@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "mesh/bake_scene.h"
+#include "mesh/mesh_import.h"
 #include "mesh/mesh_writer.h"
 #include "mesh_loader_fixture.h"
 #include "render/renderer.h"
@@ -214,6 +215,26 @@ TEST_F(MeshColor, BakedFilesCarryTheColoursPerVertex) {
     EXPECT_NEAR(b, w[2], 1e-6);
   }
   EXPECT_EQ(v, n);
+}
+
+// Meshes whose colour is only the scene's material.color are baked with it
+// (a bake of several coloured meshes came out all grey), the others with the
+// default material's; a scene of default colours alone writes none.
+TEST_F(MeshColor, BakedFilesCarryTheScenesMaterialColours) {
+  write("sq.obj", kSquareObj);
+  const LoadedScene s = load_scene_text(R"({"objects": [{"type": "mesh", "file": "sq.obj", "material": {"color": [1, 0, 0]}},
+      {"type": "mesh", "file": "sq.obj", "transform": {"translate": [3, 0, 0]}}]})",
+                                        "scene.json", dir_);
+  write_meshes_atomically(bake_scene(s.scene, 1'000'000, nullptr), dir_ / "both.ply", {});
+  const TriangleMesh back = import_mesh(dir_ / "both.ply");
+  ASSERT_TRUE(back.has_colors());
+  for (std::size_t v = 0; v < back.positions.size(); ++v) {
+    const Vec3 want = back.positions[v][0] < 2 ? Vec3{{1, 0, 0}} : Material{}.color;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(back.colors[v][c], want[c], 0.5 / 255 + 1e-6) << "vertex " << v;
+  }
+  const LoadedScene plain = load_scene_text(R"({"objects": [{"type": "mesh", "file": "sq.obj"}]})", "scene.json", dir_);
+  write_meshes_atomically(bake_scene(plain.scene, 1'000'000, nullptr), dir_ / "plain.ply", {});
+  EXPECT_FALSE(import_mesh(dir_ / "plain.ply").has_colors());
 }
 
 // The colour the shape gives the surface point above (x, y) in z = 0, seen

@@ -34,11 +34,14 @@ Vec3 vertex_color(const NamedMesh& m, std::size_t i) {
   return {{std::clamp(color[0], 0.0, 1.0), std::clamp(color[1], 0.0, 1.0), std::clamp(color[2], 0.0, 1.0)}};
 }
 
-// Whether any mesh has colours: then every vertex of the file carries one
-// (readers match OBJ vertex colours to vertices by number, and a PLY has one
-// vertex layout), meshes without colours giving their object's.
+// Whether any mesh has colours, from its file or from its object's material
+// (the scene's material.color: a bake of several coloured meshes came out
+// all grey): then every vertex of the file carries one (readers match OBJ
+// vertex colours to vertices by number, and a PLY has one vertex layout),
+// meshes without colours giving their object's.
 bool any_colors(const std::vector<NamedMesh>& meshes) {
-  return std::any_of(meshes.begin(), meshes.end(), [](const NamedMesh& m) { return m.mesh.has_colors(); });
+  return std::any_of(meshes.begin(), meshes.end(),
+                     [](const NamedMesh& m) { return m.mesh.has_colors() || m.color != Material{}.color; });
 }
 
 // The textures of all meshes, each once (meshes may share one), in order of first use.
