@@ -131,28 +131,28 @@ TEST_F(ChainFiles, WarpFilesTakeTwoDimensionalChains) {
   expect_chain(chain, points, 40.0, 0.5);  // the default spacing
   EXPECT_EQ(loaded.back().deflector.center, (Vec2{{20, 20}}));
   EXPECT_EQ(loaded.front().name, "/deflectors/0 (deflector 0 of the chain)");
-  EXPECT_EQ(loaded.front().location, (dir_ / "warp.json").string() + ":2:25");  // its "points"
+  EXPECT_EQ(loaded.front().location, (dir_ / "warp.json").string() + ":2:35");  // its "points" value
   // The shipped example loads, as a chain.
   EXPECT_GT(warp::load_warp_scene(DEFLECT_SOURCE_DIR "/examples/warp/arm.json").size(), 5u);
 }
 
 TEST_F(ChainFiles, BadWarpChainsSayWhereAndWhat) {
-  // The error of a one-line file, and where it should point: at `token` (a key or a value).
+  // The error of a one-line file, and where it should point: at `token` (the bad value).
   const auto expect_error = [&](const std::string& text, const std::string& token, const std::string& what) {
     const std::size_t column = text.find(token) + 1;
     ASSERT_GT(column, 0u) << token;
     EXPECT_EQ(warp_error(text), (dir_ / "bad.json").string() + ":1:" + std::to_string(column) + ": error: " + what);
   };
-  expect_error(R"({"deflectors": [{"type": "chain", "points": [[1, 2]], "radius": 4}]})", R"("points")",
+  expect_error(R"({"deflectors": [{"type": "chain", "points": [[1, 2]], "radius": 4}]})", "[[1, 2]]",
                "/deflectors/0/points: a chain needs at least two points");
-  expect_error(R"({"deflectors": [{"type": "chain", "points": [[1, 2], [3, 4]], "radius": 0}]})", R"("radius")",
+  expect_error(R"({"deflectors": [{"type": "chain", "points": [[1, 2], [3, 4]], "radius": 0}]})", "0}",
                "/deflectors/0/radius: must be positive");
   expect_error(R"({"deflectors": [{"type": "chain", "points": [[1, 2], [3, 4]], "radius": 2, "spacing": 0.7}]})",
-               R"("spacing")", "/deflectors/0/spacing: must lie in (0, 0.6495) of the radius");
+               "0.7", "/deflectors/0/spacing: must lie in (0, 0.6495) of the radius");
   expect_error(R"({"deflectors": [{"type": "chain", "points": [[1, 2, 3], [3, 4, 5]], "radius": 2}]})", "[1, 2, 3]",
                "/deflectors/0/points/0: expected an array of 2 numbers, got an array of 3");
   expect_error(R"({"deflectors": [{"type": "chain", "points": [[1000000005, 2], [1000000010, 2]], "radius": 2}]})",
-               R"("points")",
+               "[[1000000005",
                "/deflectors/0: a deflector of the chain is out of bounds: its center coordinate 1000000010 lies "
                "outside -1e+09..1e+09");
   expect_error(R"({"deflectors": [{"type": "spring", "center": [1, 2], "gravity": [0, 0], "radius": 2}]})",

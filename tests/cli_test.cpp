@@ -205,6 +205,12 @@ TEST_F(Cli, FailedRenderLeavesEarlierOutputUntouched) {
   EXPECT_EQ(run("render " + (dir_ / "missing.json").string() + " -o " + out.string()).code, 1);
   EXPECT_EQ(slurp(out), "previous image");
   EXPECT_EQ(files(), (std::vector<std::string>{"bad.json", "keep.png", "stderr.txt", "stdin.txt", "stdout.txt"}));
+  // A successful run replaces it and keeps its permissions (a private image stays private).
+  fs::permissions(out, fs::perms::owner_read | fs::perms::owner_write);
+  const auto good = write("good.json", kGood);
+  ASSERT_EQ(run("render " + good.string() + " -q -o " + out.string()).code, 0);
+  EXPECT_NE(slurp(out), "previous image");
+  EXPECT_EQ(fs::status(out).permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
 }
 
 // An output that cannot be written is named once, in the located form, and
@@ -324,6 +330,11 @@ TEST_F(Cli, TransformPrintsTheCompositeAndItsInverse) {
   const Result bad = run("transform " + scene.string(), "1 2 3\n1 two 3\n");
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("<stdin>:2:1: error"), std::string::npos) << bad.err;
+  // A bad line is quoted up to 80 bytes, not whole (a 5 MB line filled the terminal).
+  const Result long_line = run("transform " + scene.string(), std::string(100000, 'x') + "\n");
+  EXPECT_EQ(long_line.code, 1);
+  EXPECT_LT(long_line.err.size(), 300u) << long_line.err.substr(0, 300);
+  EXPECT_NE(long_line.err.find("got '" + std::string(80, 'x') + "...'"), std::string::npos);
   // A budget too small for the film does not matter to a command that renders nothing.
   const std::string big_film = " --set 'film={\"width\": 4000, \"height\": 4000}' --max-memory 1M";
   const Result small = run("transform " + scene.string() + big_film, "1 2 3\n");

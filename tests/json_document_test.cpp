@@ -124,6 +124,13 @@ TEST(JsonDocument, SyntaxErrorsGiveLineAndColumn) {
               JsonDocument::parse("{\n  \"a\": 1,\n  \"b\": tru\n}", "x.json");
             }).rfind("x.json:3:11: error: syntax error while parsing value - invalid literal", 0),
             0u);
+  // A trailing comma says what is wrong with it, at the bracket.
+  const std::string trailing = error_of([] { JsonDocument::parse("{\"a\": [1, 2, ],\n \"b\": 1,\n}", "x.json"); });
+  EXPECT_EQ(trailing.rfind("x.json:1:14: error: ", 0), 0u) << trailing;
+  EXPECT_NE(trailing.find("(JSON allows no comma before a closing bracket)"), std::string::npos) << trailing;
+  const std::string object = error_of([] { JsonDocument::parse("{\"a\": 1,\n}", "x.json"); });
+  EXPECT_EQ(object.rfind("x.json:2:1: error: ", 0), 0u) << object;
+  EXPECT_NE(object.find("(JSON allows no comma before a closing bracket)"), std::string::npos) << object;
   // An overflowing number points at its first character.
   EXPECT_EQ(error_of([] { JsonDocument::parse("{\"x\": 1e999}", "x.json"); }),
             "x.json:1:7: error: number overflow parsing '1e999'");
@@ -368,7 +375,7 @@ TEST(JsonReader, ValuesAndNonFiniteNumbers) {
     EXPECT_EQ(obj.string("s", ""), "hi");
     EXPECT_TRUE(obj.boolean("b", false));
     EXPECT_EQ(obj.pointer("p"), "/p");
-    EXPECT_EQ(where(obj.loc("uv")), "v.json:1:21");
+    EXPECT_EQ(where(obj.loc("uv")), "v.json:1:27");  // its value: a bad value points there
     EXPECT_NO_THROW(obj.finish());
   }
   EXPECT_EQ(read_array_size(doc, "/p"), 3u);

@@ -73,11 +73,11 @@ TEST_F(MemoryBudget, FilmAgainstTheBudget) {
   const std::string scene = R"({"film": {"width": 16000, "height": 16000}})";
   // 16000^2 pixels at 20 bytes (float RGBA + 8-bit copy) = 5.12e9 bytes = 4.77 GiB.
   EXPECT_EQ(error_of(scene, std::uint64_t{1} << 30),
-            "s.json:1:11: error: /film: a 16000x16000 film needs 4.8 GiB, more than the memory limit of 1.0 GiB; "
+            "s.json:1:20: error: /film: a 16000x16000 film needs 4.8 GiB, more than the memory limit of 1.0 GiB; "
             "if the machine has the memory, raise it with --max-memory 5G");
   // Past 2^28 pixels whatever the budget (the bad_alloc of a 65536^2 film had no location).
   EXPECT_EQ(error_of(R"({"film": {"width": 65536, "height": 4097}})", std::uint64_t{1} << 40),
-            "s.json:1:11: error: /film: 65536x4097 is 268500992 pixels, more than 268435456 (2^28)");
+            "s.json:1:20: error: /film: 65536x4097 is 268500992 pixels, more than 268435456 (2^28)");
   EXPECT_EQ(error_of(R"({"film": {"width": 100, "height": 100}})", std::uint64_t{1} << 30), "");
 }
 

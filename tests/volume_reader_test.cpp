@@ -143,6 +143,9 @@ TEST(NiftiReader, RefusesBadFiles) {
   const Bytes gz = read_file(write_gzip("whole.nii.gz", good));
   expect_nifti_refusal(write_file("cut.nii.gz", Bytes(gz.begin(), gz.begin() + static_cast<long>(gz.size() / 2))),
                        "truncated");
+  // Cut within its first bytes: the header never inflates (it said "0 bytes, too short").
+  expect_nifti_refusal(write_file("early.nii.gz", Bytes(gz.begin(), gz.begin() + 60)),
+                       "bytes and stop, too few for a NIfTI header");
   // Cut just before the 8-byte trailer (CRC and length): every voxel inflates, but the stream has no end.
   expect_nifti_refusal(write_file("trailer.nii.gz", Bytes(gz.begin(), gz.end() - 8)), "truncated: the gzip data stops");
   expect_nifti_refusal(write_file("crc.nii.gz", Bytes(gz.begin(), gz.end() - 3)), "truncated: the gzip data stops");

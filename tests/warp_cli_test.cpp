@@ -145,7 +145,7 @@ TEST_F(WarpCli, BadInputExitsOneWithItsLocation) {
       << r.err;
   r = run("in.ppm -o out.png --scene fold.json");
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("fold.json:1:37: error: /deflectors/0: |G|/R = 0.8333 breaks the bound"), std::string::npos)
+  EXPECT_NE(r.err.find("fold.json:1:48: error: /deflectors/0: |G|/R = 0.8333 breaks the bound"), std::string::npos)
       << r.err;
   r = run("bad.ppm -o out.png --deflector 12,8,2,0,6");
   EXPECT_EQ(r.code, 1);

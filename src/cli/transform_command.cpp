@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli/command.h"
+#include "core/utf8.h"
 #include "scene/scene_loader.h"
 
 namespace deflect::cli {
@@ -34,8 +35,11 @@ int run_transform(const TransformArgs& args) {
                       std::isfinite(p[1]) && std::isfinite(p[2]);
       if (!ok) {
         std::cout << out << std::flush;  // the points before the bad line are still answered
+        // Quoted up to 80 bytes: a bad line may be megabytes long.
+        const std::string got = line.substr(first);
         std::cerr << fmt::format("<stdin>:{}:{}: error: expected three finite numbers 'x y z', got '{}'\n",
-                                 line_number, first + 1, line.substr(first));
+                                 line_number, first + 1,
+                                 valid_utf8(got.size() > 80 ? got.substr(0, 80) + "..." : got));
         return kExitBadInput;
       }
       const Vec3 q = args.inverse ? field.inverse(p) : field.transform(p);

@@ -1,6 +1,7 @@
 #include "image/temporary_file.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -60,6 +61,10 @@ void TemporaryFile::commit() {
     throw LocatedError(target_.string() + ": error: cannot flush to disk (" +
                              std::strerror(sync_err) + ")");
   }
+
+  // A file it replaces keeps its permissions (a private image stays private).
+  struct stat before {};
+  if (::stat(target_.c_str(), &before) == 0 && S_ISREG(before.st_mode)) ::chmod(temp_.c_str(), before.st_mode & 07777);
 
   std::error_code ec;
   std::filesystem::rename(temp_, target_, ec);

@@ -199,6 +199,11 @@ VolumeGrid read_nifti(const std::filesystem::path& file, const VolumeReadOptions
     ByteStream in(file, 0, compression);
     got = in.read(bytes, sizeof bytes);
   }
+  // A gzip stream cut short inflates to less than a header: say so, not "N bytes".
+  if (compression == Compression::Gzip && got < 348)
+    fail_volume(file, fmt::format("truncated: its gzip data inflate to {} bytes and stop, too few for a NIfTI header "
+                                  "(348 bytes or more)",
+                                  got));
   const Header h = parse(file, bytes, got);
 
   const std::int64_t ndim = h.dim[0];

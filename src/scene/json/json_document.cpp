@@ -132,7 +132,14 @@ JsonDocument JsonDocument::parse(std::string text, std::string file_name) {
                             /*strict=*/true, /*ignore_comments=*/true);
   if (handler.failed) {
     const TextPos at = position_at(text, handler.offset);
-    fail_at({doc.file_name_, at.line, at.column}, bare_message(handler.message));
+    std::string message = bare_message(handler.message);
+    // The commonest slip from other formats: [1, 2,] and {"a": 1,}.
+    if (handler.offset < text.size() && (text[handler.offset] == '}' || text[handler.offset] == ']')) {
+      std::size_t before = handler.offset;
+      while (before > 0 && std::string_view(" \t\r\n").find(text[before - 1]) != std::string_view::npos) --before;
+      if (before > 0 && text[before - 1] == ',') message += " (JSON allows no comma before a closing bracket)";
+    }
+    fail_at({doc.file_name_, at.line, at.column}, message);
   }
 
   const ScannedLocations scanned = scan_locations(text);

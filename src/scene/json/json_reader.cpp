@@ -223,7 +223,7 @@ void ObjectReader::expect(std::initializer_list<const char*> keys) {
 }
 
 SourceLoc ObjectReader::loc(const std::string& key) const {
-  return doc_.key_location(child_pointer(pointer_, key));
+  return doc_.location(child_pointer(pointer_, key));
 }
 
 void ObjectReader::fail(const std::string& key, const std::string& message) const {
@@ -236,7 +236,7 @@ void ObjectReader::finish() const {
   std::optional<std::pair<std::pair<int, int>, std::string>> first;
   for (const auto& [key, value] : object_->items()) {
     if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
-    const SourceLoc at = loc(key);
+    const SourceLoc at = doc_.key_location(child_pointer(pointer_, key));
     const std::pair<int, int> order{at.line > 0 ? at.line : INT_MAX, at.column};
     if (!first || order < first->first) first.emplace(order, key);
   }
@@ -250,7 +250,7 @@ void ObjectReader::finish() const {
     for (std::size_t i = 0; i < known_.size(); ++i) message += (i ? ", " : " ") + known_[i];
     message += ")";
   }
-  fail_at(loc(key), message);
+  fail_at(doc_.key_location(child_pointer(pointer_, key)), message);  // an unknown key: the key itself
 }
 
 }  // namespace deflect

@@ -65,7 +65,8 @@ class ObjectReader {
   // for a misspelling of "min" while "max" was not yet asked about).
   void expect(std::initializer_list<const char*> keys);
 
-  // Where the key is written, or the object when it is absent.
+  // Where the key's value is written (a bad value points at the value), or
+  // the object when the key is absent.
   SourceLoc loc(const std::string& key) const;
   const std::string& path() const { return pointer_; }
   const JsonDocument& document() const { return doc_; }
