@@ -376,6 +376,25 @@ TEST_F(Cli, InterruptStopsQuicklyAndWritesNothing) {
   EXPECT_EQ(files(), (std::vector<std::string>{"big.json", "keep.png", "stderr.txt", "stdin.txt", "stdout.txt"}));
 }
 
+// One tile that takes long (an 8 x 8 film at 65536 samples a pixel): the
+// stop comes after the pixel in flight, not after the tile.
+TEST_F(Cli, InterruptStopsWithinATile) {
+  const auto scene = write("slow.json", R"({"film": {"width": 8, "height": 8, "spp": 65536},
+    "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}],
+    "deflectors": [{"center": [1, 0, 0], "gravity": [-0.5, 0, 0], "radius": 0.8}]})");
+  const std::string script = std::string(DEFLECT_BINARY) + " render " + scene.string() + " -o " +
+                             (dir_ / "slow.png").string() + " -q & pid=$!; " + kWaitForHandler +
+                             "sleep 1; start=$(date +%s%N); kill -TERM $pid; wait $pid; echo $? "
+                             "$(( ($(date +%s%N) - start) / 1000000 ))";
+  const Result r = run("--version >/dev/null; sh -c '" + script + "'");
+  std::istringstream words(r.out.substr(r.out.find_last_of('\n', r.out.size() - 2) + 1));
+  int exit_code = 0, millis = 0;
+  words >> exit_code >> millis;
+  EXPECT_EQ(exit_code, 143) << r.out << r.err;
+  EXPECT_LT(millis, 1500) << "stopping took too long";
+  EXPECT_FALSE(fs::exists(dir_ / "slow.png"));
+}
+
 TEST_F(Cli, WritePartialKeepsTheFinishedTilesAndSaysSoInTheMetadata) {
   const auto scene = write("big.json", R"({"film": {"width": 2000, "height": 2000, "spp": 16},
     "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}],

@@ -59,8 +59,8 @@ int run_render(const RenderArgs& args, const std::string& command_line) {
     const auto made = provenance(command_line, loaded.json);
     std::map<std::string, std::string> metadata(made.begin(), made.end());
     if (stats.interrupted_by != 0)
-      metadata["deflect:partial"] = fmt::format("interrupted by {} after {} of {} tiles of 16x16 pixels; the rest "
-                                                "is transparent black",
+      metadata["deflect:partial"] = fmt::format("interrupted by {} after {} of {} tiles of 16x16 pixels; the pixels "
+                                                "not rendered are transparent black",
                                                 signal_name(stats.interrupted_by), stats.tiles_done, stats.tiles_total);
     write_image_atomically(image, output, metadata);
     if (stats.interrupted_by != 0) {
@@ -94,7 +94,7 @@ Subcommand add_render_command(CLI::App& parent, int argc, char** argv) {
   app->add_option("--threads", args->threads, "Worker threads, 1 to 1024 (default: all cores)")->transform(thread_count());
   app->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary line");
   app->add_flag("--write-partial", args->write_partial,
-                "On Ctrl-C or SIGTERM, write the tiles finished so far (marked \"deflect:partial\" in the file's "
+                "On Ctrl-C or SIGTERM, write the pixels finished so far (marked \"deflect:partial\" in the file's "
                 "metadata) instead of nothing");
   const std::string command_line = joined_command_line(argc, argv);
   return {app, [args, command_line] { return run_render(*args, command_line); }};

@@ -72,7 +72,7 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
   std::atomic<std::size_t> volume_truncated{0};  // volume legs of rays that ran out of pieces
   ProgressBar progress(static_cast<std::size_t>(tiles_x) * tiles_y, options.progress);
   const auto render_tile = [&](int tile) {
-    if (interrupted()) return;  // Ctrl-C: finish quickly; started tiles complete
+    if (interrupted()) return;  // Ctrl-C: finish quickly
     thread_local TraceScratch scratch;
     thread_local VolumeScratch volume_scratch;
     const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
@@ -81,6 +81,9 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
                                                                           std::min(W, x0 + kTile), std::min(H, y0 + kTile));
     for (int j = y0; j < std::min(H, y0 + kTile); ++j)
       for (int i = x0; i < std::min(W, x0 + kTile); ++i) {
+        // Pixel by pixel too: a pixel of a million fields takes seconds, a tile
+        // minutes. The pixels not rendered stay transparent black.
+        if (interrupted()) return;
         Vec3 sum{};
         double covered = 0;
         const PixelShift shift = spp > 1 ? pixel_shift(i, j) : PixelShift{};
