@@ -161,6 +161,29 @@ TEST(Render, PointLightFalloffDoesNotDependOnWhereTheSceneLies) {
   }
 }
 
+// An eye exactly on a surface does not see that surface at t = 0: a camera
+// in the plane y = 0 saw the plane in every pixel, one on a sphere looking
+// out saw the sphere. Just inside, the surface around it still shows.
+TEST(Render, AnEyeOnASurfaceSeesPastIt) {
+  const auto coverage = [](const std::string& scene) {
+    const Image image = render(load(scene).scene, {1, false});
+    double covered = 0;
+    for (std::size_t k = 3; k < image.rgba.size(); k += 4) covered += image.rgba[k];
+    return covered / (image.rgba.size() / 4);
+  };
+  // In the plane, looking along it at a sphere resting above: only the sphere shows.
+  const double in_plane = coverage(R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov": 40},
+      "film": {"width": 48, "height": 35}, "objects": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0]},
+      {"type": "sphere", "center": [0, 0.5, 0], "radius": 0.4}]})");
+  EXPECT_GT(in_plane, 0.01);
+  EXPECT_LT(in_plane, 0.1);
+  // On the unit sphere, looking out: nothing; a hair inside: the sphere everywhere.
+  EXPECT_EQ(coverage(R"({"camera": {"position": [0, 0, 1], "look_at": [0, 0, 2], "fov": 40}, "film": {"width": 16, "height": 12},
+      "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}]})"), 0.0);
+  EXPECT_EQ(coverage(R"({"camera": {"position": [0, 0, 0.999999], "look_at": [0, 0, 2], "fov": 40},
+      "film": {"width": 16, "height": 12}, "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}]})"), 1.0);
+}
+
 // A pixel's samples: inside the pixel, one in each of spp equal columns once
 // the pixel's shift is undone (the first coordinate of a Hammersley set), and
 // the same whether the shift is worked out per sample or once per pixel.

@@ -91,10 +91,13 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
           const auto [sx, sy] = sample_offset(shift, s, spp);
           const Ray ray = camera.at(i + sx, j + sy);
           const double far = std::numeric_limits<double>::infinity();
+          // Sight rays start just past the eye: an eye exactly on a surface (a
+          // camera in the plane y = 0) hit it at t = 0 in every direction.
+          const Interval sight{1e-12 * (1.0 + length(ray.origin)), far};
           // Without objects no hit is possible: skip flattening rays for nothing.
           const auto hit = scene.objects.empty() ? std::nullopt
-                           : straight            ? tracer.first_hit_straight(ray, {0.0, far})
-                                                 : tracer.first_hit(ray, {0.0, far}, tolerance, scratch);
+                           : straight            ? tracer.first_hit_straight(ray, sight)
+                                                 : tracer.first_hit(ray, sight, tolerance, scratch);
           const Vec3 behind = hit ? shade(scene, tracer, *hit, ray.direction, scratch) : scene.background;
           if (scene.volumes.empty()) {
             sum += behind;
