@@ -90,13 +90,15 @@ TEST(VolumeComposite, IsoSurfaceJustInFrontOfASurfaceShows) {
       v.transfer = TransferFunction({{-1.0, {{0, 0, 1}}}, {1.0, {{0, 0, 1}}}}, {{-1.0, 1.0}, {1.0, 1.0}});
       scene.volumes = {};
       scene.volumes.emplace_back(std::make_shared<const VolumeGrid>(GridSize{n, n, n}, ramp, a), v);
-      const auto centre = render(scene, {}).pixel(15, 15);
+      const Image image = render(scene, {});
+      const auto centre = image.pixel(15, 15);  // a view into the image
       // What it must show: the iso-surface alone, or (behind the face) the box alone.
       Scene alone = scene_with(-1.0, iso < 0);
       alone.camera = scene.camera;
       if (iso < 0) alone.volumes = {};
       else alone.volumes = std::move(scene.volumes);
-      const auto expected = render(alone, {}).pixel(15, 15);
+      const Image reference = render(alone, {});
+      const auto expected = reference.pixel(15, 15);
       EXPECT_FLOAT_EQ(centre[3], 1.0f);
       for (int c = 0; c < 3; ++c) EXPECT_NEAR(centre[c], expected[c], 1e-5) << c;
     }
