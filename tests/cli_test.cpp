@@ -376,12 +376,12 @@ TEST_F(Cli, InterruptStopsQuicklyAndWritesNothing) {
   EXPECT_EQ(files(), (std::vector<std::string>{"big.json", "keep.png", "stderr.txt", "stdin.txt", "stdout.txt"}));
 }
 
-// One tile that takes long (an 8 x 8 film at 65536 samples a pixel): the
-// stop comes after the pixel in flight, not after the tile.
+// One tile that takes long (16 x 16 pixels, one tile, at 65536 curved samples
+// a pixel: some 8 s here): the stop comes after the pixel in flight, not after the tile.
 TEST_F(Cli, InterruptStopsWithinATile) {
-  const auto scene = write("slow.json", R"({"film": {"width": 8, "height": 8, "spp": 65536},
+  const auto scene = write("slow.json", R"({"film": {"width": 16, "height": 16, "spp": 65536},
     "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}],
-    "deflectors": [{"center": [1, 0, 0], "gravity": [-0.5, 0, 0], "radius": 0.8}]})");
+    "deflectors": [{"center": [0, 0, 0], "gravity": [-0.5, 0, 0], "radius": 2.5}]})");
   const std::string script = std::string(DEFLECT_BINARY) + " render " + scene.string() + " -o " +
                              (dir_ / "slow.png").string() + " -q & pid=$!; " + kWaitForHandler +
                              "sleep 1; start=$(date +%s%N); kill -TERM $pid; wait $pid; echo $? "
