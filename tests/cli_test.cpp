@@ -144,36 +144,26 @@ TEST_F(Cli, BadUsageExitsTwoAndWritesNothing) {
   const Result misspelt = run("rendr " + scene.string());
   EXPECT_EQ(misspelt.code, 2);
   EXPECT_NE(misspelt.err.find("unknown command 'rendr'; did you mean 'render'?"), std::string::npos) << misspelt.err;
-  const Result set = run("render " + scene.string() + " -o x.png --set camera");
-  EXPECT_EQ(set.code, 2);
-  EXPECT_NE(set.err.find("--set: expected PATH=JSON (no '=')"), std::string::npos) << set.err;
+  // A usage error (exit 2) whose message holds `message`.
+  const auto expect_usage_error = [&](const std::string& options, const std::string& message) {
+    const Result r = run("render " + scene.string() + " -o x.png " + options);
+    EXPECT_EQ(r.code, 2) << options;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    return r;
+  };
+  const Result set = expect_usage_error("--set camera", "--set: expected PATH=JSON (no '=')");
   EXPECT_NE(set.err.find("Run 'deflect render --help' for usage."), std::string::npos) << set.err;
-  const Result no_path = run("render " + scene.string() + " -o x.png --set =5");
-  EXPECT_EQ(no_path.code, 2);
-  EXPECT_NE(no_path.err.find("--set: expected PATH=JSON (no path before '=')"), std::string::npos) << no_path.err;
-  const Result width = run("render " + scene.string() + " -o x.png --width -3");
-  EXPECT_EQ(width.code, 2);
-  EXPECT_NE(width.err.find("--width: must be from 1 to 65536, got -3"), std::string::npos) << width.err;
+  expect_usage_error("--set =5", "--set: expected PATH=JSON (no path before '=')");
+  expect_usage_error("--width -3", "--width: must be from 1 to 65536, got -3");
   // Integers are decimal and whole: CLI11 alone read "010" as octal 8 (an 8-pixel image).
-  const Result hex = run("render " + scene.string() + " -o x.png --width 0x10");
-  EXPECT_EQ(hex.code, 2);
-  EXPECT_NE(hex.err.find("--width: '0x10' is not a number"), std::string::npos) << hex.err;
-  const Result half = run("render " + scene.string() + " -o x.png --spp 1.5");
-  EXPECT_EQ(half.code, 2);
-  EXPECT_NE(half.err.find("--spp: must be a whole number, got 1.5"), std::string::npos) << half.err;
+  expect_usage_error("--width 0x10", "--width: '0x10' is not a number");
+  expect_usage_error("--spp 1.5", "--spp: must be a whole number, got 1.5");
   // Past the scene file's limits: a usage error about the option, not about the scene.
-  for (const char* option : {"--width", "--height", "--spp"}) {
-    const Result big = run("render " + scene.string() + " -o x.png " + option + " 70000");
-    EXPECT_EQ(big.code, 2) << option;
-    EXPECT_NE(big.err.find(std::string(option) + ": must be from 1 to 65536, got 70000"), std::string::npos) << big.err;
-  }
-  const Result threads = run("render " + scene.string() + " -o x.png --threads many");
-  EXPECT_EQ(threads.code, 2);
-  EXPECT_NE(threads.err.find("--threads: 'many' is not a number"), std::string::npos) << threads.err;
+  for (const std::string option : {"--width", "--height", "--spp"})
+    expect_usage_error(option + " 70000", option + ": must be from 1 to 65536, got 70000");
+  expect_usage_error("--threads many", "--threads: 'many' is not a number");
   // TBB's arena crashed (SIGSEGV) when asked for some 70,000 threads.
-  const Result many = run("render " + scene.string() + " -o x.png --threads 100000");
-  EXPECT_EQ(many.code, 2);
-  EXPECT_NE(many.err.find("--threads: must be from 1 to 1024, got 100000"), std::string::npos) << many.err;
+  expect_usage_error("--threads 100000", "--threads: must be from 1 to 1024, got 100000");
   EXPECT_EQ(run("--help").code, 0);
   EXPECT_EQ(files(), (std::vector<std::string>{"s.json", "stderr.txt", "stdin.txt", "stdout.txt"}));
 }

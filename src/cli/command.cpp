@@ -176,11 +176,6 @@ const CLI::Validator& positive_whole_number() {
   return check;
 }
 
-const CLI::Validator& non_negative_whole_number() {
-  static const CLI::Validator check = whole_number(0, 1LL << 53, "0 or more", "NONNEGATIVE");
-  return check;
-}
-
 CLI::Validator whole_number_from(int lo, int hi) {
   return whole_number(lo, hi, fmt::format("from {} to {}", lo, hi), fmt::format("{}..{}", lo, hi));
 }

@@ -48,7 +48,6 @@ Subcommand add_voxelize_command(CLI::App& parent);                     // voxeli
 // strtod reads ("010" is 10, not CLI11's octal 8; "1e3" is 1000). They
 // rewrite the text, so an integer option takes them with ->transform(), not ->check().
 const CLI::Validator& positive_whole_number();
-const CLI::Validator& non_negative_whole_number();
 CLI::Validator whole_number_from(int lo, int hi);
 const CLI::Validator& non_negative_number();
 // --threads: 1 to kMaxThreads (TBB's arena crashed at some 70,000).
