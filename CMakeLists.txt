@@ -73,6 +73,12 @@ target_link_libraries(deflect PRIVATE deflect_lib deflect_warnings CLI11::CLI11)
 set_target_properties(deflect PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 add_dependencies(deflect deflect_oiio)
 
+# A program that uses the library as a user would (docs/library.md); a test
+# runs it, so the example keeps building and keeps telling the truth.
+add_executable(deflect_sculpt examples/library/sculpt.cpp)
+target_link_libraries(deflect_sculpt PRIVATE deflect_lib deflect_warnings)
+set_target_properties(deflect_sculpt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/examples/library)
+
 include(CTest)
 if(BUILD_TESTING OR DEFLECT_FUZZ)
   add_subdirectory(fuzz)

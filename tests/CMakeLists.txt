@@ -8,7 +8,8 @@ target_link_libraries(deflect_tests PRIVATE deflect_lib deflect_warnings deflect
 # The command-line tests run the real binary against scenes in a scratch folder.
 target_compile_definitions(deflect_tests PRIVATE
   DEFLECT_BINARY="$<TARGET_FILE:deflect>"
+  DEFLECT_SCULPT_BINARY="$<TARGET_FILE:deflect_sculpt>"
   DEFLECT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(deflect_tests deflect)
+add_dependencies(deflect_tests deflect deflect_sculpt)
 include(GoogleTest)
 gtest_discover_tests(deflect_tests DISCOVERY_TIMEOUT 60)
