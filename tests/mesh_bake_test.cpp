@@ -269,6 +269,42 @@ TEST(MeshBake, BudgetIsHonouredAndTheResultStaysCrackFree) {
   expect_closed(baked);
 }
 
+// The budget is for all the meshes together: a two-triangle floor under a
+// field, beside a large mesh no field reaches, is refined as far as it needs
+// (its share by size would be a few triangles), and the total stays within it.
+TEST(MeshBake, ASmallMeshThatNeedsMoreGetsWhatTheOthersLeave) {
+  TriangleMesh floor;
+  floor.positions = {{{-1, 0, -1}}, {{1, 0, -1}}, {{1, 0, 1}}, {{-1, 0, 1}}};
+  floor.normals.assign(4, Vec3{{0, 1, 0}});
+  floor.triangles = {{0, 2, 1}, {0, 3, 2}};
+  const std::vector<Deflector> bump{Deflector{{{0.1, 0.25, 0}}, {{0, -0.3, 0}}, 0.6}};
+  BakeStats alone;
+  const TriangleMesh want = bake_mesh(floor, DeflectorField(bump), {{1e-3, 0}, {}, 4'000'000}, &alone);
+  ASSERT_FALSE(alone.budget_reached);
+  ASSERT_GT(want.triangle_count(), 1000u) << "the floor needs many triangles";
+
+  Scene scene = sphere_scene(icosphere({{6, 0, 0}}, 1.0, 5), bump, 64);  // 20,480 triangles, far from the field
+  SceneObject o{std::make_unique<MeshShape>(floor), {}, {}};
+  o.bounds = o.shape->bounds();
+  o.index = 1;
+  scene.objects.push_back(std::move(o));
+  scene.tolerance = 1e-3;
+  const std::size_t budget = 20'480 + want.triangle_count() + 100;
+  SceneBakeStats stats;
+  const std::vector<NamedMesh> baked = bake_scene(scene, budget, &stats);
+  ASSERT_EQ(baked.size(), 2u);
+  EXPECT_FALSE(stats.budget_reached);
+  EXPECT_EQ(baked[0].mesh.triangle_count(), 20'480u);
+  EXPECT_EQ(baked[1].mesh.triangle_count(), want.triangle_count());
+  EXPECT_EQ(baked[1].mesh.positions, want.positions);
+  EXPECT_LE(stats.output_triangles, budget);
+  // A budget too small for both still holds, and says so.
+  const std::vector<NamedMesh> tight = bake_scene(scene, 20'480 + 500, &stats);
+  EXPECT_TRUE(stats.budget_reached);
+  EXPECT_LE(tight[0].mesh.triangle_count() + tight[1].mesh.triangle_count(), 20'480u + 500u);
+  EXPECT_GT(tight[1].mesh.triangle_count(), 20u) << "more than its share by size";
+}
+
 // A budget of SIZE_MAX (--max-triangles 18446744073709551615) is no budget: the
 // result is the one a budget far above the need gives, not the unrefined mesh.
 TEST(MeshBake, LargestBudgetRefinesAsAnAmpleOne) {

@@ -67,6 +67,46 @@ TEST(VolumeComposite, SurfaceEndsTheIntegrationAndAlphaIsTheOpacity) {
   EXPECT_FLOAT_EQ(px(full, 0, 0)[0], 0.5f);
 }
 
+// A homogeneous slab shows 1 - (1 - alpha)^(L / voxel) for the length L each
+// ray runs through it, wherever the sample lattice falls against its faces,
+// and so does the stretch in front of a surface inside it: the first and last
+// samples stand for the partial steps at the ends (a whole step each put the
+// opacity up to 0.03 off, by the camera's distance alone).
+TEST(VolumeComposite, SlabOpacityFollowsThePathLengthWhereverTheLatticeFalls) {
+  for (const double tilt : {0.0, 30.0, 40.0}) {                   // degrees from the slab's normal
+    for (const double eye : {5.0, 5.013, 5.031, 5.047, 5.071}) {  // phases of the lattice
+      for (const double face : {2.0, 0.0237, -0.4419}) {          // z of a black box's top; 2: no box
+        SCOPED_TRACE(::testing::Message() << "tilt " << tilt << ", eye " << eye << ", face " << face);
+        const double c = std::cos(tilt * M_PI / 180), sn = std::sin(tilt * M_PI / 180);
+        Scene scene = scene_with(-1.0, false);
+        scene.camera.position = {{0, eye * sn, eye * c}};
+        scene.camera.up = {{0, c, -sn}};
+        scene.camera.height = 0.4;
+        scene.film = {4, 4, 1};
+        scene.lights.clear();  // the box is black, the slab unshaded
+        if (face < 1) {
+          SceneObject o;
+          o.shape = std::make_unique<Box>(Vec3{{-3, -3, -3}}, Vec3{{3, 3, face}});
+          o.bounds = o.shape->bounds();
+          o.material.color = {{0, 0, 0}};
+          scene.objects.push_back(std::move(o));
+        }
+        const Image image = render(scene, {});
+        // The centre rays cross z from 1 down to -1 (or to the face) at |y| < 0.9, inside the slab.
+        const double length = (1 - (face < 1 ? face : -1.0)) / c;
+        const double expected = 1 - std::pow(1 - kAlpha, length / kVoxel);
+        const float* px = image.pixel(2, 2);
+        if (face < 1) {
+          EXPECT_FLOAT_EQ(px[3], 1.0f);
+          EXPECT_NEAR(px[2], expected, 2e-4);  // blue 1.0: the slab's opacity over black
+        } else {
+          EXPECT_NEAR(px[3], expected, 2e-4);
+        }
+      }
+    }
+  }
+}
+
 // An iso-surface a fraction of a step in front of a surface still shows: the
 // stretch from the last sample to the surface hit is searched too.
 TEST(VolumeComposite, IsoSurfaceJustInFrontOfASurfaceShows) {

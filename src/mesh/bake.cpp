@@ -52,6 +52,7 @@ class Baker {
       for (const Tri& t : tris_) next += 1 + static_cast<std::size_t>(marked_edges(t));
       if (next > max_triangles) {
         stats.budget_reached = true;  // this pass is not applied: the mesh stays crack-free
+        stats.wanted_triangles = next;
         break;
       }
       split();

@@ -34,6 +34,8 @@ struct BakeStats {
   std::size_t output_triangles = 0;
   int passes = 0;
   bool budget_reached = false;  // stopped early (budget, or 64 passes): the tolerance may not hold everywhere
+  // When the budget stopped it: the triangles the pass it refused would have made.
+  std::size_t wanted_triangles = 0;
 };
 
 // Positions: T_all^-1 of the refined mesh. Normals: the refined normal n (in

@@ -21,7 +21,11 @@ double t_at_arc_length(const std::vector<RayLeg>& legs, std::size_t j, double s)
 }  // namespace
 
 double ray_length_of_cell(const std::vector<RayLeg>& legs, std::size_t j, double s, double h) {
-  return t_at_arc_length(legs, j, s + 0.5 * h) - t_at_arc_length(legs, j, s - 0.5 * h);
+  return ray_length_of_span(legs, j, s - 0.5 * h, s + 0.5 * h);
+}
+
+double ray_length_of_span(const std::vector<RayLeg>& legs, std::size_t j, double s_lo, double s_hi) {
+  return t_at_arc_length(legs, j, s_hi) - t_at_arc_length(legs, j, s_lo);
 }
 
 RayLegStats build_ray_legs(const DeflectorField& field, const Ray& ray, double t_end, const Tolerance& tolerance,

@@ -34,6 +34,8 @@ struct RayLegStats {
 // up to the t it runs through, however short its chords are against h.
 // Beyond the chain's ends the end legs' rates go on.
 double ray_length_of_cell(const std::vector<RayLeg>& legs, std::size_t j, double s, double h);
+// The sight-ray length of the arc lengths [s_lo, s_hi], the search starting at legs[j].
+double ray_length_of_span(const std::vector<RayLeg>& legs, std::size_t j, double s_lo, double s_hi);
 
 // The legs of `ray` (unit direction) over [0, t_end). Curved parts are
 // flattened within `tolerance`, at most `max_pieces` chords for the whole ray.

@@ -69,15 +69,30 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
   const CellMask::View mask = volume.cell_mask().view();
   const bool skip_empty = volume.settings().skip_empty;
   const double h = volume.world_step();
-  const bool chained = legs.size() > 1;  // one leg: every sample stands for one step
-  // The sight-ray length a sample stands for, over h: the leg's dt/ds while
-  // its cell of the lattice lies on one leg, else what the cell covers along
-  // the chain (a chord shorter than h, or a straight leg's end beside one).
+  // Where the ray is inside the volume's box (arc length), found at the
+  // first shown sample: most rays never reach one.
+  std::optional<Interval> inside;
+  // The sight-ray length a sample stands for, over h. Its cell of the lattice,
+  // [s - h/2, s + h/2] in arc length, except at the ends of the stretch
+  // inside the box (its faces, or a surface ending the ray there): the first
+  // sample stands for all from the entry to its cell's far end, the last for
+  // all from its cell's near end to the exit, so a ray's samples stand for
+  // exactly the t it runs through the box, wherever the lattice falls (a
+  // whole step each, a slab's opacity came out up to 0.03 off). Within the
+  // stretch: the leg's dt/ds while the cell lies on one leg, else what the
+  // cell covers along the chain (a chord shorter than h, or a straight leg's
+  // end beside one).
   const auto length_over_step = [&](const RayLeg& leg, double t) {
     const double rate = leg.curved ? (leg.t1 - leg.t0) / leg.length : 1.0;
     const double u = rate > 0 ? (t - leg.t0) / rate : 0.0;  // arc length into the leg
+    const double s_arc = leg.s0 + u;
+    const std::size_t j = static_cast<std::size_t>(&leg - legs.data());
+    if (!inside) inside = arc_lengths_in_box({{}, grid.index_extent()}, legs, ray, grid.world_to_index());
+    const bool first = s_arc - h < inside->lo, last = s_arc + h >= inside->hi;
+    if (first || last)
+      return ray_length_of_span(legs, j, first ? inside->lo : s_arc - 0.5 * h, last ? inside->hi : s_arc + 0.5 * h) / h;
     if (u >= 0.5 * h && u + 0.5 * h <= leg.length) return rate;
-    return ray_length_of_cell(legs, static_cast<std::size_t>(&leg - legs.data()), leg.s0 + u, h) / h;
+    return ray_length_of_cell(legs, j, s_arc, h) / h;
   };
   constexpr int kSize = SampleBatch::kSize;
   // Two passes over a batch of samples in cells that can show: (1) their
@@ -147,10 +162,8 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
         const RayLeg& leg = *s.leg[q];
         // A sample standing for a ray-space length other than one step (paper, 4.3).
         float alpha = table.entry(i).alpha;
-        if (leg.curved || chained) {
-          const double ratio = length_over_step(leg, s.t[q]);
-          if (leg.curved || ratio != 1.0) alpha = -std::expm1(-table.optical_depth(i) * static_cast<float>(ratio));
-        }
+        const double ratio = length_over_step(leg, s.t[q]);
+        if (leg.curved || ratio != 1.0) alpha = -std::expm1(-table.optical_depth(i) * static_cast<float>(ratio));
         if (a == 0) out.t_first = s.t[q];
         const float w = (1.0f - a) * alpha;
         r += w * cr[l], g += w * cg[l], b += w * cb[l];

@@ -47,6 +47,38 @@ inline bool box_holds(const Bounds& b, const Vec3& p) {
   return p[0] >= b.lo[0] && p[1] >= b.lo[1] && p[2] >= b.lo[2] && p[0] <= b.hi[0] && p[1] <= b.hi[1] && p[2] <= b.hi[2];
 }
 
+// Where the chain of legs is inside `box` (index space), in arc length s:
+// from where it first enters to where it last leaves (or ends, at a surface).
+// Legs are set up and clipped as march_volume does, so the lattice samples it
+// takes are those in this range. Empty if the chain never enters the box.
+inline Interval arc_lengths_in_box(const Bounds& box, const std::vector<RayLeg>& legs, const Ray& ray,
+                                   const Affine3& to_index) {
+  const Ray index_ray{to_index.apply(ray.origin), to_index.apply_direction(ray.direction)};
+  const auto clipped = [&](const RayLeg& leg) {
+    if (!leg.curved) return box.clip({index_ray.at(leg.t0), index_ray.direction}, {0.0, leg.length});
+    if (!(leg.length > 0)) return Interval{1.0, 0.0};
+    const Vec3 p0 = to_index.apply(leg.q0);
+    return box.clip({p0, (to_index.apply(leg.q1) - p0) / leg.length}, {0.0, leg.length});
+  };
+  Interval out{1.0, 0.0};
+  std::size_t first = 0;
+  for (; first < legs.size(); ++first) {
+    const Interval in = clipped(legs[first]);
+    if (in.lo < in.hi) {
+      out = {legs[first].s0 + in.lo, legs[first].s0 + in.hi};
+      break;
+    }
+  }
+  for (std::size_t j = legs.size(); j-- > first + 1;) {
+    const Interval in = clipped(legs[j]);
+    if (in.lo < in.hi) {
+      out.hi = legs[j].s0 + in.hi;
+      break;
+    }
+  }
+  return out;
+}
+
 // skip(brick) -> bool; visit(const MarchSample&) -> bool (false stops the march).
 template <typename Skip, typename Visit>
 void march_volume(const SceneVolume& volume, const Bounds& region, const std::vector<RayLeg>& legs, const Ray& ray,
