@@ -274,3 +274,46 @@ TEST(PieceBudget, IsSharedByEveryCurvedPartOfARay) {
 
 }  // namespace
 }  // namespace deflect
+
+namespace deflect {
+namespace {
+
+// The checker's cube holding p is odd when floor(px/s) + floor(py/s) +
+// floor(pz/s) is (scene-format.md), a point on a cube's face in the cube
+// above it, as floor says: the floor at y = 0 and the box faces at y = 1 and
+// y = -1, each on a boundary, against that sum at their exact hit points.
+TEST(Render, CheckerCellsAreTheFormulasOnCellFacesToo) {
+  for (const double y : {0.0, 1.0, -1.0}) {
+    SCOPED_TRACE(y);
+    const bool below = y < 0;  // the bottom face, seen from below
+    const std::string scene = fmt::format(R"({{
+      "camera": {{"position": [0.3, {}, 0.2], "look_at": [0, {}, 0], "up": [0, 0, -1], "fov": 60}},
+      "film": {{"width": 48, "height": 48}},
+      "lights": [],
+      "objects": [{{"type": "plane", "point": [0, {}, 0], "normal": [0, {}, 0],
+                   "material": {{"color": [1, 1, 1], "ambient": 1, "diffuse": 0,
+                                "checker": {{"scale": 0.5, "color": [0, 0, 0]}}}}}}]
+    }})", below ? y - 3 : y + 3, y, y, below ? -1 : 1);
+    const LoadedScene loaded = load(scene);
+    const Image image = render(loaded.scene, {});
+    int checked = 0;
+    for (int j = 0; j < 48; ++j)
+      for (int i = 0; i < 48; ++i) {
+        const Ray ray = loaded.scene.camera.generate(i + 0.5, j + 0.5, 48, 48);
+        const double t = (y - ray.origin[1]) / ray.direction[1];
+        Vec3 p = ray.at(t);
+        p[1] = y;
+        const double fx = p[0] / 0.5 - std::floor(p[0] / 0.5), fz = p[2] / 0.5 - std::floor(p[2] / 0.5);
+        if (std::min({fx, 1 - fx, fz, 1 - fz}) < 1e-6) continue;  // on an edge between cells
+        const long sum = static_cast<long>(std::floor(p[0] / 0.5)) + static_cast<long>(std::floor(y / 0.5)) +
+                         static_cast<long>(std::floor(p[2] / 0.5));
+        const float expected = (sum & 1) ? 0.0f : 1.0f;
+        EXPECT_EQ(image.pixel(i, j)[0], expected) << i << ", " << j;
+        ++checked;
+      }
+    EXPECT_GT(checked, 2000);
+  }
+}
+
+}  // namespace
+}  // namespace deflect

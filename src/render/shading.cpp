@@ -25,10 +25,12 @@ Vec3 shade(const Scene& scene, const Tracer& tracer, const SurfaceHit& hit, cons
   const Material& m = scene.objects[hit.object].material;
   const Vec3 n_object = object_normal(scene, hit);
   const Vec3 n = apparent_normal(scene, hit, n_object, view_direction);
-  // Look the solid texture up a hair inside the surface: faces that lie on a
-  // checker boundary (a box face at y = 1) would otherwise flicker cell to cell.
+  // Look the solid texture up a hair towards +x, +y, +z: a face on a checker
+  // boundary (a floor at y = 0, a box face at y = 1) would otherwise flicker
+  // cell to cell with the hit's rounding, and this way it shows the cell that
+  // floor() gives its exact points, as the documented formula does.
   const Shape& shape = *scene.objects[hit.object].shape;
-  const Vec3 albedo = m.albedo(hit.object_point - n_object * (1e-7 * (1.0 + length(hit.object_point))),
+  const Vec3 albedo = m.albedo(hit.object_point + splat<3>(1e-7 * (1.0 + length(hit.object_point))),
                                shape.color_for(hit.detail, hit.object_point));
   // Shadow rays leave from just above the apparent surface, scaled to the scene's size.
   // Shadow rays need the accuracy of the pixel they shade, not more: their
