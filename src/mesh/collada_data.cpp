@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/printable.h"
+#include "mesh/large_stack.h"
 #include "mesh/mesh_import.h"
 
 namespace deflect {
@@ -96,6 +97,7 @@ class ColladaCheck {
     IndexWord top{0, 0, ""};
     std::vector<IndexWord> counts;
     bool references = false;  // a list was left unread
+    std::size_t depth = 0;    // of the elements open at k
     for (std::size_t k = text_.find('<'); k != std::string::npos; k = text_.find('<', k + 1)) {
       if (text_.compare(k, 4, "<!--") == 0) {
         k = text_.find("-->", k);
@@ -110,7 +112,11 @@ class ColladaCheck {
       const std::size_t close = text_.find('>', k);
       if (close == std::string::npos) break;
       std::string_view tag(text_.data() + k + 1, close - k - 1);
+      if (!tag.empty() && tag[0] == '/') depth -= depth > 0 ? 1 : 0;
       if (tag.empty() || tag[0] == '/' || tag[0] == '?' || tag[0] == '!') continue;
+      // assimp reads elements recursively (large_stack.h): no real file nests this deep.
+      if (tag.back() != '/' && ++depth > kMaxMeshFileDepth)
+        fail(k, fmt::format("its elements nest more than {} deep", kMaxMeshFileDepth));
       std::size_t name_end = 0;
       while (name_end < tag.size() && !is_space(tag[name_end]) && tag[name_end] != '/') ++name_end;
       std::string_view name = tag.substr(0, name_end);

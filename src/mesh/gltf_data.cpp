@@ -2,16 +2,20 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "core/ascii_lower.h"
 #include "core/uri.h"
 #include "core/utf8.h"
+#include "mesh/large_stack.h"
 #include "mesh/mesh_import.h"
 
 namespace deflect {
@@ -29,6 +33,69 @@ constexpr u64 kLargestBuffer = u64{1} << 32;
 
 // Thrown inside the walk for what it does not understand: assimp judges those.
 struct LeaveToAssimp {};
+
+// How deep the JSON text's arrays and objects nest, strings skipped.
+std::size_t json_depth(std::string_view text) {
+  std::size_t depth = 0, deepest = 0;
+  bool in_string = false;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (in_string) {
+      if (c == '\\') ++k;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+// A node tree deeper than kMaxMeshFileDepth, or nodes that are not a forest
+// (glTF 2.0, 3.5.2: no node is the child of two, so no cycle), which assimp
+// would follow round and round; what it says is wrong, or nothing.
+std::optional<std::string> node_tree_fault(const json& doc) {
+  const auto nodes = doc.find("nodes");
+  if (nodes == doc.end() || !nodes->is_array()) return std::nullopt;
+  const std::size_t n = nodes->size();
+  std::vector<std::vector<std::size_t>> children(n);
+  std::vector<char> has_parent(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const json& node = (*nodes)[i];
+    if (!node.is_object()) continue;
+    const auto list = node.find("children");
+    if (list == node.end() || !list->is_array()) continue;
+    for (const json& c : *list) {
+      if (!c.is_number_unsigned() || c.get<u64>() >= n) continue;  // assimp refuses those itself
+      const auto child = static_cast<std::size_t>(c.get<u64>());
+      if (has_parent[child] || child == i)
+        return fmt::format("node {} is the child of more than one node (or of itself)", child);
+      has_parent[child] = 1;
+      children[i].push_back(child);
+    }
+  }
+  // Every node is reached from a root exactly once in a forest; one that is
+  // not lies on a cycle.
+  std::vector<char> reached(n, 0);
+  std::vector<std::pair<std::size_t, std::size_t>> stack;  // node, its depth
+  for (std::size_t root = 0; root < n; ++root) {
+    if (has_parent[root]) continue;
+    stack.push_back({root, 1});
+    while (!stack.empty()) {
+      const auto [i, depth] = stack.back();
+      stack.pop_back();
+      reached[i] = 1;
+      if (depth > kMaxMeshFileDepth) return fmt::format("its node tree is more than {} deep", kMaxMeshFileDepth);
+      for (const std::size_t c : children[i]) stack.push_back({c, depth + 1});
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (!reached[i]) return fmt::format("node {} is its own descendant (the nodes form a cycle)", i);
+  return std::nullopt;
+}
 
 // The whole of a regular file (the .gltf or .glb itself); nullopt when it
 // cannot be read, which assimp will then report.
@@ -327,6 +394,8 @@ std::optional<std::size_t> check_gltf_data(const std::filesystem::path& file) {
   // stray byte), ours would refuse the whole file and leave it unchecked:
   // the walk reads the text with such bytes as '?', which no key it reads has.
   const std::string utf8 = valid_utf8(text);
+  if (json_depth(utf8) > kMaxMeshFileDepth)  // assimp's JSON reader recurses (large_stack.h)
+    refuse(fmt::format("its JSON nests more than {} deep", kMaxMeshFileDepth));
   json doc = json::parse(utf8, nullptr, /*allow_exceptions=*/false);
   if (!doc.is_object()) return std::nullopt;  // assimp will say what is wrong
   const auto asset = doc.find("asset");
@@ -334,6 +403,7 @@ std::optional<std::size_t> check_gltf_data(const std::filesystem::path& file) {
   const auto version = asset->find("version");
   if (version == asset->end() || !version->is_string() || version->get<std::string>().rfind("2", 0) != 0)
     return std::nullopt;
+  if (const auto fault = node_tree_fault(doc)) refuse(*fault);
   const auto materials = doc.find("materials");
   const std::size_t material_count = materials != doc.end() && materials->is_array() ? materials->size() : 0;
   GltfWalk(file, std::move(doc), std::move(bin), utf8 != text).run();

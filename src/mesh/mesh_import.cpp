@@ -22,6 +22,7 @@
 #include "mesh/collada_data.h"
 #include "mesh/gltf_data.h"
 #include "mesh/join_vertices.h"
+#include "mesh/large_stack.h"
 #include "mesh/mesh_file_guard.h"
 #include "mesh/mesh_normals.h"
 #include "mesh/material_textures.h"
@@ -210,7 +211,9 @@ MeshImportError stray_vertex_error(const std::filesystem::path& file, unsigned l
                                      vertices > 0 ? fmt::format(" (0 to {})", vertices - 1) : ""));
 }
 
-TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOptions& options) {
+namespace {
+
+TriangleMesh import_here(const std::filesystem::path& file, const MeshImportOptions& options) {
   const std::string name = file.string();
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) throw MeshImportError(fmt::format("mesh file '{}' does not exist", name));
@@ -342,6 +345,14 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
   } else if (colors_skip_join) {
     join_identical_vertices(mesh);
   }
+  return mesh;
+}
+
+}  // namespace
+
+TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOptions& options) {
+  TriangleMesh mesh;
+  run_on_large_stack([&] { mesh = import_here(file, options); });
   return mesh;
 }
 
