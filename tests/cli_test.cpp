@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -321,10 +322,21 @@ TEST_F(Cli, TransformPrintsTheCompositeAndItsInverse) {
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("<stdin>:2:1: error"), std::string::npos) << bad.err;
   // A bad line is quoted up to 80 bytes, not whole (a 5 MB line filled the terminal).
-  const Result long_line = run("transform " + scene.string(), std::string(100000, 'x') + "\n");
+  const Result long_line = run("transform " + scene.string(), std::string(50000, 'x') + "\n");
   EXPECT_EQ(long_line.code, 1);
   EXPECT_LT(long_line.err.size(), 300u) << long_line.err.substr(0, 300);
   EXPECT_NE(long_line.err.find("got '" + std::string(80, 'x') + "...'"), std::string::npos);
+  // Input without newlines (/dev/zero) is refused past 64 KiB, not gathered
+  // into one line until memory runs out; the points before it are answered.
+  const Result endless = run("transform " + scene.string(), "1 2 3\n" + std::string(1 << 20, '\0'));
+  EXPECT_EQ(endless.code, 1);
+  EXPECT_EQ(std::count(endless.out.begin(), endless.out.end(), '\n'), 1) << endless.out;
+  EXPECT_NE(endless.err.find("<stdin>:2:1: error: the line is longer than 65536 bytes"), std::string::npos)
+      << endless.err.substr(0, 300);
+  // Blank lines and '#' comments are skipped; a last line without a newline counts.
+  const Result sparse = run("transform " + scene.string(), "\n  # a comment\n1 2 3\n\t\r\n4 5 6");
+  EXPECT_EQ(sparse.code, 0) << sparse.err;
+  EXPECT_EQ(std::count(sparse.out.begin(), sparse.out.end(), '\n'), 2) << sparse.out;
   // A budget too small for the film does not matter to a command that renders nothing.
   const std::string big_film = " --set 'film={\"width\": 4000, \"height\": 4000}' --max-memory 1M";
   const Result small = run("transform " + scene.string() + big_film, "1 2 3\n");

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <vector>
 
 #include "cli/command.h"
 #include "core/utf8.h"
@@ -19,13 +20,39 @@ struct TransformArgs {
   bool inverse = false;
 };
 
+// A point's line is under 100 bytes; this is room for any spacing. Longer
+// lines are refused unread: input without newlines (/dev/zero) would
+// otherwise be gathered into one line until memory ran out.
+constexpr std::size_t kMaxLine = 1 << 16;
+
+enum class LineRead { Line, End, TooLong };
+
+// One line of `in` into `line`, through `buffer` (kMaxLine + 1 bytes).
+LineRead read_line(std::istream& in, std::vector<char>& buffer, std::string& line) {
+  in.getline(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+  const auto got = static_cast<std::size_t>(in.gcount());  // the newline included, when there is one
+  if (in.fail()) return got == 0 ? LineRead::End : LineRead::TooLong;
+  line.assign(buffer.data(), in.eof() ? got : got - 1);
+  return LineRead::Line;
+}
+
 int run_transform(const TransformArgs& args) {
   return report_errors([&] {
     const LoadedScene loaded = load_scene(args.scene.scene, args.scene.load_options(/*film_memory=*/false));
     print_warnings(loaded.warnings);
     const DeflectorField& field = loaded.scene.field;
     std::string line, out;
-    for (int line_number = 1; std::getline(std::cin, line); ++line_number) {
+    std::vector<char> buffer(kMaxLine + 1);
+    for (int line_number = 1;; ++line_number) {
+      const LineRead read = read_line(std::cin, buffer, line);
+      if (read == LineRead::End) break;
+      if (read == LineRead::TooLong) {
+        std::cout << out << std::flush;
+        std::cerr << fmt::format("<stdin>:{}:1: error: the line is longer than {} bytes; expected three numbers "
+                                 "'x y z' a line\n",
+                                 line_number, kMaxLine);
+        return kExitBadInput;
+      }
       const auto first = line.find_first_not_of(" \t\r");
       if (first == std::string::npos || line[first] == '#') continue;  // blank lines and comments
       std::istringstream in(line);
