@@ -1,6 +1,7 @@
 // The deflect executable end to end: exit codes, messages, and that bad input
 // never leaves a file behind.
 #include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -380,10 +381,16 @@ TEST_F(Cli, InterruptStopsQuicklyAndWritesNothing) {
 
 // One tile that takes long (16 x 16 pixels, one tile, at 65536 curved samples
 // a pixel: some 8 s here): the stop comes after the pixel in flight, not after the tile.
-TEST_F(Cli, InterruptStopsWithinATile) {
-  const auto scene = write("slow.json", R"({"film": {"width": 16, "height": 16, "spp": 65536},
+// One pixel whose samples each cross 1,500 overlapping fields (milliseconds a
+// sample, half a minute the pixel): a render stops after the sample in flight.
+TEST_F(Cli, InterruptStopsWithinAPixel) {
+  std::string pile;
+  for (int k = 0; k < 1500; ++k)
+    pile += fmt::format(R"({}{{"center": [{}, 0, 0], "gravity": [0, 0.01, 0], "radius": 2}})", k ? ", " : "",
+                        0.0001 * k);
+  const auto scene = write("slow.json", R"({"film": {"width": 1, "height": 1, "spp": 256},
     "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}],
-    "deflectors": [{"center": [0, 0, 0], "gravity": [-0.5, 0, 0], "radius": 2.5}]})");
+    "deflectors": [)" + pile + "]}");
   const std::string script = std::string(DEFLECT_BINARY) + " render " + scene.string() + " -o " +
                              (dir_ / "slow.png").string() + " -q & pid=$!; " + kWaitForHandler +
                              "sleep 1; start=$(date +%s%N); kill -TERM $pid; wait $pid; echo $? "

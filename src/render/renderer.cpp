@@ -81,13 +81,15 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
                                                                           std::min(W, x0 + kTile), std::min(H, y0 + kTile));
     for (int j = y0; j < std::min(H, y0 + kTile); ++j)
       for (int i = x0; i < std::min(W, x0 + kTile); ++i) {
-        // Pixel by pixel too: a pixel of a million fields takes seconds, a tile
-        // minutes. The pixels not rendered stay transparent black.
+        // Pixel by pixel too, and sample by sample: a sample through thousands
+        // of overlapping fields takes milliseconds, a pixel of 1,500 of them
+        // seconds, a tile minutes. The pixels not finished stay transparent black.
         if (interrupted()) return;
         Vec3 sum{};
         double covered = 0;
         const PixelShift shift = spp > 1 ? pixel_shift(i, j) : PixelShift{};
         for (int s = 0; s < spp; ++s) {
+          if (s > 0 && interrupted()) return;
           const auto [sx, sy] = sample_offset(shift, s, spp);
           const Ray ray = camera.at(i + sx, j + sy);
           const double far = std::numeric_limits<double>::infinity();
