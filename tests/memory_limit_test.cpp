@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <cstring>
 #include <fstream>
 #include <string>
 
@@ -119,10 +120,45 @@ TEST_F(MemoryBudget, MeshAgainstTheBudgetBeforeSubdividing) {
   const std::string mesh = R"({"objects": [{"type": "mesh", "file": "t.obj", "subdivide": 10}]})";
   // 4 * 4^10 = 4.2 million triangles: far more than 64 MiB.
   const std::string e = error_of(mesh, 64 << 20);
-  EXPECT_NE(e.find("(4 triangles, subdivided 10 times) needs"), std::string::npos) << e;
+  EXPECT_NE(e.find("(4 faces, subdivided 10 times) needs"), std::string::npos) << e;
   EXPECT_NE(e.find("--max-memory"), std::string::npos) << e;
   EXPECT_NE(e.find("/objects/0/subdivide"), std::string::npos) << e;
   EXPECT_EQ(error_of(R"({"objects": [{"type": "mesh", "file": "t.obj", "subdivide": 2}]})", 64 << 20), "");
+}
+
+// A mesh file over the budget is refused before assimp reads it (a 61 MB OBJ
+// of 2 million triangles took 1.2 GB and 14 s to refuse after import): by the
+// counts the file declares or holds, and by its own size, which the reader
+// holds whole. The same files load within a budget that holds them.
+TEST_F(MemoryBudget, MeshFilesAgainstTheBudgetBeforeTheyAreRead) {
+  // A binary STL of 20,000 triangles (50 bytes each after an 84-byte header; its header says "solid").
+  std::string stl(84 + 50 * 20000, '\0');
+  stl.replace(0, 5, "solid");
+  const std::uint32_t count = 20000;
+  std::memcpy(stl.data() + 80, &count, 4);
+  for (std::uint32_t t = 0; t < count; ++t) {
+    const float corners[9] = {static_cast<float>(t), 0, 0, static_cast<float>(t) + 1, 0, 0, static_cast<float>(t), 1, 0};
+    std::memcpy(stl.data() + 84 + 50 * t + 12, corners, sizeof corners);
+  }
+  std::ofstream(dir_ / "big.stl", std::ios::binary) << stl;
+  // An OBJ of 20,000 faces over 3 vertices.
+  std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  for (int f = 0; f < 20000; ++f) obj += "f 1 2 3\n";
+  std::ofstream(dir_ / "big.obj") << obj;
+  for (const char* name : {"big.stl", "big.obj"}) {
+    SCOPED_TRACE(name);
+    const std::string mesh = std::string(R"({"objects": [{"type": "mesh", "file": ")") + name + R"("}]})";
+    // 20,000 faces: 1.52 MB of triangles at least, more than a 1 MB budget.
+    const std::string e = error_of(mesh, 1 << 20);
+    EXPECT_NE(e.find(std::string("/objects/0/file: mesh file '") + (dir_ / name).string() + "' (20000 faces) needs"),
+              std::string::npos)
+        << e;
+    EXPECT_EQ(error_of(mesh, 64 << 20), "");
+  }
+  // What the faces do not say, the file's size does.
+  std::ofstream(dir_ / "padded.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n" << std::string(2 << 20, '#') << "\n";
+  const std::string e = error_of(R"({"objects": [{"type": "mesh", "file": "padded.obj"}]})", 1 << 20);
+  EXPECT_NE(e.find("(1 faces) needs 2.0 MiB"), std::string::npos) << e;
 }
 
 }  // namespace

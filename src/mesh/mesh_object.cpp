@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "mesh/mesh_import.h"
 #include "mesh/mesh_shape.h"
+#include "mesh/mesh_size_estimate.h"
 #include "mesh/mesh_subdivide.h"
 #include "mesh/mesh_transform.h"
 #include "scene/json/input_error.h"
@@ -49,6 +51,22 @@ ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir
   const int subdivide = r.integer("subdivide", 0);
   if (subdivide < 0 || subdivide > 10) r.fail("subdivide", "must lie in 0..10");
 
+  // Before assimp reads it: its reader holds the whole file and allocates
+  // what the file declares, long before the mesh is ours to measure.
+  const MeshSizeEstimate estimate = estimate_mesh_size(path);
+  const double growth = std::pow(4.0, subdivide);
+  {
+    const double triangles = static_cast<double>(estimate.triangles) * growth;
+    const double bytes = std::max(static_cast<double>(estimate.file_bytes),
+                                  triangles * kMeshBytesPerTriangle +
+                                      (static_cast<double>(estimate.vertices) + 1.5 * triangles) * kMeshBytesPerVertex);
+    const std::string what = estimate.triangles > 0
+                                 ? fmt::format("mesh file '{}' ({} faces{})", path.string(), estimate.triangles,
+                                               subdivide > 0 ? fmt::format(", subdivided {} times", subdivide) : "")
+                                 : fmt::format("mesh file '{}' ({} bytes)", path.string(), estimate.file_bytes);
+    if (const std::string excess = memory_excess(bytes, max_memory, what); !excess.empty())
+      r.fail(subdivide > 0 && estimate.triangles > 0 ? "subdivide" : "file", excess);
+  }
   TriangleMesh mesh;
   std::vector<std::string> texture_warnings;
   try {
@@ -62,7 +80,6 @@ ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir
     mesh.drop_colors();
   // Each midpoint subdivision makes 4 triangles of one and, in a closed mesh,
   // about 3 new vertices per 2 old triangles; bound both before subdividing.
-  const double growth = std::pow(4.0, subdivide);
   const double triangles = static_cast<double>(mesh.triangle_count()) * growth;
   const double vertices = static_cast<double>(mesh.positions.size()) + 1.5 * triangles;
   const auto bytes_for = [&](bool with_textures) {
