@@ -135,6 +135,11 @@ TEST_F(Cli, FoldoverIsRefusedUnlessAllowed) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("warning"), std::string::npos) << r.err;
   EXPECT_TRUE(fs::exists(out));
+  // Just past the bound, both numbers get the digits that tell them apart.
+  const auto close = write("close.json", R"({"deflectors": [{"center": [1, 0, 0], "gravity": [0.64952, 0, 0], "radius": 1}]})");
+  r = run("validate " + close.string());
+  EXPECT_NE(r.err.find("|G|/R = 0.649520 breaks the bound |G| < (3 sqrt 3 / 8) R = 0.649519 R"), std::string::npos)
+      << r.err;
 }
 
 TEST_F(Cli, BadUsageExitsTwoAndWritesNothing) {

@@ -8,6 +8,7 @@
 
 #include "cli/command.h"
 #include "mesh/mesh_shape.h"
+#include "scene/deflector_bounds.h"
 #include "scene/scene_loader.h"
 
 namespace deflect::cli {
@@ -46,8 +47,10 @@ int run_validate(const SceneArgs& args) {
               << fmt::format("  objects     {}\n", s.objects.size() + s.volumes.size()) << mesh_lines(s)
               << (s.volumes.empty() ? std::string() : fmt::format("  volumes     {}\n", s.volumes.size()))
               << fmt::format("  lights      {}\n", s.lights.size())
-              << fmt::format("  deflectors  {} (strongest |G|/R = {:.4f}, bound {:.4f})\n", s.field.size(),
-                             strongest, kFoldoverBound)
+              << (s.field.empty() ? std::string("  deflectors  0\n")
+                                  : fmt::format("  deflectors  {} (strongest |G|/R = {}, bound {})\n",
+                                                s.field.size(), strength_text(strongest).strength,
+                                                strength_text(strongest).bound))
               << (s.tolerance ? fmt::format("  tolerance   {:g} world units\n", *s.tolerance)
                               : std::string("  tolerance   default: a quarter of a pixel's footprint\n"));
     return kExitOk;

@@ -16,6 +16,18 @@
 
 namespace deflect {
 
+// "|G|/R = 0.6495 breaks the bound ... = 0.6495 R" said nothing: |G|/R
+// and the bound, each with the fewest digits (4 at least) that tell them apart.
+struct StrengthText {
+  std::string strength, bound;
+};
+inline StrengthText strength_text(double strength) {
+  for (int digits = 4;; ++digits) {
+    StrengthText t{fmt::format("{:.{}f}", strength, digits), fmt::format("{:.{}f}", kFoldoverBound, digits)};
+    if (t.strength != t.bound || digits >= 17) return t;
+  }
+}
+
 inline constexpr double kMaxDeflectorCoordinate = 1e9;  // centre and gravity components
 inline constexpr double kMinDeflectorRadius = 1e-9;
 inline constexpr double kMaxDeflectorRadius = 1e9;

@@ -96,9 +96,10 @@ std::vector<Light> read_lights(const JsonDocument& doc, const Camera& camera) {
 void check_bound(const Deflector& d, const std::string& where, const SourceLoc& loc, const LoadOptions& options,
                  std::vector<std::string>& warnings) {
   if (!d.folds_over()) return;
+  const StrengthText text = strength_text(d.strength());
   const std::string what = fmt::format(
-      "{}: |G|/R = {:.4f} breaks the bound |G| < (3 sqrt 3 / 8) R = {:.4f} R, so space folds over itself",
-      where, d.strength(), kFoldoverBound);
+      "{}: |G|/R = {} breaks the bound |G| < (3 sqrt 3 / 8) R = {} R, so space folds over itself", where,
+      text.strength, text.bound);
   if (!options.allow_foldover)
     fail_at(loc, what + "; lower the gravity, enlarge the radius, or pass --allow-foldover");
   warnings.push_back(loc.str() + ": warning: " + what + " (rendering anyway: --allow-foldover)");

@@ -100,9 +100,10 @@ std::vector<std::string> check_foldover(const std::vector<WarpDeflector>& deflec
   std::vector<std::string> warnings;
   for (const WarpDeflector& d : deflectors) {
     if (!d.deflector.folds_over()) continue;
+    const StrengthText text = strength_text(d.deflector.strength());
     const std::string what = fmt::format(
-        "{}: |G|/R = {:.4f} breaks the bound |G| < (3 sqrt 3 / 8) R = {:.4f} R, so space folds over itself", d.name,
-        d.deflector.strength(), kFoldoverBound);
+        "{}: |G|/R = {} breaks the bound |G| < (3 sqrt 3 / 8) R = {} R, so space folds over itself", d.name,
+        text.strength, text.bound);
     const std::string prefix = d.location.empty() ? "deflect: " : d.location + ": ";
     if (!allow)
       throw InputError(prefix + "error: " + what + "; lower the gravity, enlarge the radius, or pass --allow-foldover");
