@@ -200,6 +200,9 @@ TEST(JsonOverride, SetsNestedValueAndLocatesIt) {
   EXPECT_EQ(doc.json()["film"]["width"], 64);
   EXPECT_EQ(where(doc.location("/film/width")), "--set /film/width");
   EXPECT_EQ(where(doc.location("/film/height")), "d.json:2:34");
+  // An assignment standing for a flag (--height 48) is located at the flag.
+  doc.apply_override("film/height=48", "--height 48");
+  EXPECT_EQ(where(doc.location("/film/height")), "--height 48");
 }
 
 TEST(JsonOverride, NewKeysAppendsAndPlainStrings) {
@@ -243,6 +246,10 @@ TEST(JsonOverride, Errors) {
               doc.apply_override("film/background=[1,2");
             }).rfind("--set film/background=[1,2: error: film/background: invalid JSON value: ", 0),
             0u);
+  // What looks like JSON but is not: perhaps text, which then needs quotes.
+  EXPECT_NE(error_of([&] { doc.apply_override("objects/0/file=../a.obj"); })
+                .find("; if it is text, quote it: --set 'objects/0/file=\"...\"'"),
+            std::string::npos);
   // Nothing above changed the document.
   EXPECT_EQ(doc.json(), JsonDocument::parse(kDeflectors, "d.json").json());
 }

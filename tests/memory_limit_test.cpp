@@ -29,7 +29,9 @@ TEST(MemoryLimit, SizesParseInPowersOf1024) {
   EXPECT_EQ(parse_memory_size("64k"), std::uint64_t{64} << 10);
   EXPECT_EQ(parse_memory_size("2T"), std::uint64_t{2} << 40);
   EXPECT_EQ(parse_memory_size("1000"), 1000u);
-  for (const char* bad : {"", "0", "-1G", "G", "8X", "8 G", "eight", "1e30", "nan"})
+  EXPECT_EQ(parse_memory_size("0.5K"), 512u);
+  // A fraction of a byte is a unit left out ("1.5" read as 1 byte before).
+  for (const char* bad : {"", "0", "-1G", "G", "8X", "8 G", "eight", "1e30", "nan", "1.5", "100.25"})
     EXPECT_FALSE(parse_memory_size(bad).has_value()) << bad;
 }
 

@@ -34,6 +34,7 @@ std::optional<std::uint64_t> parse_memory_size(std::string_view text) {
   else if (unit == "g") shift = 30;
   else if (unit == "t") shift = 40;
   else return std::nullopt;
+  if (shift == 0 && value != std::floor(value)) return std::nullopt;  // "1.5" bytes: a unit was meant
   const double bytes = std::ldexp(value, shift);
   if (!(bytes >= 1) || bytes > 1.8e19) return std::nullopt;  // positive, and fits in 64 bits
   return static_cast<std::uint64_t>(bytes);

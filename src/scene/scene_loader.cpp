@@ -144,7 +144,7 @@ LoadedScene build(JsonDocument& doc, const std::filesystem::path& base_dir, cons
   for (const auto& [key, value] : film_flags) {
     if (!value) continue;
     if (!doc.json().contains("film")) doc.json()["film"] = json::object();
-    doc.apply_override(fmt::format("film/{}={}", key, *value));
+    doc.apply_override(fmt::format("film/{}={}", key, *value), fmt::format("--{} {}", key, *value));
   }
   LoadedScene loaded;
   Scene& s = loaded.scene;

@@ -209,8 +209,8 @@ void JsonDocument::forget_subtree(const std::string& pointer) {
   }
 }
 
-void JsonDocument::apply_override(const std::string& assignment) {
-  const SourceLoc here{"--set " + assignment};
+void JsonDocument::apply_override(const std::string& assignment, const std::string& flag) {
+  const SourceLoc here{flag.empty() ? "--set " + assignment : flag};
   const std::size_t equals = assignment.find('=');
   if (equals == std::string::npos) fail_at(here, "expected PATH=JSON (no '=' found)");
   const std::string path = assignment.substr(0, equals);
@@ -243,7 +243,8 @@ void JsonDocument::apply_override(const std::string& assignment) {
     value = nlohmann::json::parse(value_text, nullptr, true, /*ignore_comments=*/true);
   } catch (const nlohmann::json::exception& e) {
     if (looks_like_json(value_text)) {
-      fail_at(here, path + ": invalid JSON value: " + bare_message(e.what()));
+      fail_at(here, path + ": invalid JSON value: " + bare_message(e.what()) +
+                        "; if it is text, quote it: --set '" + path + "=\"...\"'");
     }
     value = value_text;
   }
@@ -305,7 +306,7 @@ void JsonDocument::apply_override(const std::string& assignment) {
 
   // The new value (and anything under it) now comes from the command line.
   forget_subtree(pointer);
-  origins_.push_back("--set " + path);
+  origins_.push_back(flag.empty() ? "--set " + path : flag);
   const Mark mark{0, 0, origins_.size() - 1};
   values_[pointer] = mark;
   if (in_object) keys_[pointer] = mark;

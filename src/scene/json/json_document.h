@@ -43,8 +43,9 @@ class JsonDocument {
   // exist. A value that fails to parse and does not look like JSON is taken
   // as a plain string, so "name=foo" works without shell-quoted quotes.
   // Errors throw InputError located at "--set <assignment>"; the values set
-  // are located at "--set PATH" afterwards.
-  void apply_override(const std::string& assignment);
+  // are located at "--set PATH" afterwards. `flag` names a flag the
+  // assignment stands for (--width), which messages then name instead.
+  void apply_override(const std::string& assignment, const std::string& flag = "");
 
  private:
   // A position plus which text it is in: origins_[0] is the file, later
