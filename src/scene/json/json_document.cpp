@@ -167,12 +167,16 @@ JsonDocument JsonDocument::load(const std::filesystem::path& path) {
   // files, and even a million inline deflectors take about 100 MB; without a
   // cap, /dev/zero given as the scene filled the memory.
   constexpr std::size_t kMostBytes = std::size_t{256} << 20;
+  constexpr const char* kTooLarge =
+      "scene file is larger than 256 MiB (scenes name their meshes and volumes; they do not hold them)";
+  // A regular file says its size: refused before a byte of it is read.
+  if (std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) > kMostBytes && !ec)
+    fail_at({name}, kTooLarge);
   std::string text;
   char block[1 << 16];
   while (in.read(block, sizeof block) || in.gcount() > 0) {
     text.append(block, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > kMostBytes)
-      fail_at({name}, "scene file is larger than 256 MiB (scenes name their meshes and volumes; they do not hold them)");
+    if (text.size() > kMostBytes) fail_at({name}, kTooLarge);
   }
   if (in.bad()) fail_at({name}, "cannot read scene file (read error)");
   return parse(std::move(text), name);
