@@ -103,3 +103,39 @@ TEST(VoxelizeCommand, ObjectIndicesAreTheFilesWithVolumesCounted) {
 
 }  // namespace
 }  // namespace deflect
+
+namespace deflect {
+namespace {
+
+using namespace deflect::test;
+
+// A volume within --max-memory but beyond what the machine can give (here an
+// address-space limit stands in for a small machine) is refused naming the
+// file; it was "deflect: error: std::bad_alloc". A 4 GiB float volume, sparse on disk.
+TEST(VolumeMemory, MoreThanTheMachineGivesIsRefusedNamingTheFile) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit allows";
+#else
+  NiftiFields f;
+  f.dim[1] = f.dim[2] = f.dim[3] = 1024;
+  f.datatype = 16, f.bitpix = 32;  // float32
+  const auto file = write_file("huge.nii", nifti1_header(f));
+  std::filesystem::resize_file(file, 352 + (std::uintmax_t{4} << 30));
+  const auto scene = write_file("huge.json", text(R"({"objects": [{"type": "volume", "file": "huge.nii", "mode": "mip"}]})"));
+  const std::string err = (scratch_dir() / "huge_err.txt").string();
+  const int status = std::system(("ulimit -v 2000000; " + std::string(DEFLECT_BINARY) + " validate " + scene.string() +
+                                  " --max-memory 64G >/dev/null 2>" + err)
+                                     .c_str());
+  std::filesystem::remove(file);
+  std::ifstream in(err);
+  const std::string message(std::istreambuf_iterator<char>(in), {});
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 1) << message;
+  EXPECT_NE(message.find("/objects/0/file: volume file '" + (scratch_dir() / "huge.nii").string() +
+                         "': not enough memory for it"),
+            std::string::npos)
+      << message;
+#endif
+}
+
+}  // namespace
+}  // namespace deflect

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <new>
+
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -208,6 +210,9 @@ int report_errors(const std::function<int()>& body) {
     return 128 + e.signal();
   } catch (const LocatedError& e) {  // bad input, unwritable outputs: they say where
     std::cerr << valid_utf8(e.what()) << "\n";
+  } catch (const std::bad_alloc&) {  // within --max-memory, but more than the machine could give
+    std::cerr << "deflect: error: out of memory: the machine could not give what --max-memory allows; lower "
+                 "--max-memory (its default is half of the machine's memory) or free memory\n";
   } catch (const std::exception& e) {
     std::cerr << "deflect: error: " << valid_utf8(e.what()) << "\n";
   }

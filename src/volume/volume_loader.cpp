@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <new>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -266,6 +268,10 @@ SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, 
       }
     } catch (const VolumeFileError& e) {
       r.fail("file", e.what());  // at the value, as for meshes and every other bad value
+    } catch (const std::bad_alloc&) {  // within the budget, beyond what the machine has
+      r.fail("file", fmt::format("volume file '{}': not enough memory for it: the machine could not give what "
+                                 "--max-memory allows; lower --max-memory or free memory",
+                                 file.string()));
     }
   } else {
     if (r.has("raw")) r.fail("raw", "only volumes read from a \"file\" take raw settings");
