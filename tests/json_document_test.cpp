@@ -14,6 +14,7 @@
 #include "scene/json/did_you_mean.h"
 #include "scene/json/input_error.h"
 #include "scene/json/json_reader.h"
+#include "scene/json/location_scanner.h"
 #include "scene/scene_loader.h"
 
 namespace deflect {
@@ -94,17 +95,23 @@ TEST(JsonDocument, UnknownPointersFallBackToNearestParent) {
 
 TEST(JsonDocument, EscapedKeysAndDuplicates) {
   // Line 2: `  "a/b~": 1,` -> key at col 3, value at col 11.
-  // Line 3: `  "d": {"x": 1}, "d": [7]` -> the second "d" wins (key col 18, value col 23).
-  const JsonDocument doc =
-      JsonDocument::parse("{\n  \"a/b~\": 1,\n  \"d\": {\"x\": 1}, \"d\": [7]\n}", "e.json");
+  const JsonDocument doc = JsonDocument::parse("{\n  \"a/b~\": 1,\n  \"d\": [7]\n}", "e.json");
   EXPECT_EQ(where(doc.key_location("/a~1b~0")), "e.json:2:3");
   EXPECT_EQ(where(doc.location("/a~1b~0")), "e.json:2:11");
-  EXPECT_EQ(doc.json()["d"], nlohmann::json::array({7}));
-  EXPECT_EQ(where(doc.key_location("/d")), "e.json:3:18");
-  EXPECT_EQ(where(doc.location("/d")), "e.json:3:23");
-  EXPECT_EQ(where(doc.location("/d/0")), "e.json:3:24");
-  // "/d/x" belonged to the discarded first value: falls back to "/d".
-  EXPECT_EQ(where(doc.location("/d/x")), "e.json:3:23");
+  // Line 3: `  "d": {"x": 1}, "d": [7]`: the scanner keeps the second "d" (key col
+  // 18, value col 23), as nlohmann does, and notes the repeat...
+  const std::string twice = "{\n  \"a/b~\": 1,\n  \"d\": {\"x\": 1}, \"d\": [7]\n}";
+  const ScannedLocations scanned = scan_locations(twice);
+  EXPECT_EQ(scanned.keys.at("/d").column, 18);
+  EXPECT_EQ(scanned.values.at("/d").column, 23);
+  EXPECT_EQ(scanned.values.count("/d/x"), 0u) << "belonged to the discarded first value";
+  ASSERT_TRUE(scanned.repeated_key);
+  EXPECT_EQ(scanned.repeated_key->key, "d");
+  // ...and a scene with it is refused at the second key, naming the first.
+  EXPECT_EQ(error_of([&] { JsonDocument::parse(twice, "e.json"); }),
+            "e.json:3:18: error: key \"d\" appears twice in one object (first at line 3, column 3); give each key once");
+  // The same key in different objects is no repeat.
+  EXPECT_NO_THROW(JsonDocument::parse(R"({"a": {"x": 1}, "b": {"x": 2}})", "f.json"));
 }
 
 TEST(JsonDocument, SourceLocStr) {

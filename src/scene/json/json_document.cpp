@@ -11,6 +11,7 @@
 #include <system_error>
 #include <type_traits>
 
+#include "core/printable.h"
 #include "scene/json/did_you_mean.h"
 #include "scene/json/input_error.h"
 #include "scene/json/json_reader.h"
@@ -143,6 +144,10 @@ JsonDocument JsonDocument::parse(std::string text, std::string file_name) {
   }
 
   const ScannedLocations scanned = scan_locations(text);
+  if (const auto& repeat = scanned.repeated_key)
+    fail_at({doc.file_name_, repeat->again.line, repeat->again.column},
+            fmt::format("key \"{}\" appears twice in one object (first at line {}, column {}); give each key once",
+                        printable(repeat->key, 60), repeat->first.line, repeat->first.column));
   for (const auto& [pointer, pos] : scanned.values)
     doc.values_[pointer] = {pos.line, pos.column, 0};
   for (const auto& [pointer, pos] : scanned.keys) doc.keys_[pointer] = {pos.line, pos.column, 0};

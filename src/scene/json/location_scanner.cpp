@@ -163,6 +163,8 @@ ScannedLocations scan_locations(std::string_view text) {
           return out;
         }
         pointer = child_pointer(stack.back().pointer, key);
+        if (const auto earlier = out.keys.find(pointer); earlier != out.keys.end() && !out.repeated_key)
+          out.repeated_key = ScannedLocations::Repeat{key, earlier->second, key_pos};
         erase_subtree(out.values, pointer);
         erase_subtree(out.keys, pointer);
         out.keys[pointer] = key_pos;

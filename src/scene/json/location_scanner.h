@@ -6,6 +6,7 @@
 // what the values are never differ from plain nlohmann::json::parse.
 #include <cstddef>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -19,11 +20,19 @@ struct TextPos {
 struct ScannedLocations {
   std::map<std::string, TextPos> values;
   std::map<std::string, TextPos> keys;  // object members only
+  // The first key that appears twice in one object, if any (JSON leaves its
+  // meaning open; nlohmann keeps the last and drops the first without a word).
+  struct Repeat {
+    std::string key;
+    TextPos first, again;
+  };
+  std::optional<Repeat> repeated_key;
 };
 
 // `text` must be JSON that nlohmann accepted with comments allowed. On other
 // input the result is merely partial: the scanner never throws or overruns.
-// With duplicate keys the last one wins, as in nlohmann's DOM.
+// With duplicate keys the last one wins, as in nlohmann's DOM, and the first
+// repeat is noted.
 ScannedLocations scan_locations(std::string_view text);
 
 // Line and column of the byte at `offset` (clamped to the end of the text).
