@@ -217,11 +217,18 @@ TEST_F(Cli, UnwritableOutputIsNamedOnce) {
   fs::create_directory(dir_ / "taken.png");
   const Result r = run("render " + scene.string() + " -o " + (dir_ / "taken.png").string() + " -q");
   EXPECT_EQ(r.code, 1);
-  EXPECT_EQ(r.err.rfind((dir_ / "taken.png").string() + ": error: cannot replace the file", 0), 0u) << r.err;
+  // Said before rendering, not when the finished image cannot take the folder's place.
+  EXPECT_EQ(r.err.rfind((dir_ / "taken.png").string() + ": error: the output is a folder; name a file in it", 0), 0u)
+      << r.err;
   EXPECT_EQ(r.err.find("error:", r.err.find("error:") + 1), std::string::npos) << r.err;
   EXPECT_TRUE(fs::is_directory(dir_ / "taken.png"));
   EXPECT_TRUE(fs::is_empty(dir_ / "taken.png"));
   EXPECT_EQ(files(), (std::vector<std::string>{"good.json", "stderr.txt", "stdin.txt", "stdout.txt", "taken.png"}));
+  fs::create_directory(dir_ / "taken.nrrd");
+  const Result voxels = run("voxelize " + scene.string() + " --object 0 -o " + (dir_ / "taken.nrrd").string());
+  EXPECT_EQ(voxels.code, 1);
+  EXPECT_NE(voxels.err.find("the output is a folder"), std::string::npos) << voxels.err;
+  fs::remove(dir_ / "taken.nrrd");
   // A file where a folder of the path should be is named as such.
   const Result under = run("render " + scene.string() + " -o " + (dir_ / "good.json" / "x.png").string() + " -q");
   EXPECT_EQ(under.code, 1);

@@ -140,6 +140,11 @@ int check_output_path(const std::string& output,
               << (std::filesystem::exists(folder) ? "' is not a folder\n" : "' does not exist\n");
     return kExitBadInput;
   }
+  // Said before the work, not after it (a render, a bake) when the rename fails.
+  if (std::filesystem::is_directory(path)) {
+    std::cerr << output << ": error: the output is a folder; name a file in it\n";
+    return kExitBadInput;
+  }
   return kExitOk;
 }
 

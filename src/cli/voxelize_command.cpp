@@ -42,6 +42,7 @@ int run_voxelize(const VoxelizeArgs& args) {
     std::cerr << fmt::format("{}: error: the output must be a .nrrd file\n", args.output);
     return kExitUsage;
   }
+  if (const int code = check_output_path(args.output, [](const auto&) {})) return code;
   return report_errors([&] {
     const LoadedScene loaded = load_scene(args.scene.scene, args.scene.load_options(/*film_memory=*/false));
     if (const int code = refuse_overwriting_inputs(args.output, loaded)) return code;
