@@ -52,6 +52,11 @@ ImageReader::ImageReader(const std::filesystem::path& path, bool add_alpha, std:
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) fail_file(path, "no such file");
   if (std::filesystem::is_directory(path, ec)) fail_file(path, "is a folder, not an image");
+  // The file is opened more than once (its signature, then the decoder) and
+  // must end: a FIFO would block the second open, /dev/zero never ends, and
+  // a pipe's bytes are gone once read. Refused here, as mesh files are.
+  if (!std::filesystem::is_regular_file(path, ec))
+    fail_file(path, "is not a regular file (a pipe, FIFO or device cannot be warped: save it to a file first)");
   // A plain PNG is read without the module; anything else (and any PNG our
   // reader does not take) goes to OpenImageIO, whose words say what is wrong.
   if (!read_png_header(path, header_)) {
