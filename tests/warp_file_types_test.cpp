@@ -25,6 +25,105 @@ namespace {
 namespace fs = std::filesystem;
 using OIIO::TypeDesc;
 
+// A TIFF as the bytes say: one strip, uncompressed, little-endian; grey for 1
+// or 2 samples, RGB for more; `extra` gives ExtraSamples, `date` DateTime.
+struct TiffFile {
+  int width = 0, height = 0, samples = 1, bits = 8;
+  int format = 1;  // SampleFormat: 1 unsigned integer, 3 floating point
+  std::vector<unsigned char> pixels;
+  std::vector<std::uint32_t> extra;
+  std::string date;
+};
+
+void put(std::vector<unsigned char>& b, std::size_t at, std::uint32_t v, int bytes) {
+  for (int k = 0; k < bytes; ++k) b[at + static_cast<std::size_t>(k)] = static_cast<unsigned char>(v >> (8 * k));
+}
+
+void write_tiff(const fs::path& path, const TiffFile& t) {
+  struct Field {
+    std::uint16_t tag, type;  // type 2 ASCII, 3 SHORT, 4 LONG
+    std::vector<std::uint32_t> values;
+    std::string text;
+  };
+  const auto n = static_cast<std::uint32_t>(t.samples);
+  const bool rgb = t.samples >= 3;
+  std::vector<Field> fields = {
+      {256, 4, {static_cast<std::uint32_t>(t.width)}, ""},
+      {257, 4, {static_cast<std::uint32_t>(t.height)}, ""},
+      {258, 3, std::vector<std::uint32_t>(n, static_cast<std::uint32_t>(t.bits)), ""},
+      {259, 3, {1}, ""},
+      {262, 3, {rgb ? 2u : 1u}, ""},
+      {273, 4, {8}, ""},
+      {277, 3, {n}, ""},
+      {278, 4, {static_cast<std::uint32_t>(t.height)}, ""},
+      {279, 4, {static_cast<std::uint32_t>(t.pixels.size())}, ""},
+      {284, 3, {1}, ""},
+  };
+  if (!t.date.empty()) fields.push_back({306, 2, {}, t.date});
+  if (!t.extra.empty()) fields.push_back({338, 3, t.extra, ""});
+  fields.push_back({339, 3, std::vector<std::uint32_t>(n, static_cast<std::uint32_t>(t.format)), ""});
+
+  std::vector<unsigned char> b = {'I', 'I', 42, 0, 0, 0, 0, 0};
+  b.insert(b.end(), t.pixels.begin(), t.pixels.end());
+  if (b.size() % 2) b.push_back(0);
+  // Values longer than four bytes go before the directory.
+  std::vector<std::uint32_t> where(fields.size(), 0);
+  for (std::size_t f = 0; f < fields.size(); ++f) {
+    const Field& d = fields[f];
+    const std::size_t size = d.type == 2 ? d.text.size() + 1 : d.values.size() * (d.type == 3 ? 2 : 4);
+    if (size <= 4) continue;
+    where[f] = static_cast<std::uint32_t>(b.size());
+    b.resize(b.size() + size + size % 2, 0);
+    if (d.type == 2) std::memcpy(&b[where[f]], d.text.c_str(), d.text.size());
+    for (std::size_t k = 0; k < d.values.size(); ++k) put(b, where[f] + k * (d.type == 3 ? 2 : 4), d.values[k], d.type == 3 ? 2 : 4);
+  }
+  const auto ifd = static_cast<std::uint32_t>(b.size());
+  put(b, 4, ifd, 4);
+  b.resize(b.size() + 2 + 12 * fields.size() + 4, 0);
+  put(b, ifd, static_cast<std::uint32_t>(fields.size()), 2);
+  for (std::size_t f = 0; f < fields.size(); ++f) {
+    const Field& d = fields[f];
+    const std::size_t e = ifd + 2 + 12 * f;
+    const auto count = static_cast<std::uint32_t>(d.type == 2 ? d.text.size() + 1 : d.values.size());
+    put(b, e, d.tag, 2);
+    put(b, e + 2, d.type, 2);
+    put(b, e + 4, count, 4);
+    if (where[f]) {
+      put(b, e + 8, where[f], 4);
+    } else if (d.type == 2) {
+      std::memcpy(&b[e + 8], d.text.c_str(), d.text.size());
+    } else {
+      for (std::size_t k = 0; k < d.values.size(); ++k) put(b, e + 8 + k * (d.type == 3 ? 2 : 4), d.values[k], d.type == 3 ? 2 : 4);
+    }
+  }
+  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+}
+
+template <typename T>
+std::vector<unsigned char> bytes_of(const std::vector<T>& values) {
+  std::vector<unsigned char> b(values.size() * sizeof(T));
+  std::memcpy(b.data(), values.data(), b.size());
+  return b;
+}
+
+// An output file's samples in its own type, and that type.
+struct Samples {
+  TypeDesc type;
+  std::vector<unsigned char> bytes;
+};
+Samples read_samples(const fs::path& p) {
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(p.string(), &config);
+  EXPECT_TRUE(in) << p << ": " << OIIO::geterror();
+  Samples s;
+  if (!in) return s;
+  s.type = in->spec().format;
+  s.bytes.resize(in->spec().image_bytes(true));
+  EXPECT_TRUE(in->read_image(0, 0, 0, in->spec().nchannels, s.type, s.bytes.data()));
+  return s;
+}
+
 class WarpFileTypes : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -73,6 +172,29 @@ TEST_F(WarpFileTypes, InputsThatAreNotRegularFilesAreRefused) {
   EXPECT_NE(refusal(still(fifo, dir_ / "o.png")).find("fifo.png: error: is not a regular file"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "o.png"));
   EXPECT_FALSE(fs::exists(dir_ / "o.tif"));
+}
+
+// OpenImageIO 2.4 reads a 64-bit TIFF right only in whole strips: rows read
+// one at a time, or a range cut inside a strip, came back untouched and the
+// warp wrote zeros, with exit 0. 30x40 has strips of 34 rows (libtiff cuts a
+// single uncompressed strip into ~8 KB ones), 5x33 one strip of 33 rows.
+TEST_F(WarpFileTypes, DoubleTiffsOfAnyShapeComeBackWhole) {
+  for (const auto& [w, h] : std::vector<std::pair<int, int>>{{30, 40}, {40, 30}, {6, 100}, {5, 33}, {3, 2}, {30, 35}}) {
+    SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
+    std::vector<double> values(static_cast<std::size_t>(w * h));
+    for (std::size_t k = 0; k < values.size(); ++k) values[k] = static_cast<double>(k % 7) + 1.5;
+    const fs::path in = dir_ / "d.tif", out = dir_ / "o.tif";
+    write_tiff(in, {w, h, 1, 64, 3, bytes_of(values), {}, ""});
+    (void)run_warp_job(still(in, out));
+    const Samples s = read_samples(out);
+    EXPECT_EQ(s.type, TypeDesc::DOUBLE);
+    EXPECT_EQ(s.bytes, bytes_of(values));
+  }
+  // One row cannot be read at all (OpenImageIO reads single rows alone): refused.
+  write_tiff(dir_ / "row.tif", {4, 1, 1, 64, 3, bytes_of(std::vector<double>{1, 2, 3, 4}), {}, ""});
+  EXPECT_NE(refusal(still(dir_ / "row.tif", dir_ / "o2.tif")).find("64-bit samples with only one row"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "o2.tif"));
 }
 
 }  // namespace

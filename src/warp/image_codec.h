@@ -25,6 +25,13 @@ struct ImageHeader {
   bool deep = false;
   int depth = 1;                       // > 1: a volume image
   bool png = false;                    // a PNG, which png_reader may decode directly
+  // > 0: read_rows must be asked for whole strips of this many rows (a range
+  // may also end at the last row), never for a single row. OpenImageIO 2.4
+  // reads a TIFF of 64-bit samples right only strip by strip: a range that
+  // starts or ends inside a strip, or one row, comes back untouched with
+  // success (its line reader skips the copy for 64 bits), so the warp wrote
+  // zeros. A one-row such file is refused when it is opened.
+  int strip_rows = 0;
   std::vector<unsigned char> icc;      // ICC profile, carried into PNG output
   bool srgb = false;                   // the file's colour space is sRGB
   // What else PNG output carries over: descriptive text under PNG's keywords
@@ -90,7 +97,7 @@ class ImageCodec {
 
 // The module's one exported symbol; the version guards against a stale
 // module left next to a newer binary.
-inline constexpr int kImageCodecVersion = 1;
+inline constexpr int kImageCodecVersion = 2;  // 2: ImageHeader::strip_rows
 inline constexpr const char* kImageCodecFactory = "deflect_image_codec";
 using ImageCodecFactory = ImageCodec* (*)(int version);
 

@@ -140,15 +140,20 @@ void ImageReader::read(PixelBuffer& out, RowProgress* progress) {
         break;  // OpenImageIO below
     }
   }
-  // Small chunks keep the warp close behind the decoder.
+  // Small chunks keep the warp close behind the decoder. A source that reads
+  // only whole strips (ImageHeader::strip_rows) gets whole strips, at least
+  // 32 rows, and no last chunk of a single row.
   constexpr int kChunk = 32;
+  const int strip = header_.strip_rows;
+  const int step = strip > 0 ? (kChunk + strip - 1) / strip * strip : kChunk;
   const std::size_t px = layout_.pixel_bytes();
   ImageSource* source = nullptr;
   try {
     source = &codec_source();
-    for (int y = 0; y < layout_.height; y += kChunk) {
+    for (int y = 0, y1 = 0; y < layout_.height; y = y1) {
       if (progress && progress->failed()) return;  // the warp gave up: stop decoding
-      const int y1 = std::min(layout_.height, y + kChunk);
+      y1 = std::min(layout_.height, y + step);
+      if (strip > 0 && layout_.height - y1 == 1) y1 = layout_.height;
       std::string error;
       if (!source->read_rows(y, y1, layout_.type, out.row(y), px, out.row_bytes(), error))
         fail_file(path_, "cannot decode the image (" + error + ")");

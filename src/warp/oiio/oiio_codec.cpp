@@ -64,6 +64,11 @@ class OiioSource final : public ImageSource {
     header_.deep = spec_.deep;
     header_.depth = spec_.depth;
     header_.png = std::string(input_->format_name()) == "png";
+    bool wide = spec_.format.size() == 8;
+    for (const auto& t : spec_.channelformats) wide = wide || t.size() == 8;
+    if (wide && std::string(input_->format_name()) == "tiff" && spec_.tile_width == 0)
+      header_.strip_rows = std::clamp(spec_.get_int_attribute("tiff:RowsPerStrip", spec_.height), 1,
+                                      std::max(1, spec_.height));
     if (const OIIO::ParamValue* icc = spec_.find_attribute("ICCProfile");
         icc && icc->type().basetype == OIIO::TypeDesc::UINT8) {
       const auto* bytes = static_cast<const unsigned char*>(icc->data());
@@ -223,7 +228,12 @@ class OiioCodec final : public ImageCodec {
       error = one_line(OIIO::geterror());
       return nullptr;
     }
-    return std::make_unique<OiioSource>(std::move(input));
+    auto source = std::make_unique<OiioSource>(std::move(input));
+    if (source->header().strip_rows > 0 && source->header().height < 2) {
+      error = "a TIFF of 64-bit samples with only one row, which OpenImageIO 2.4 reads as zeros";
+      return nullptr;
+    }
+    return source;
   }
 
   std::unique_ptr<ImageSink> create_writer(const SinkRequest& request, const ImageSource& source,
