@@ -75,7 +75,8 @@ void write_tiff(const fs::path& path, const TiffFile& t) {
     where[f] = static_cast<std::uint32_t>(b.size());
     b.resize(b.size() + size + size % 2, 0);
     if (d.type == 2) std::memcpy(&b[where[f]], d.text.c_str(), d.text.size());
-    for (std::size_t k = 0; k < d.values.size(); ++k) put(b, where[f] + k * (d.type == 3 ? 2 : 4), d.values[k], d.type == 3 ? 2 : 4);
+    const int step = d.type == 3 ? 2 : 4;
+    for (std::size_t k = 0; k < d.values.size(); ++k) put(b, where[f] + k * step, d.values[k], step);
   }
   const auto ifd = static_cast<std::uint32_t>(b.size());
   put(b, 4, ifd, 4);
@@ -93,10 +94,12 @@ void write_tiff(const fs::path& path, const TiffFile& t) {
     } else if (d.type == 2) {
       std::memcpy(&b[e + 8], d.text.c_str(), d.text.size());
     } else {
-      for (std::size_t k = 0; k < d.values.size(); ++k) put(b, e + 8 + k * (d.type == 3 ? 2 : 4), d.values[k], d.type == 3 ? 2 : 4);
+      const int step = d.type == 3 ? 2 : 4;
+      for (std::size_t k = 0; k < d.values.size(); ++k) put(b, e + 8 + k * step, d.values[k], step);
     }
   }
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
 }
 
 template <typename T>
@@ -195,6 +198,37 @@ TEST_F(WarpFileTypes, DoubleTiffsOfAnyShapeComeBackWhole) {
   EXPECT_NE(refusal(still(dir_ / "row.tif", dir_ / "o2.tif")).find("64-bit samples with only one row"),
             std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "o2.tif"));
+}
+
+// Tiled files crashed the warp (SIGFPE inside OpenImageIO 2.4, which divides
+// by zero reading scanlines of a tiled image): they are read by rows of tiles.
+TEST_F(WarpFileTypes, TiledFilesAreReadByTiles) {
+  for (const auto& [name, type] : std::vector<std::pair<std::string, TypeDesc>>{
+           {"t.tif", TypeDesc::FLOAT}, {"t16.tif", TypeDesc::UINT16}, {"t.exr", TypeDesc::HALF}}) {
+    SCOPED_TRACE(name);
+    const int w = 37, h = 29;  // partial tiles at the right and bottom
+    std::vector<float> values(static_cast<std::size_t>(w * h * 2));
+    for (std::size_t k = 0; k < values.size(); ++k) values[k] = static_cast<float>(k % 11) / 16.0f;
+    const fs::path in = dir_ / name, out = dir_ / ("o_" + name);
+    OIIO::ImageSpec spec(w, h, 2, type);
+    spec.tile_width = spec.tile_height = 16;
+    auto file = OIIO::ImageOutput::create(in.string());
+    ASSERT_TRUE(file && file->open(in.string(), spec)) << OIIO::geterror();
+    ASSERT_TRUE(file->write_image(TypeDesc::FLOAT, values.data()));
+    file->close();
+    (void)run_warp_job(still(in, out));
+    EXPECT_EQ(read_samples(out).bytes, read_samples(in).bytes);
+  }
+  // A tiled 64-bit TIFF has no right reading in OpenImageIO 2.4: refused.
+  OIIO::ImageSpec spec(8, 8, 1, TypeDesc::DOUBLE);
+  spec.tile_width = spec.tile_height = 16;
+  const fs::path in = dir_ / "d.tif";
+  const std::vector<double> values(64, 0.5);
+  auto file = OIIO::ImageOutput::create(in.string());
+  ASSERT_TRUE(file && file->open(in.string(), spec));
+  ASSERT_TRUE(file->write_image(TypeDesc::DOUBLE, values.data()));
+  file->close();
+  EXPECT_NE(refusal(still(in, dir_ / "o.tif")).find("a tiled TIFF of 64-bit samples"), std::string::npos);
 }
 
 }  // namespace

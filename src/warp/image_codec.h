@@ -25,12 +25,13 @@ struct ImageHeader {
   bool deep = false;
   int depth = 1;                       // > 1: a volume image
   bool png = false;                    // a PNG, which png_reader may decode directly
-  // > 0: read_rows must be asked for whole strips of this many rows (a range
-  // may also end at the last row), never for a single row. OpenImageIO 2.4
-  // reads a TIFF of 64-bit samples right only strip by strip: a range that
-  // starts or ends inside a strip, or one row, comes back untouched with
-  // success (its line reader skips the copy for 64 bits), so the warp wrote
-  // zeros. A one-row such file is refused when it is opened.
+  // > 0: read_rows must be asked for whole strips (or rows of tiles) of this
+  // many rows (a range may also end at the last row), never for a single
+  // row. OpenImageIO 2.4 reads a TIFF of 64-bit samples right only strip by
+  // strip: a range that starts or ends inside a strip, or one row, comes back
+  // untouched with success (its line reader skips the copy for 64 bits), so
+  // the warp wrote zeros; a one-row such file is refused when it is opened.
+  // Tiled files are read by tiles, as scanlines crash OpenImageIO 2.4.
   int strip_rows = 0;
   std::vector<unsigned char> icc;      // ICC profile, carried into PNG output
   bool srgb = false;                   // the file's colour space is sRGB

@@ -66,9 +66,11 @@ class OiioSource final : public ImageSource {
     header_.png = std::string(input_->format_name()) == "png";
     bool wide = spec_.format.size() == 8;
     for (const auto& t : spec_.channelformats) wide = wide || t.size() == 8;
-    if (wide && std::string(input_->format_name()) == "tiff" && spec_.tile_width == 0)
-      header_.strip_rows = std::clamp(spec_.get_int_attribute("tiff:RowsPerStrip", spec_.height), 1,
-                                      std::max(1, spec_.height));
+    wide_tiff_ = wide && std::string(input_->format_name()) == "tiff";
+    const int rows = tiled()      ? spec_.tile_height
+                     : wide_tiff_ ? spec_.get_int_attribute("tiff:RowsPerStrip", spec_.height)
+                                  : 0;
+    if (rows != 0) header_.strip_rows = std::clamp(rows, 1, std::max(1, spec_.height));
     if (const OIIO::ParamValue* icc = spec_.find_attribute("ICCProfile");
         icc && icc->type().basetype == OIIO::TypeDesc::UINT8) {
       const auto* bytes = static_cast<const unsigned char*>(icc->data());
@@ -95,14 +97,22 @@ class OiioSource final : public ImageSource {
   }
 
   const ImageHeader& header() const override { return header_; }
+  bool tiled() const { return spec_.tile_width > 0; }
+  bool wide_tiff() const { return wide_tiff_; }
   // As in the file; read by writers while the decoder runs, never changed.
   const OIIO::ImageSpec& spec() const { return spec_; }
 
   bool read_rows(int y0, int y1, SampleType type, std::byte* data, std::size_t pixel_stride, std::size_t row_stride,
                  std::string& error) override {
+    const auto xs = static_cast<OIIO::stride_t>(pixel_stride), ys = static_cast<OIIO::stride_t>(row_stride);
+    // Tiled files by tiles (whole rows of them: header_.strip_rows): their
+    // scanlines divide by zero in OpenImageIO 2.4 (SIGFPE, for any tiled TIFF or EXR).
     const bool read =
-        input_->read_scanlines(0, 0, spec_.y + y0, spec_.y + y1, spec_.z, 0, spec_.nchannels, oiio_type(type), data,
-                               static_cast<OIIO::stride_t>(pixel_stride), static_cast<OIIO::stride_t>(row_stride));
+        tiled() ? input_->read_tiles(0, 0, spec_.x, spec_.x + spec_.width, spec_.y + y0, spec_.y + y1, spec_.z,
+                                     spec_.z + std::max(1, spec_.depth), 0, spec_.nchannels, oiio_type(type), data,
+                                     xs, ys, OIIO::AutoStride)
+                : input_->read_scanlines(0, 0, spec_.y + y0, spec_.y + y1, spec_.z, 0, spec_.nchannels,
+                                         oiio_type(type), data, xs, ys);
     // A reader can succeed and still leave a message: libjpeg's "Premature
     // end of JPEG file" (a cut file, its missing rows filled with grey) is a
     // warning to it. Those rows are not the file's, so that fails the read;
@@ -120,6 +130,7 @@ class OiioSource final : public ImageSource {
   std::unique_ptr<OIIO::ImageInput> input_;
   OIIO::ImageSpec spec_;
   ImageHeader header_;
+  bool wide_tiff_ = false;  // a TIFF of 64-bit samples
 };
 
 // The output spec: the file's own type where the format can hold it (8 and
@@ -229,7 +240,11 @@ class OiioCodec final : public ImageCodec {
       return nullptr;
     }
     auto source = std::make_unique<OiioSource>(std::move(input));
-    if (source->header().strip_rows > 0 && source->header().height < 2) {
+    if (source->wide_tiff() && source->tiled()) {
+      error = "a tiled TIFF of 64-bit samples, which OpenImageIO 2.4 reads as zeros";
+      return nullptr;
+    }
+    if (source->wide_tiff() && source->header().height < 2) {
       error = "a TIFF of 64-bit samples with only one row, which OpenImageIO 2.4 reads as zeros";
       return nullptr;
     }
