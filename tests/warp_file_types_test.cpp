@@ -231,5 +231,16 @@ TEST_F(WarpFileTypes, TiledFilesAreReadByTiles) {
   EXPECT_NE(refusal(still(in, dir_ / "o.tif")).find("a tiled TIFF of 64-bit samples"), std::string::npos);
 }
 
+// A half TIFF stays half (OpenImageIO writes half TIFF as float unless asked).
+TEST_F(WarpFileTypes, HalfTiffStaysHalf) {
+  // 0.1 (rounded to half), 0.5, 1, 2, 65504, a NaN, -0, the smallest subnormal.
+  const std::vector<std::uint16_t> values = {0x2e66, 0x3800, 0x3c00, 0x4000, 0x7bff, 0x7e00, 0x8000, 0x0001};
+  write_tiff(dir_ / "h.tif", {4, 2, 1, 16, 3, bytes_of(values), {}, ""});
+  (void)run_warp_job(still(dir_ / "h.tif", dir_ / "o.tif"));
+  const Samples s = read_samples(dir_ / "o.tif");
+  EXPECT_EQ(s.type, TypeDesc::HALF);
+  EXPECT_EQ(s.bytes, bytes_of(values));
+}
+
 }  // namespace
 }  // namespace deflect::warp

@@ -173,6 +173,8 @@ OIIO::ImageSpec output_spec(const SinkRequest& r, const OIIO::ImageSpec& in) {
       spec.attribute(key, p->type(), p->data());
     }
   spec.attribute("oiio:UnassociatedAlpha", 1);  // the values are written as they were read
+  // OpenImageIO writes half TIFF as float unless told: keep the file's own type.
+  if (r.format == "tiff") spec.attribute("tiff:half", 1);
   for (const auto& [key, value] : r.metadata) spec.attribute(key, value);
   // TIFF and JPEG writers keep only the attributes their formats define, so the
   // deflect:* keys go into the image description there, one "key: value" a line.
