@@ -127,6 +127,46 @@ Samples read_samples(const fs::path& p) {
   return s;
 }
 
+// The first directory's tags of a little-endian TIFF, as written: numbers
+// (BYTE, SHORT, LONG) or text (ASCII, less its NUL).
+struct Tag {
+  std::vector<std::uint32_t> values;
+  std::string text;
+};
+std::map<int, Tag> tiff_tags(const fs::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  const std::string b((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  auto get = [&](std::size_t at, int bytes) {
+    std::uint32_t v = 0;
+    for (int k = bytes - 1; k >= 0; --k)
+      v = v << 8 | static_cast<unsigned char>(b.at(at + static_cast<std::size_t>(k)));
+    return v;
+  };
+  std::map<int, Tag> tags;
+  if (b.size() < 8 || b.compare(0, 4, "II*\0", 4) != 0) {
+    ADD_FAILURE() << path << " is not a little-endian TIFF";
+    return tags;
+  }
+  const std::size_t ifd = get(4, 4);
+  for (std::uint32_t e = 0, n = get(ifd, 2); e < n; ++e) {
+    const std::size_t at = ifd + 2 + 12 * e;
+    const std::uint32_t type = get(at + 2, 2), count = get(at + 4, 4);
+    const int size = type == 3 ? 2 : type == 4 ? 4 : type == 1 || type == 2 ? 1 : 0;
+    if (size == 0) continue;  // rationals and others: not needed here
+    const std::size_t data = static_cast<std::size_t>(size) * count <= 4 ? at + 8 : get(at + 8, 4);
+    Tag& t = tags[static_cast<int>(get(at, 2))];
+    for (std::uint32_t k = 0; k < count; ++k) {
+      const std::uint32_t v = get(data + static_cast<std::size_t>(size) * k, size);
+      if (type == 2) {
+        if (v != 0) t.text += static_cast<char>(v);
+      } else {
+        t.values.push_back(v);
+      }
+    }
+  }
+  return tags;
+}
+
 class WarpFileTypes : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -240,6 +280,34 @@ TEST_F(WarpFileTypes, HalfTiffStaysHalf) {
   const Samples s = read_samples(dir_ / "o.tif");
   EXPECT_EQ(s.type, TypeDesc::HALF);
   EXPECT_EQ(s.bytes, bytes_of(values));
+}
+
+// TIFF and EXR output carried the time of the run (TIFF DateTime, EXR
+// capDate), so the same warp gave different bytes from one second to the
+// next. An input's own date is kept; none is made up.
+TEST_F(WarpFileTypes, OutputsCarryTheInputsDateAndNeverTheTimeOfTheRun) {
+  const std::vector<std::uint8_t> grey = {10, 20, 30, 40, 50, 60, 70, 80};
+  write_tiff(dir_ / "undated.tif", {4, 2, 1, 8, 1, grey, {}, ""});
+  write_tiff(dir_ / "dated.tif", {4, 2, 1, 8, 1, grey, {}, "2001:02:03 04:05:06"});
+  for (const char* ext : {".tif", ".exr"}) {
+    SCOPED_TRACE(ext);
+    const fs::path undated = dir_ / (std::string("u") + ext), dated = dir_ / (std::string("d") + ext);
+    ::testing::internal::CaptureStderr();
+    (void)run_warp_job(still(dir_ / "undated.tif", undated));
+    (void)run_warp_job(still(dir_ / "dated.tif", dated));
+    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << "OpenImageIO's notes are not for the user";
+    auto date_of = [](const fs::path& p) {
+      auto in = OIIO::ImageInput::open(p.string());
+      EXPECT_TRUE(in) << p;
+      const OIIO::ParamValue* d = in ? in->spec().find_attribute("DateTime") : nullptr;
+      return d ? d->get_string() : std::string("(none)");
+    };
+    EXPECT_EQ(date_of(undated), "(none)");
+    EXPECT_EQ(date_of(dated), "2001:02:03 04:05:06");
+  }
+  // In the bytes: no DateTime tag, or the input's.
+  EXPECT_EQ(tiff_tags(dir_ / "u.tif").count(306), 0u);
+  EXPECT_EQ(tiff_tags(dir_ / "d.tif")[306].text, "2001:02:03 04:05:06");
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -161,7 +162,7 @@ OIIO::ImageSpec output_spec(const SinkRequest& r, const OIIO::ImageSpec& in) {
   spec.channelformats = channel_types;
   // Colour space and resolution survive; codec settings of the input do not.
   for (const char* key : {"oiio:ColorSpace", "ICCProfile", "Orientation", "XResolution", "YResolution",
-                          "ResolutionUnit", "Copyright", "Artist", "ImageDescription"})
+                          "ResolutionUnit", "Copyright", "Artist", "ImageDescription", "DateTime"})
     if (const OIIO::ParamValue* p = in.find_attribute(key)) {
       // OpenImageIO 2.4's JPEG writer asserts on empty strings (IPTC): skip them.
       if (p->type() == OIIO::TypeDesc::STRING && p->get_string().empty()) continue;
@@ -172,6 +173,10 @@ OIIO::ImageSpec output_spec(const SinkRequest& r, const OIIO::ImageSpec& in) {
       }
       spec.attribute(key, p->type(), p->data());
     }
+  // The TIFF and EXR writers stamp the time of the run where the spec has no
+  // DateTime, so the same warp gave different bytes each second. A DateTime
+  // of no type keeps the stamp away and is itself not written.
+  if (!spec.find_attribute("DateTime")) spec.attribute("DateTime", OIIO::TypeDesc::UNKNOWN, nullptr);
   spec.attribute("oiio:UnassociatedAlpha", 1);  // the values are written as they were read
   // OpenImageIO writes half TIFF as float unless told: keep the file's own type.
   if (r.format == "tiff") spec.attribute("tiff:half", 1);
@@ -231,6 +236,13 @@ class OiioSink final : public ImageSink {
 
 class OiioCodec final : public ImageCodec {
  public:
+  // OpenImageIO 2.4 as packaged prints its debug notes unless told not to;
+  // the EXR writer's note on the typeless DateTime (output_spec) is one.
+  // They are not for deflect's users: off, unless OPENIMAGEIO_DEBUG asks.
+  OiioCodec() {
+    if (!std::getenv("OPENIMAGEIO_DEBUG")) OIIO::attribute("debug", 0);
+  }
+
   std::unique_ptr<ImageSource> open(const std::string& path, std::string& error) override {
     // Keep straight alpha straight: by default OpenImageIO premultiplies on
     // read and divides again on write, which is lossy for 8-bit values.
