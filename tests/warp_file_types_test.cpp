@@ -310,5 +310,19 @@ TEST_F(WarpFileTypes, OutputsCarryTheInputsDateAndNeverTheTimeOfTheRun) {
   EXPECT_EQ(tiff_tags(dir_ / "d.tif")[306].text, "2001:02:03 04:05:06");
 }
 
+// TIFF to TIFF keeps the file's alpha association: associated alpha
+// (ExtraSamples 1, premultiplied) came out labelled unassociated (2) with the
+// same numbers, which then mean another colour.
+TEST_F(WarpFileTypes, TiffAlphaKeepsItsAssociation) {
+  const std::vector<std::uint8_t> rgba = {64, 64, 64, 128, 10, 20, 30, 40, 0, 0, 0, 0, 255, 255, 255, 255};
+  for (const std::uint32_t extra : {1u, 2u}) {
+    SCOPED_TRACE(extra);
+    write_tiff(dir_ / "a.tif", {2, 2, 4, 8, 1, rgba, {extra}, ""});
+    (void)run_warp_job(still(dir_ / "a.tif", dir_ / "o.tif"));
+    EXPECT_EQ(tiff_tags(dir_ / "o.tif")[338].values, std::vector<std::uint32_t>{extra});
+    EXPECT_EQ(read_samples(dir_ / "o.tif").bytes, rgba);
+  }
+}
+
 }  // namespace
 }  // namespace deflect::warp

@@ -100,6 +100,12 @@ class OiioSource final : public ImageSource {
   const ImageHeader& header() const override { return header_; }
   bool tiled() const { return spec_.tile_width > 0; }
   bool wide_tiff() const { return wide_tiff_; }
+  // A TIFF whose alpha is associated (premultiplied, ExtraSamples = 1):
+  // OpenImageIO marks only unassociated alpha when it keeps it as stored.
+  bool associated_tiff_alpha() const {
+    return std::string(input_->format_name()) == "tiff" && spec_.alpha_channel >= 0 &&
+           spec_.get_int_attribute("oiio:UnassociatedAlpha", 0) == 0;
+  }
   // As in the file; read by writers while the decoder runs, never changed.
   const OIIO::ImageSpec& spec() const { return spec_; }
 
@@ -137,7 +143,7 @@ class OiioSource final : public ImageSource {
 // The output spec: the file's own type where the format can hold it (8 and
 // 16 bits stay, half stays half; PNG has no float, so 16-bit then, JPEG only
 // 8 bits), the input's channel names and carried attributes, and the metadata.
-OIIO::ImageSpec output_spec(const SinkRequest& r, const OIIO::ImageSpec& in) {
+OIIO::ImageSpec output_spec(const SinkRequest& r, const OIIO::ImageSpec& in, bool associated_tiff_alpha) {
   const PixelLayout& layout = r.layout;
   OIIO::TypeDesc type = oiio_type(layout.type);
   std::vector<OIIO::TypeDesc> channel_types;
@@ -177,7 +183,10 @@ OIIO::ImageSpec output_spec(const SinkRequest& r, const OIIO::ImageSpec& in) {
   // DateTime, so the same warp gave different bytes each second. A DateTime
   // of no type keeps the stamp away and is itself not written.
   if (!spec.find_attribute("DateTime")) spec.attribute("DateTime", OIIO::TypeDesc::UNKNOWN, nullptr);
-  spec.attribute("oiio:UnassociatedAlpha", 1);  // the values are written as they were read
+  // The values are written as they were read, and labelled straight, except
+  // TIFF to TIFF, which keeps the file's own association (ExtraSamples 1 or
+  // 2): an associated alpha was labelled unassociated with the same numbers.
+  spec.attribute("oiio:UnassociatedAlpha", r.format == "tiff" && associated_tiff_alpha ? 0 : 1);
   // OpenImageIO writes half TIFF as float unless told: keep the file's own type.
   if (r.format == "tiff") spec.attribute("tiff:half", 1);
   for (const auto& [key, value] : r.metadata) spec.attribute(key, value);
@@ -272,8 +281,9 @@ class OiioCodec final : public ImageCodec {
       error = one_line(OIIO::geterror());
       return nullptr;
     }
+    const auto& in = static_cast<const OiioSource&>(source);
     return std::make_unique<OiioSink>(std::move(output),
-                                      output_spec(request, static_cast<const OiioSource&>(source).spec()));
+                                      output_spec(request, in.spec(), in.associated_tiff_alpha()));
   }
 };
 
