@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -64,6 +65,13 @@ class OiioSource final : public ImageSource {
     header_.deep = spec_.deep;
     header_.depth = spec_.depth;
     header_.png = std::string(input_->format_name()) == "png";
+    bool wide = spec_.format.size() == 8;
+    for (const auto& t : spec_.channelformats) wide = wide || t.size() == 8;
+    wide_tiff_ = wide && std::string(input_->format_name()) == "tiff";
+    const int rows = tiled()      ? spec_.tile_height
+                     : wide_tiff_ ? spec_.get_int_attribute("tiff:RowsPerStrip", spec_.height)
+                                  : 0;
+    if (rows != 0) header_.strip_rows = std::clamp(rows, 1, std::max(1, spec_.height));
     if (const OIIO::ParamValue* icc = spec_.find_attribute("ICCProfile");
         icc && icc->type().basetype == OIIO::TypeDesc::UINT8) {
       const auto* bytes = static_cast<const unsigned char*>(icc->data());
@@ -90,14 +98,28 @@ class OiioSource final : public ImageSource {
   }
 
   const ImageHeader& header() const override { return header_; }
+  bool tiled() const { return spec_.tile_width > 0; }
+  bool wide_tiff() const { return wide_tiff_; }
+  // A TIFF whose alpha is associated (premultiplied, ExtraSamples = 1):
+  // OpenImageIO marks only unassociated alpha when it keeps it as stored.
+  bool associated_tiff_alpha() const {
+    return std::string(input_->format_name()) == "tiff" && spec_.alpha_channel >= 0 &&
+           spec_.get_int_attribute("oiio:UnassociatedAlpha", 0) == 0;
+  }
   // As in the file; read by writers while the decoder runs, never changed.
   const OIIO::ImageSpec& spec() const { return spec_; }
 
   bool read_rows(int y0, int y1, SampleType type, std::byte* data, std::size_t pixel_stride, std::size_t row_stride,
                  std::string& error) override {
+    const auto xs = static_cast<OIIO::stride_t>(pixel_stride), ys = static_cast<OIIO::stride_t>(row_stride);
+    // Tiled files by tiles (whole rows of them: header_.strip_rows): their
+    // scanlines divide by zero in OpenImageIO 2.4 (SIGFPE, for any tiled TIFF or EXR).
     const bool read =
-        input_->read_scanlines(0, 0, spec_.y + y0, spec_.y + y1, spec_.z, 0, spec_.nchannels, oiio_type(type), data,
-                               static_cast<OIIO::stride_t>(pixel_stride), static_cast<OIIO::stride_t>(row_stride));
+        tiled() ? input_->read_tiles(0, 0, spec_.x, spec_.x + spec_.width, spec_.y + y0, spec_.y + y1, spec_.z,
+                                     spec_.z + std::max(1, spec_.depth), 0, spec_.nchannels, oiio_type(type), data,
+                                     xs, ys, OIIO::AutoStride)
+                : input_->read_scanlines(0, 0, spec_.y + y0, spec_.y + y1, spec_.z, 0, spec_.nchannels,
+                                         oiio_type(type), data, xs, ys);
     // A reader can succeed and still leave a message: libjpeg's "Premature
     // end of JPEG file" (a cut file, its missing rows filled with grey) is a
     // warning to it. Those rows are not the file's, so that fails the read;
@@ -115,12 +137,13 @@ class OiioSource final : public ImageSource {
   std::unique_ptr<OIIO::ImageInput> input_;
   OIIO::ImageSpec spec_;
   ImageHeader header_;
+  bool wide_tiff_ = false;  // a TIFF of 64-bit samples
 };
 
 // The output spec: the file's own type where the format can hold it (8 and
 // 16 bits stay, half stays half; PNG has no float, so 16-bit then, JPEG only
 // 8 bits), the input's channel names and carried attributes, and the metadata.
-OIIO::ImageSpec output_spec(const SinkRequest& r, const OIIO::ImageSpec& in) {
+OIIO::ImageSpec output_spec(const SinkRequest& r, const OIIO::ImageSpec& in, bool associated_tiff_alpha) {
   const PixelLayout& layout = r.layout;
   OIIO::TypeDesc type = oiio_type(layout.type);
   std::vector<OIIO::TypeDesc> channel_types;
@@ -145,7 +168,7 @@ OIIO::ImageSpec output_spec(const SinkRequest& r, const OIIO::ImageSpec& in) {
   spec.channelformats = channel_types;
   // Colour space and resolution survive; codec settings of the input do not.
   for (const char* key : {"oiio:ColorSpace", "ICCProfile", "Orientation", "XResolution", "YResolution",
-                          "ResolutionUnit", "Copyright", "Artist", "ImageDescription"})
+                          "ResolutionUnit", "Copyright", "Artist", "ImageDescription", "DateTime"})
     if (const OIIO::ParamValue* p = in.find_attribute(key)) {
       // OpenImageIO 2.4's JPEG writer asserts on empty strings (IPTC): skip them.
       if (p->type() == OIIO::TypeDesc::STRING && p->get_string().empty()) continue;
@@ -156,7 +179,16 @@ OIIO::ImageSpec output_spec(const SinkRequest& r, const OIIO::ImageSpec& in) {
       }
       spec.attribute(key, p->type(), p->data());
     }
-  spec.attribute("oiio:UnassociatedAlpha", 1);  // the values are written as they were read
+  // The TIFF and EXR writers stamp the time of the run where the spec has no
+  // DateTime, so the same warp gave different bytes each second. A DateTime
+  // of no type keeps the stamp away and is itself not written.
+  if (!spec.find_attribute("DateTime")) spec.attribute("DateTime", OIIO::TypeDesc::UNKNOWN, nullptr);
+  // The values are written as they were read, and labelled straight, except
+  // TIFF to TIFF, which keeps the file's own association (ExtraSamples 1 or
+  // 2): an associated alpha was labelled unassociated with the same numbers.
+  spec.attribute("oiio:UnassociatedAlpha", r.format == "tiff" && associated_tiff_alpha ? 0 : 1);
+  // OpenImageIO writes half TIFF as float unless told: keep the file's own type.
+  if (r.format == "tiff") spec.attribute("tiff:half", 1);
   for (const auto& [key, value] : r.metadata) spec.attribute(key, value);
   // TIFF and JPEG writers keep only the attributes their formats define, so the
   // deflect:* keys go into the image description there, one "key: value" a line.
@@ -213,6 +245,13 @@ class OiioSink final : public ImageSink {
 
 class OiioCodec final : public ImageCodec {
  public:
+  // OpenImageIO 2.4 as packaged prints its debug notes unless told not to;
+  // the EXR writer's note on the typeless DateTime (output_spec) is one.
+  // They are not for deflect's users: off, unless OPENIMAGEIO_DEBUG asks.
+  OiioCodec() {
+    if (!std::getenv("OPENIMAGEIO_DEBUG")) OIIO::attribute("debug", 0);
+  }
+
   std::unique_ptr<ImageSource> open(const std::string& path, std::string& error) override {
     // Keep straight alpha straight: by default OpenImageIO premultiplies on
     // read and divides again on write, which is lossy for 8-bit values.
@@ -223,7 +262,16 @@ class OiioCodec final : public ImageCodec {
       error = one_line(OIIO::geterror());
       return nullptr;
     }
-    return std::make_unique<OiioSource>(std::move(input));
+    auto source = std::make_unique<OiioSource>(std::move(input));
+    if (source->wide_tiff() && source->tiled()) {
+      error = "a tiled TIFF of 64-bit samples, which OpenImageIO 2.4 reads as zeros";
+      return nullptr;
+    }
+    if (source->wide_tiff() && source->header().height < 2) {
+      error = "a TIFF of 64-bit samples with only one row, which OpenImageIO 2.4 reads as zeros";
+      return nullptr;
+    }
+    return source;
   }
 
   std::unique_ptr<ImageSink> create_writer(const SinkRequest& request, const ImageSource& source,
@@ -233,8 +281,9 @@ class OiioCodec final : public ImageCodec {
       error = one_line(OIIO::geterror());
       return nullptr;
     }
+    const auto& in = static_cast<const OiioSource&>(source);
     return std::make_unique<OiioSink>(std::move(output),
-                                      output_spec(request, static_cast<const OiioSource&>(source).spec()));
+                                      output_spec(request, in.spec(), in.associated_tiff_alpha()));
   }
 };
 
