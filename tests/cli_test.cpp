@@ -393,14 +393,14 @@ TEST_F(Cli, InterruptStopsQuicklyAndWritesNothing) {
 
 // One tile that takes long (16 x 16 pixels, one tile, at 65536 curved samples
 // a pixel: some 8 s here): the stop comes after the pixel in flight, not after the tile.
-// One pixel whose samples each cross 1,500 overlapping fields (milliseconds a
+// One pixel whose samples each cross 1,200 overlapping fields (some 40 ms a
 // sample, half a minute the pixel): a render stops after the sample in flight.
 TEST_F(Cli, InterruptStopsWithinAPixel) {
   std::string pile;
-  for (int k = 0; k < 1500; ++k)
+  for (int k = 0; k < 1200; ++k)
     pile += fmt::format(R"({}{{"center": [{}, 0, 0], "gravity": [0, 0.01, 0], "radius": 2}})", k ? ", " : "",
                         0.0001 * k);
-  const auto scene = write("slow.json", R"({"film": {"width": 1, "height": 1, "spp": 256},
+  const auto scene = write("slow.json", R"({"film": {"width": 1, "height": 1, "spp": 1024},
     "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}],
     "deflectors": [)" + pile + "]}");
   const std::string script = std::string(DEFLECT_BINARY) + " render " + scene.string() + " -o " +
@@ -414,6 +414,26 @@ TEST_F(Cli, InterruptStopsWithinAPixel) {
   EXPECT_EQ(exit_code, 143) << r.out << r.err;
   EXPECT_LT(millis, 1500) << "stopping took too long";
   EXPECT_FALSE(fs::exists(dir_ / "slow.png"));
+}
+
+// --write-partial when no pixel is finished yet (the one pixel of a slow
+// scene): an empty image would only replace the earlier output, so nothing is written.
+TEST_F(Cli, WritePartialWithNothingFinishedLeavesTheEarlierOutput) {
+  std::string pile;
+  for (int k = 0; k < 1200; ++k)
+    pile += fmt::format(R"({}{{"center": [{}, 0, 0], "gravity": [0, 0.01, 0], "radius": 2}})", k ? ", " : "",
+                        0.0001 * k);
+  const auto scene = write("slow.json", R"({"film": {"width": 1, "height": 1, "spp": 1024},
+    "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}], "deflectors": [)" + pile + "]}");
+  const fs::path out = write("earlier.png", "previous image");
+  const std::string script = std::string(DEFLECT_BINARY) + " render " + scene.string() + " -o " + out.string() +
+                             " -q --write-partial & pid=$!; " + kWaitForHandler +
+                             "sleep 1; kill -TERM $pid; wait $pid; echo $?";
+  const Result r = run("--version >/dev/null; sh -c '" + script + "'");
+  EXPECT_EQ(r.out.substr(r.out.find_last_of('\n', r.out.size() - 2) + 1), "143\n") << r.out << r.err;
+  EXPECT_NE(r.err.find("interrupted before any pixel was finished; nothing written"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(out), "previous image");
+  EXPECT_EQ(files(), (std::vector<std::string>{"earlier.png", "slow.json", "stderr.txt", "stdin.txt", "stdout.txt"}));
 }
 
 TEST_F(Cli, WritePartialKeepsTheFinishedTilesAndSaysSoInTheMetadata) {

@@ -58,6 +58,12 @@ int run_render(const RenderArgs& args, const std::string& command_line) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const auto made = provenance(command_line, loaded.json);
     std::map<std::string, std::string> metadata(made.begin(), made.end());
+    // Nothing finished: an empty image would only replace an earlier output.
+    if (stats.interrupted_by != 0 && stats.pixels_done == 0) {
+      std::cerr << fmt::format("deflect: interrupted before any pixel was finished; nothing written{}\n",
+                               std::filesystem::exists(output) ? fmt::format(" ({} is as it was)", args.output) : "");
+      return 128 + stats.interrupted_by;
+    }
     if (stats.interrupted_by != 0)
       metadata["deflect:partial"] = fmt::format("interrupted by {} after {} of {} tiles of 16x16 pixels; the pixels "
                                                 "not rendered are transparent black",

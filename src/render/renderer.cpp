@@ -70,12 +70,19 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
   const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
 
   std::atomic<std::size_t> volume_truncated{0};  // volume legs of rays that ran out of pieces
+  std::atomic<std::size_t> pixels_done{0};
   ProgressBar progress(static_cast<std::size_t>(tiles_x) * tiles_y, options.progress);
   const auto render_tile = [&](int tile) {
     if (interrupted()) return;  // Ctrl-C: finish quickly
     thread_local TraceScratch scratch;
     thread_local VolumeScratch volume_scratch;
     const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+    // The tile's finished pixels, counted in however the tile ends.
+    struct Count {
+      std::atomic<std::size_t>& total;
+      std::size_t n = 0;
+      ~Count() { total.fetch_add(n, std::memory_order_relaxed); }
+    } finished{pixels_done};
     // A tile whose rays all miss every field traces them as straight rays.
     const bool straight = !scene.field.empty() && film_rect_misses_fields(scene.field, scene.camera, camera, x0, y0,
                                                                           std::min(W, x0 + kTile), std::min(H, y0 + kTile));
@@ -116,6 +123,7 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
         float* px = &image.rgba[(static_cast<std::size_t>(j) * W + i) * 4];
         for (int c = 0; c < 3; ++c) px[c] = static_cast<float>(sum[c] / spp);
         px[3] = static_cast<float>(covered) / static_cast<float>(spp);
+        ++finished.n;
       }
     progress.advance();
   };
@@ -135,6 +143,7 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
   if (stats) {
     stats->truncated_rays = tracer.truncated_rays() + volume_truncated.load();
     stats->tiles_done = progress.done();
+    stats->pixels_done = pixels_done.load();
     stats->tiles_total = static_cast<std::size_t>(tiles_x) * tiles_y;
     stats->interrupted_by = stopped ? interrupt_signal() : 0;
   }

@@ -17,6 +17,7 @@ struct RenderOptions {
 struct RenderStats {
   std::size_t truncated_rays = 0;  // rays whose flattening ran out of pieces
   std::size_t tiles_done = 0, tiles_total = 0;
+  std::size_t pixels_done = 0;  // finished, all their samples taken
   int interrupted_by = 0;  // the signal that stopped a keep_partial render, else 0
 };
 
