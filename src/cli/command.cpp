@@ -135,13 +135,14 @@ int check_output_path(const std::string& output,
     return kExitUsage;
   }
   const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
-  if (!std::filesystem::is_directory(folder)) {
+  std::error_code ec;  // a folder that cannot be looked into reads as missing here; the write says why
+  if (!std::filesystem::is_directory(folder, ec)) {
     std::cerr << output << ": error: the output folder '" << folder.string()
-              << (std::filesystem::exists(folder) ? "' is not a folder\n" : "' does not exist\n");
+              << (std::filesystem::exists(folder, ec) ? "' is not a folder\n" : "' does not exist\n");
     return kExitBadInput;
   }
   // Said before the work, not after it (a render, a bake) when the rename fails.
-  if (std::filesystem::is_directory(path)) {
+  if (std::filesystem::is_directory(path, ec)) {
     std::cerr << output << ": error: the output is a folder; name a file in it\n";
     return kExitBadInput;
   }

@@ -88,9 +88,15 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
     const double s_arc = leg.s0 + u;
     const std::size_t j = static_cast<std::size_t>(&leg - legs.data());
     if (!inside) inside = arc_lengths_in_box({{}, grid.index_extent()}, legs, ray, grid.world_to_index());
-    const bool first = s_arc - h < inside->lo, last = s_arc + h >= inside->hi;
-    if (first || last)
-      return ray_length_of_span(legs, j, first ? inside->lo : s_arc - 0.5 * h, last ? inside->hi : s_arc + 0.5 * h) / h;
+    // (The range comes from the same clipping as the samples; should rounding
+    // ever leave it empty, the cells alone count.)
+    const bool clipped = inside->lo < inside->hi;
+    const bool first = clipped && s_arc - h < inside->lo, last = clipped && s_arc + h >= inside->hi;
+    if (first || last) {
+      const double lo = first ? std::min(inside->lo, s_arc) : s_arc - 0.5 * h;
+      const double hi = last ? std::max(inside->hi, s_arc) : s_arc + 0.5 * h;
+      return ray_length_of_span(legs, j, lo, hi) / h;
+    }
     if (u >= 0.5 * h && u + 0.5 * h <= leg.length) return rate;
     return ray_length_of_cell(legs, j, s_arc, h) / h;
   };
