@@ -49,7 +49,7 @@ list(FILTER DEFLECT_LIB_SOURCES EXCLUDE REGEX ".*/src/(cli|warp/oiio)/.*")
 add_library(deflect_lib STATIC ${DEFLECT_LIB_SOURCES})
 target_include_directories(deflect_lib PUBLIC src)
 target_compile_definitions(deflect_lib PUBLIC DEFLECT_VERSION="${PROJECT_VERSION}"
-                           PRIVATE DEFLECT_MODULE_DIR="${CMAKE_BINARY_DIR}")
+                           PRIVATE DEFLECT_MODULE_DIR="${PROJECT_BINARY_DIR}")
 target_link_libraries(deflect_lib PUBLIC TBB::tbb nlohmann_json::nlohmann_json fmt::fmt PNG::PNG
                       OpenEXR::OpenEXR embree assimp::assimp ZLIB::ZLIB ${CMAKE_DL_LIBS}
                       PRIVATE deflect_warnings)
@@ -63,21 +63,21 @@ file(GLOB DEFLECT_OIIO_SOURCES CONFIGURE_DEPENDS src/warp/oiio/*.cpp)
 add_library(deflect_oiio MODULE ${DEFLECT_OIIO_SOURCES})
 target_include_directories(deflect_oiio PRIVATE src)
 target_link_libraries(deflect_oiio PRIVATE PkgConfig::OIIO deflect_warnings)
-set_target_properties(deflect_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+set_target_properties(deflect_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 # The command line: one file per subcommand, kept out of the library.
 file(GLOB DEFLECT_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(deflect ${DEFLECT_CLI_SOURCES})
 target_link_libraries(deflect PRIVATE deflect_lib deflect_warnings CLI11::CLI11)
-set_target_properties(deflect PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+set_target_properties(deflect PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 add_dependencies(deflect deflect_oiio)
 
 # A program that uses the library as a user would (docs/library.md); a test
 # runs it, so the example keeps building and keeps telling the truth.
 add_executable(deflect_sculpt examples/library/sculpt.cpp)
 target_link_libraries(deflect_sculpt PRIVATE deflect_lib deflect_warnings)
-set_target_properties(deflect_sculpt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/examples/library)
+set_target_properties(deflect_sculpt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/examples/library)
 
 include(CTest)
 if(BUILD_TESTING OR DEFLECT_FUZZ)

@@ -179,7 +179,6 @@ Scene baked_scene(Scene scene, std::vector<NamedMesh> baked, bool via_file) {
       std::filesystem::remove(file);
     }
     o.shape = std::make_unique<MeshShape>(std::move(mesh));
-    o.bounds = o.shape->bounds();
   }
   scene.field = DeflectorField{};
   return scene;

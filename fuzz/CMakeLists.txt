@@ -14,6 +14,6 @@ if(DEFLECT_FUZZ)
     target_link_libraries(fuzz_${target} PRIVATE deflect_fuzz_entries deflect_warnings)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
     add_dependencies(fuzz_${target} deflect_oiio)  # `image` loads it for anything but plain PNG
-    set_target_properties(fuzz_${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+    set_target_properties(fuzz_${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
   endforeach()
 endif()

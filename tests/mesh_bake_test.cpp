@@ -29,8 +29,7 @@ Scene sphere_scene(TriangleMesh mesh, std::vector<Deflector> deflectors, int siz
   s.camera.fov = 45;
   s.film = {size, size, 1};
   s.lights.push_back({Light::Type::Directional, {}, {{-0.4, -0.6, -1}}, {{1, 1, 1}}});
-  SceneObject o{std::make_unique<MeshShape>(std::move(mesh)), {}, {}};
-  o.bounds = o.shape->bounds();
+  SceneObject o{std::make_unique<MeshShape>(std::move(mesh)), {}};
   s.objects.push_back(std::move(o));
   s.field = DeflectorField(std::move(deflectors));
   return s;
@@ -284,8 +283,7 @@ TEST(MeshBake, ASmallMeshThatNeedsMoreGetsWhatTheOthersLeave) {
   ASSERT_GT(want.triangle_count(), 1000u) << "the floor needs many triangles";
 
   Scene scene = sphere_scene(icosphere({{6, 0, 0}}, 1.0, 5), bump, 64);  // 20,480 triangles, far from the field
-  SceneObject o{std::make_unique<MeshShape>(floor), {}, {}};
-  o.bounds = o.shape->bounds();
+  SceneObject o{std::make_unique<MeshShape>(floor), {}};
   o.index = 1;
   scene.objects.push_back(std::move(o));
   scene.tolerance = 1e-3;

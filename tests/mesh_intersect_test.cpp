@@ -181,8 +181,7 @@ TEST(MeshIntersect, NormalIsInterpolatedWithTheHitsBarycentrics) {
 // rays crossing it near the middle.
 Scene deflected_wall(const TriangleMesh& wall) {
   Scene s;
-  SceneObject o{std::make_unique<MeshShape>(wall), {}, {}};
-  o.bounds = o.shape->bounds();
+  SceneObject o{std::make_unique<MeshShape>(wall), {}};
   s.objects.push_back(std::move(o));
   s.field = DeflectorField({Deflector{{{0.1, 0.2, 0.1}}, {{0.3, -0.2, 0.45}}, 1.2}});
   return s;
@@ -316,11 +315,10 @@ Scene wall_and_sphere(double sphere_z) {
   wall.positions = {{{-2, -2, 0}}, {{0.2, -2, 0}}, {{0.2, 2, 0}}, {{-2, 2, 0}}};
   wall.normals.assign(4, Vec3{{0, 0, 1}});
   wall.triangles = {{0, 1, 2}, {0, 2, 3}};
-  SceneObject mesh{std::make_unique<MeshShape>(wall), {}, {}};
-  SceneObject ball{std::make_unique<Sphere>(Vec3{{0.5, 0, sphere_z}}, 0.5), {}, {}};
+  SceneObject mesh{std::make_unique<MeshShape>(wall), {}};
+  SceneObject ball{std::make_unique<Sphere>(Vec3{{0.5, 0, sphere_z}}, 0.5), {}};
   s.objects.push_back(std::move(mesh));
   s.objects.push_back(std::move(ball));
-  for (auto& o : s.objects) o.bounds = o.shape->bounds();
   return s;
 }
 
@@ -441,8 +439,7 @@ TEST(MeshIntersect, DeflectedMeshBoxCoversWhatTheAnalyticBoxCovers) {
     s.camera.look_at = {{1.0, 0, 0}};
     s.camera.fov = 30;
     s.film = {96, 72, 1};
-    SceneObject o{std::move(shape), {}, {}};
-    o.bounds = o.shape->bounds();
+    SceneObject o{std::move(shape), {}};
     s.objects.push_back(std::move(o));
     s.field = DeflectorField({Deflector{{{1.3, 0.1, 0.1}}, {{-0.5, 0, 0}}, 0.8}});
     return s;

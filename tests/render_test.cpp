@@ -317,3 +317,67 @@ TEST(Render, CheckerCellsAreTheFormulasOnCellFacesToo) {
 
 }  // namespace
 }  // namespace deflect
+
+#include "geometry/sphere.h"
+
+namespace deflect {
+namespace {
+
+// A scene built in code renders as the same scene loaded from its file: the
+// renderer takes what it needs from the shapes themselves (an object whose
+// box was left for the caller to fill vanished wherever a deflector bent the rays).
+TEST(Render, ScenesBuiltInCodeRenderAsTheirFiles) {
+  const LoadedScene loaded = load(R"({
+    "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov": 40},
+    "film": {"width": 48, "height": 36},
+    "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}],
+    "lights": [{"type": "directional", "direction": [-0.3, -0.5, -1], "intensity": [1, 1, 1]}],
+    "deflectors": [{"center": [1.1, 0, 0], "gravity": [-0.4, 0, 0], "radius": 0.8}]})");
+  Scene scene;
+  scene.camera.position = {{0, 0, 5}};
+  scene.camera.fov = 40;
+  scene.film = {48, 36, 1};
+  SceneObject sphere;
+  sphere.shape = std::make_unique<Sphere>(Vec3{{0, 0, 0}}, 1.0);
+  scene.objects.push_back(std::move(sphere));
+  scene.lights.push_back({Light::Type::Directional, {}, {{-0.3, -0.5, -1}}, {{1, 1, 1}}});
+  scene.field = DeflectorField({Deflector{{{1.1, 0, 0}}, {{-0.4, 0, 0}}, 0.8}});
+  const Image from_file = render(loaded.scene, {}), from_code = render(scene, {});
+  EXPECT_EQ(from_code.rgba, from_file.rgba);
+  // And the field did bend rays onto the sphere that a straight view misses.
+  Scene straight = std::move(scene);
+  straight.field = DeflectorField();
+  const Image unbent = render(straight, {});
+  int more = 0;
+  for (std::size_t p = 0; p < unbent.pixel_count(); ++p) more += from_code.rgba[4 * p + 3] > unbent.rgba[4 * p + 3];
+  EXPECT_GT(more, 10);
+}
+
+}  // namespace
+}  // namespace deflect
+
+#include <csignal>
+
+#include "render/interrupt.h"
+
+namespace deflect {
+namespace {
+
+// A program using the library: once a signal is recorded every render stops,
+// until clear_interrupt() forgets it.
+TEST(Render, ARecordedSignalStopsRendersUntilCleared) {
+  install_interrupt_handlers();
+  Scene scene;
+  scene.film = {8, 8, 1};
+  std::raise(SIGTERM);
+  EXPECT_EQ(interrupt_signal(), SIGTERM);
+  EXPECT_THROW(render(scene), Interrupted);
+  EXPECT_THROW(render(scene), Interrupted) << "still recorded";
+  clear_interrupt();
+  EXPECT_FALSE(interrupted());
+  EXPECT_NO_THROW(render(scene));
+  for (const int s : {SIGHUP, SIGINT, SIGTERM}) std::signal(s, SIG_DFL);  // the test process as it was
+}
+
+}  // namespace
+}  // namespace deflect

@@ -38,7 +38,6 @@ Scene scene_with(double z0, bool box) {
   if (box) {
     SceneObject o;
     o.shape = std::make_unique<Box>(Vec3{{-0.5, -0.5, -1.5}}, Vec3{{0.5, 0.5, 0.0}});
-    o.bounds = o.shape->bounds();
     scene.objects.push_back(std::move(o));
   }
   scene.volumes.push_back(slab(z0));
@@ -87,7 +86,6 @@ TEST(VolumeComposite, SlabOpacityFollowsThePathLengthWhereverTheLatticeFalls) {
         if (face < 1) {
           SceneObject o;
           o.shape = std::make_unique<Box>(Vec3{{-3, -3, -3}}, Vec3{{3, 3, face}});
-          o.bounds = o.shape->bounds();
           o.material.color = {{0, 0, 0}};
           scene.objects.push_back(std::move(o));
         }

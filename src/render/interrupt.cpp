@@ -28,5 +28,6 @@ void install_interrupt_handlers() {
 
 int interrupt_signal() { return received.load(std::memory_order_relaxed); }
 bool interrupted() { return interrupt_signal() != 0; }
+void clear_interrupt() { received.store(0, std::memory_order_relaxed); }
 
 }  // namespace deflect

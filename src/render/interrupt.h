@@ -1,7 +1,10 @@
 #pragma once
-// Ctrl-C and SIGTERM during long work: the handler only records the signal;
-// the render loop polls it between tiles and stops within a fraction of a second,
-// so the command can remove its temporary file and exit 128 + signal.
+// Ctrl-C, SIGTERM and SIGHUP during long work: the handler only records the
+// signal; the render loop polls it before every sample and stops after the
+// samples in flight, so the command can remove its temporary file and exit
+// 128 + signal. A program using the library installs the handlers itself
+// (without them a signal does what it does by default), and clears a
+// recorded signal before rendering again.
 #include <stdexcept>
 
 namespace deflect {
@@ -18,8 +21,10 @@ class Interrupted : public std::runtime_error {
 
 // Installs handlers for SIGINT, SIGTERM and SIGHUP (idempotent).
 void install_interrupt_handlers();
-// The signal received since installation, or 0.
+// The signal received since installation (or the last clear_interrupt), or 0.
 int interrupt_signal();
 bool interrupted();
+// Forgets the recorded signal: until then every render stops at once.
+void clear_interrupt();
 
 }  // namespace deflect

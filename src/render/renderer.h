@@ -22,7 +22,7 @@ struct RenderStats {
 };
 
 // Throws Interrupted when a signal stops it, unless options.keep_partial.
-Image render(const Scene& scene, const RenderOptions& options, RenderStats* stats = nullptr);
+Image render(const Scene& scene, const RenderOptions& options = {}, RenderStats* stats = nullptr);
 
 // Film offset (sx, sy) in [0,1)^2 of sample s of pixel (i, j): the centre for a
 // single sample, else stratified jitter from a hash (deterministic, thread-free).

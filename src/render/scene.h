@@ -17,7 +17,6 @@ namespace deflect {
 struct SceneObject {
   ShapePtr shape;
   Material material;
-  Bounds bounds;  // cached shape->bounds()
   // Its place in the scene file's "objects" (/objects/K), where volumes count
   // too: the number messages, bake names and `voxelize --object` use.
   std::size_t index = 0;

@@ -26,12 +26,14 @@ bool boxes_apart(const Vec3& lo, const Vec3& hi, const Bounds& box) {
 // the segment as it is (meshes), else the chord's unit ray, worked out once,
 // for the first shape that needs it (a degenerate chord ends the walk there).
 template <typename Ask>
-inline __attribute__((always_inline)) void for_each_chord_object(const std::vector<SceneObject>& objects, const std::vector<char>& segments, const Vec3& a,
-                           const Vec3& b, Ask&& ask) {
+inline __attribute__((always_inline)) void for_each_chord_object(const std::vector<SceneObject>& objects,
+                                                                  const std::vector<Bounds>& bounds,
+                                                                  const std::vector<char>& segments, const Vec3& a,
+                                                                  const Vec3& b, Ask&& ask) {
   const Vec3 lo = min(a, b), hi = max(a, b);
   std::optional<UnitSegment> unit;
   for (std::uint32_t i = 0; i < objects.size(); ++i) {
-    if (boxes_apart(lo, hi, objects[i].bounds)) continue;
+    if (boxes_apart(lo, hi, bounds[i])) continue;
     if (!segments[i]) {
       if (!unit) unit = UnitSegment::of(a, b);
       if (!(unit->length > 0)) return;
@@ -59,7 +61,11 @@ inline __attribute__((always_inline)) void for_each_near_chord(const CurvedRay& 
 Tracer::Tracer(const Scene& scene) : scene_(scene) {
   targets_.reserve(scene_.objects.size());
   for (const SceneObject& o : scene_.objects) {
-    targets_.push_back({o.bounds.lo, o.bounds.hi});
+    // The shapes' own boxes, taken here: a scene built in code has nothing
+    // else to forget (an object left with an empty box vanished wherever a
+    // deflector bent the rays that met it).
+    bounds_.push_back(o.shape->bounds());
+    targets_.push_back({bounds_.back().lo, bounds_.back().hi});
     segments_.push_back(o.shape->takes_segments());
   }
 }
@@ -70,7 +76,7 @@ std::optional<ObjectHit> Tracer::intersect_objects(const Ray& ray, Interval rang
     const SceneObject& o = scene_.objects[i];
     // The box only rejects; the shape gets the full range, since its own
     // arithmetic may place a hit a rounding error outside the clipped one.
-    if (o.bounds.clip(ray, range).empty()) continue;
+    if (bounds_[i].clip(ray, range).empty()) continue;
     if (auto hit = o.shape->intersect_hit(ray, range)) {
       best = ObjectHit{hit->t, i, hit->detail};
       range.hi = hit->t;
@@ -130,15 +136,15 @@ bool Tracer::occluded(const Ray& ray, Interval range, const Tolerance& tolerance
 
 // intersect_objects(ray, range).has_value(), asking each shape only whether it is hit.
 bool Tracer::straight_blocked(const Ray& ray, Interval range) const {
-  for (const SceneObject& o : scene_.objects)
-    if (!o.bounds.clip(ray, range).empty() && o.shape->occludes(ray, range)) return true;
+  for (std::size_t i = 0; i < scene_.objects.size(); ++i)
+    if (!bounds_[i].clip(ray, range).empty() && scene_.objects[i].shape->occludes(ray, range)) return true;
   return false;
 }
 
 // intersect_chord(a, b, fraction).has_value(), the same way.
 bool Tracer::chord_blocked(const Vec3& a, const Vec3& b, Interval fraction) const {
   bool blocked = false;
-  for_each_chord_object(scene_.objects, segments_, a, b, [&](std::uint32_t, const Shape& shape, const UnitSegment* unit) {
+  for_each_chord_object(scene_.objects, bounds_, segments_, a, b, [&](std::uint32_t, const Shape& shape, const UnitSegment* unit) {
     return blocked = unit ? unit->occludes(shape, fraction) : shape.occludes_segment(a, b, fraction);
   });
   return blocked;
@@ -159,7 +165,7 @@ bool Tracer::curved_part_blocked(const CurvedRay& curved, const RayPart& part, c
 // (for_each_chord_object): the nearest hit so far bounds the later queries.
 std::optional<ObjectHit> Tracer::intersect_chord(const Vec3& a, const Vec3& b, Interval fraction) const {
   std::optional<ObjectHit> best;
-  for_each_chord_object(scene_.objects, segments_, a, b,
+  for_each_chord_object(scene_.objects, bounds_, segments_, a, b,
                         [&](std::uint32_t i, const Shape& shape, const UnitSegment* unit) {
                           if (unit) {
                             if (const auto s = unit->intersect(shape, fraction)) {

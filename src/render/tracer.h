@@ -74,7 +74,8 @@ class Tracer {
                           HitDetail& detail) const;
 
   const Scene& scene_;
-  std::vector<TargetBox> targets_;  // the objects' boxes: curved stretches clear of them need no chords
+  std::vector<Bounds> bounds_;      // the objects' shapes' boxes, in scene order
+  std::vector<TargetBox> targets_;  // the same boxes: curved stretches clear of them need no chords
   std::vector<char> segments_;      // per object: its shape takes chords as segments (meshes)
   mutable std::atomic<std::size_t> truncated_{0};
 };

@@ -177,7 +177,6 @@ std::vector<SceneObject> read_objects(const JsonDocument& doc, const std::filesy
     if (r.has("material")) o.material = read_material(doc, r.pointer("material"));
     (void)r.string("name", "");
     r.finish();
-    o.bounds = o.shape->bounds();
     objects.push_back(std::move(o));
   }
   return objects;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "render/scene.h"
+#include "scene/json/input_error.h"  // what the loaders throw
 #include "scene/memory_limit.h"
 
 namespace deflect {
