@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include <unistd.h>
@@ -85,6 +86,12 @@ Texture from_pixels(const warp::PixelBuffer& image) {
           case warp::SampleType::F32: {
             const float v = image.pixel<float>(x, y)[from];
             out[c] = std::isfinite(v) && v > 0 ? v : 0.0f;  // no negative or NaN colour
+            break;
+          }
+          case warp::SampleType::F64: {  // 32-bit integers (as v / their maximum) and doubles
+            const double v = image.pixel<double>(x, y)[from];
+            // As for float: no negative or NaN colour, nor one float cannot hold (an infinity).
+            out[c] = v > 0 && v <= std::numeric_limits<float>::max() ? static_cast<float>(v) : 0.0f;
             break;
           }
         }

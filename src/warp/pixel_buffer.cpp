@@ -12,6 +12,7 @@ std::string sample_type_name(SampleType type) {
     case SampleType::U8: return "8-bit";
     case SampleType::U16: return "16-bit";
     case SampleType::F32: return "float";
+    case SampleType::F64: return "double";
   }
   return "?";
 }

@@ -11,14 +11,16 @@
 namespace deflect::warp {
 
 // 8- and 16-bit files keep their integers (the 8-bit fast path, bit-exact
-// copies); everything else (half, float, double, other integers) is held as
-// float and converted back to the file's type when written.
-enum class SampleType { U8, U16, F32 };
+// copies). Files with a 32-bit integer or a 64-bit float channel are held as
+// double, which holds those exactly (float's 24 bits turned 16777217 into
+// 16777216); everything else (half, float, other integers) as float. Both
+// are converted back to the file's type when written.
+enum class SampleType { U8, U16, F32, F64 };
 
 constexpr std::size_t sample_bytes(SampleType type) {
-  return type == SampleType::U8 ? 1 : type == SampleType::U16 ? 2 : 4;
+  return type == SampleType::U8 ? 1 : type == SampleType::U16 ? 2 : type == SampleType::F32 ? 4 : 8;
 }
-std::string sample_type_name(SampleType type);  // "8-bit", "16-bit", "float"
+std::string sample_type_name(SampleType type);  // "8-bit", "16-bit", "float", "double"
 
 struct PixelLayout {
   int width = 0;

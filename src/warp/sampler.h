@@ -2,7 +2,9 @@
 // Reconstruction filters over a PixelBuffer, in the warp's pixel convention:
 // the caller passes positions already shifted by -1/2, so pixel (i, j) sits at
 // integer (i, j) here. Samples accumulate in float (exact for 8- and 16-bit
-// values), one add per tap and channel; the result is rounded once, on store.
+// values), or in double for double images (their 32-bit integers and doubles
+// would lose digits in float), one add per tap and channel; the result is
+// rounded once, on store.
 //
 // Templated on the sample type and, for the common 1-4 channels, on the
 // channel count, so the per-channel loops unroll (kChannels == 0: any count).
@@ -36,10 +38,20 @@ template <>
 struct SampleTraits<float> {
   static constexpr float kMax = 1.0f;  // the value of an opaque alpha
 };
+template <>
+struct SampleTraits<double> {
+  static constexpr double kMax = 1.0;  // as for float: integers are held as v / their maximum
+};
 
-// Integers: round to nearest and clamp (bicubic overshoots); float: as is.
+// What weights and sums of samples of type T are computed in.
 template <typename T>
-inline T store_sample(float v) {
+using Accumulator = std::conditional_t<std::is_same_v<T, double>, double, float>;
+
+// Integers: round to nearest and clamp (bicubic overshoots); float and
+// double: as is (a double image's integers are rounded and clamped to their
+// own type when written).
+template <typename T>
+inline T store_sample(Accumulator<T> v) {
   if constexpr (std::is_floating_point_v<T>) {
     return v;
   } else {
@@ -50,12 +62,13 @@ inline T store_sample(float v) {
 
 // Catmull-Rom weights for the taps at -1, 0, 1, 2 around a position with
 // fraction t; at t = 0 they are exactly (0, 1, 0, 0).
-inline void cubic_weights(float t, float w[4]) {
-  const float t2 = t * t, t3 = t2 * t;
-  w[0] = -0.5f * t3 + t2 - 0.5f * t;
-  w[1] = 1.5f * t3 - 2.5f * t2 + 1.0f;
-  w[2] = -1.5f * t3 + 2.0f * t2 + 0.5f * t;
-  w[3] = 0.5f * t3 - 0.5f * t2;
+template <typename A>
+inline void cubic_weights(A t, A w[4]) {
+  const A t2 = t * t, t3 = t2 * t;
+  w[0] = A(-0.5) * t3 + t2 - A(0.5) * t;
+  w[1] = A(1.5) * t3 - A(2.5) * t2 + A(1);
+  w[2] = A(-1.5) * t3 + A(2) * t2 + A(0.5) * t;
+  w[3] = A(0.5) * t3 - A(0.5) * t2;
 }
 
 #if defined(__SSE2__)
@@ -88,6 +101,8 @@ inline void bilinear_u8x4(const std::uint8_t*, const std::uint8_t*, float, float
 template <typename T, int kChannels>
 class Sampler {
  public:
+  using Acc = Accumulator<T>;
+
   Sampler(const PixelBuffer& image, Border border)
       : base_(reinterpret_cast<const T*>(image.data())),
         w_(image.width()),
@@ -99,11 +114,11 @@ class Sampler {
   int channels() const { return kChannels > 0 ? kChannels : channels_; }
 
   // acc += weight * (bilinear interpolation at (x, y)).
-  void add_bilinear(double x, double y, float weight, float* acc) const {
+  void add_bilinear(double x, double y, Acc weight, Acc* acc) const {
     int x0, y0;
-    const float fx = split(x, x0), fy = split(y, y0);
-    const float w00 = (1 - fx) * (1 - fy) * weight, w10 = fx * (1 - fy) * weight;
-    const float w01 = (1 - fx) * fy * weight, w11 = fx * fy * weight;
+    const Acc fx = split(x, x0), fy = split(y, y0);
+    const Acc w00 = (1 - fx) * (1 - fy) * weight, w10 = fx * (1 - fy) * weight;
+    const Acc w01 = (1 - fx) * fy * weight, w11 = fx * fy * weight;
     const int n = channels();
     if (x0 >= 0 && y0 >= 0 && x0 + 1 < w_ && y0 + 1 < h_) {
       const T* p00 = base_ + y0 * stride_ + static_cast<std::ptrdiff_t>(x0) * n;
@@ -116,8 +131,8 @@ class Sampler {
         add_tap(p01 + n, w11, acc);
       } else {
         for (int c = 0; c < n; ++c)
-          acc[c] += w00 * static_cast<float>(p00[c]) + w10 * static_cast<float>(p00[n + c]) +
-                    w01 * static_cast<float>(p01[c]) + w11 * static_cast<float>(p01[n + c]);
+          acc[c] += w00 * static_cast<Acc>(p00[c]) + w10 * static_cast<Acc>(p00[n + c]) +
+                    w01 * static_cast<Acc>(p01[c]) + w11 * static_cast<Acc>(p01[n + c]);
       }
       return;
     }
@@ -132,7 +147,7 @@ class Sampler {
   // at once in SSE2 (the 8-bit fast path).
   void bilinear(double x, double y, T* dst) const {
     int x0, y0;
-    const float fx = split(x, x0), fy = split(y, y0);
+    const Acc fx = split(x, x0), fy = split(y, y0);
     if constexpr (std::is_same_v<T, std::uint8_t> && kChannels == 4 && kHaveSse2) {
       if (x0 >= 0 && y0 >= 0 && x0 + 1 < w_ && y0 + 1 < h_) {
         const T* p00 = base_ + y0 * stride_ + static_cast<std::ptrdiff_t>(x0) * 4;
@@ -140,24 +155,24 @@ class Sampler {
         return;
       }
     }
-    float acc[kChannels > 0 ? kChannels : kMaxChannels] = {};
-    add_bilinear(x, y, 1.0f, acc);
+    Acc acc[kChannels > 0 ? kChannels : kMaxChannels] = {};
+    add_bilinear(x, y, Acc(1), acc);
     for (int c = 0; c < channels(); ++c) dst[c] = store_sample<T>(acc[c]);
   }
 
   // acc += Catmull-Rom interpolation at (x, y), 4x4 taps.
-  void add_bicubic(double x, double y, float* acc) const {
+  void add_bicubic(double x, double y, Acc* acc) const {
     int x0, y0;
-    const float fx = split(x, x0), fy = split(y, y0);
-    float wx[4], wy[4];
+    const Acc fx = split(x, x0), fy = split(y, y0);
+    Acc wx[4], wy[4];
     cubic_weights(fx, wx);
     cubic_weights(fy, wy);
     const bool inside = x0 >= 1 && y0 >= 1 && x0 + 2 < w_ && y0 + 2 < h_;
     for (int j = 0; j < 4; ++j) {
-      if (wy[j] == 0.0f) continue;
+      if (wy[j] == 0) continue;
       for (int i = 0; i < 4; ++i) {
-        const float wgt = wx[i] * wy[j];
-        if (wgt == 0.0f) continue;
+        const Acc wgt = wx[i] * wy[j];
+        if (wgt == 0) continue;
         const T* p = inside ? base_ + (y0 - 1 + j) * stride_ + static_cast<std::ptrdiff_t>(x0 - 1 + i) * channels()
                             : tap(x0 - 1 + i, y0 - 1 + j);
         add_tap(p, wgt, acc);
@@ -172,16 +187,16 @@ class Sampler {
   // floor and fraction; far-off positions (only reachable past the foldover
   // bound) are pulled in first so the int conversion stays defined. (Without
   // SSE4.1 std::floor is a libm call; truncating and stepping down is not.)
-  static float split(double v, int& whole) {
+  static Acc split(double v, int& whole) {
     v = std::clamp(v, -1e9, 1e9);
     whole = static_cast<int>(v);
     if (v < whole) --whole;
-    return static_cast<float>(v - whole);
+    return static_cast<Acc>(v - whole);
   }
 
-  void add_tap(const T* p, float weight, float* acc) const {
-    if (!p || weight == 0.0f) return;
-    for (int c = 0; c < channels(); ++c) acc[c] += weight * static_cast<float>(p[c]);
+  void add_tap(const T* p, Acc weight, Acc* acc) const {
+    if (!p || weight == 0) return;
+    for (int c = 0; c < channels(); ++c) acc[c] += weight * static_cast<Acc>(p[c]);
   }
 
   // The pixel a tap at (x, y) reads under the border rule; nullptr: transparent.

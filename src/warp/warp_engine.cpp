@@ -57,7 +57,9 @@ class BandWarper {
                   static_cast<std::size_t>(x1 - x0) * in_.layout().pixel_bytes());
   }
 
-  void store(const float* acc, T* dst) const {
+  using Acc = Accumulator<T>;
+
+  void store(const Acc* acc, T* dst) const {
     for (int c = 0; c < sampler_.channels(); ++c) dst[c] = store_sample<T>(acc[c]);
   }
 
@@ -85,7 +87,7 @@ class BandWarper {
     Mat<2> jacobian[kBlock];
     const bool supersampling = options_.filter == Filter::Supersample;
     const int c = sampler_.channels();
-    float acc[kMaxChannels];
+    Acc acc[kMaxChannels];
     for (int x0 = s.x0; x0 < s.x1; x0 += kBlock) {
       const int n = std::min(kBlock, s.x1 - x0);
       for (int k = 0; k < n; ++k) {
@@ -104,7 +106,7 @@ class BandWarper {
           sampler_.bilinear(q[k][0] - 0.5, q[k][1] - 0.5, dst);
           continue;
         }
-        std::fill(acc, acc + c, 0.0f);
+        std::fill(acc, acc + c, Acc(0));
         if (supersampling)
           supersample(transform, p, q[k], jacobian[k], acc);
         else
@@ -118,14 +120,14 @@ class BandWarper {
   // samples each mapped through T_all exactly; where the warp does not shrink
   // (nx = ny = 1) this is plain bilinear at T_all(p).
   void supersample(const SpanTransform& transform, const Vec2& p, const Vec2& q, const Mat<2>& j,
-                   float* acc) const {
+                   Acc* acc) const {
     const int nx = samples_along(std::hypot(j(0, 0), j(1, 0)));
     const int ny = samples_along(std::hypot(j(0, 1), j(1, 1)));
     if (nx == 1 && ny == 1) {
-      sampler_.add_bilinear(q[0] - 0.5, q[1] - 0.5, 1.0f, acc);
+      sampler_.add_bilinear(q[0] - 0.5, q[1] - 0.5, Acc(1), acc);
       return;
     }
-    const float weight = 1.0f / static_cast<float>(nx * ny);
+    const Acc weight = Acc(1) / static_cast<Acc>(nx * ny);
     for (int b = 0; b < ny; ++b)
       for (int a = 0; a < nx; ++a) {
         const Vec2 sp{{p[0] + (a + 0.5) / nx - 0.5, p[1] + (b + 0.5) / ny - 0.5}};
@@ -216,6 +218,7 @@ bool warp_image(const PixelBuffer& in, PixelBuffer& out, const DeflectorField2& 
     case SampleType::U8: return warp_channels<std::uint8_t>(in, out, field, options, input_ready, output_done);
     case SampleType::U16: return warp_channels<std::uint16_t>(in, out, field, options, input_ready, output_done);
     case SampleType::F32: return warp_channels<float>(in, out, field, options, input_ready, output_done);
+    case SampleType::F64: return warp_channels<double>(in, out, field, options, input_ready, output_done);
   }
   return false;
 }
@@ -243,6 +246,7 @@ PixelBuffer with_alpha(const PixelBuffer& in) {
     case SampleType::U8: append_alpha<std::uint8_t>(in, out); break;
     case SampleType::U16: append_alpha<std::uint16_t>(in, out); break;
     case SampleType::F32: append_alpha<float>(in, out); break;
+    case SampleType::F64: append_alpha<double>(in, out); break;
   }
   return out;
 }

@@ -108,14 +108,16 @@ namespace {
 // Sets the last channel of rows [y0, y1) to the type's maximum (opaque).
 void fill_alpha(PixelBuffer& out, int y0, int y1) {
   const std::size_t px = out.layout().pixel_bytes(), sb = sample_bytes(out.layout().type);
-  std::byte opaque[4];
+  std::byte opaque[8];
   const std::uint8_t a8 = 255;
   const std::uint16_t a16 = 65535;
   const float af = 1.0f;
+  const double ad = 1.0;  // a double image's integers are held as v / their maximum: 1 is opaque
   std::memcpy(opaque,
               out.layout().type == SampleType::U8    ? static_cast<const void*>(&a8)
               : out.layout().type == SampleType::U16 ? static_cast<const void*>(&a16)
-                                                     : static_cast<const void*>(&af),
+              : out.layout().type == SampleType::F32 ? static_cast<const void*>(&af)
+                                                     : static_cast<const void*>(&ad),
               sb);
   for (int r = y0; r < y1; ++r)
     for (std::byte* p = out.row(r) + px - sb; p < out.row(r) + out.row_bytes(); p += px) std::memcpy(p, opaque, sb);

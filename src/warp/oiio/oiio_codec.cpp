@@ -39,6 +39,7 @@ OIIO::TypeDesc oiio_type(SampleType t) {
     case SampleType::U8: return OIIO::TypeDesc::UINT8;
     case SampleType::U16: return OIIO::TypeDesc::UINT16;
     case SampleType::F32: return OIIO::TypeDesc::FLOAT;
+    case SampleType::F64: return OIIO::TypeDesc::DOUBLE;
   }
   return OIIO::TypeDesc::FLOAT;
 }
