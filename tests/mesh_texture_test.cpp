@@ -2,12 +2,14 @@
 // decoding) against answers worked out here, and the whole path from OBJ
 // map_Kd and glTF baseColorTexture (a data URI) to rendered pixels, through
 // subdivision and baking; a texture that cannot be read is a warning.
+#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <png.h>
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <functional>
@@ -201,6 +203,36 @@ TEST_F(MeshTexture, FilesAreDecodedFromSrgb) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("--max-memory"), std::string::npos) << e.what();
   }
+}
+
+// 32-bit integer and double files are held as double (the warp's exact
+// types): their texels are the values as they are, integers over their
+// maximum, with no negative, NaN or infinite colour; and they count 8 bytes
+// a sample against the memory limit.
+TEST_F(MeshTexture, ThirtyTwoBitIntegerAndDoubleTexturesAreRead) {
+  const auto write_grey = [&](const std::string& name, OIIO::TypeDesc type, const void* samples) {
+    OIIO::ImageSpec spec(3, 2, 1, type);
+    auto out = OIIO::ImageOutput::create((dir_ / name).string());
+    ASSERT_TRUE(out && out->open((dir_ / name).string(), spec)) << OIIO::geterror();
+    ASSERT_TRUE(out->write_image(type, samples));  // as stored: no conversion
+    ASSERT_TRUE(out->close());
+  };
+  const double doubles[6] = {0.25, std::nan(""), -1.0, 1e300, HUGE_VAL, 0.75};
+  const std::uint32_t integers[6] = {0, 4294967295u, 1073741824u, 16777217u, 3000000001u, 5};
+  write_grey("d.tif", OIIO::TypeDesc::DOUBLE, doubles);
+  write_grey("u.tif", OIIO::TypeDesc::UINT, integers);
+  const Texture d = read_texture_file(dir_ / "d.tif", 1 << 20), u = read_texture_file(dir_ / "u.tif", 1 << 20);
+  ASSERT_EQ(d.rgb.size(), 18u);
+  ASSERT_EQ(u.rgb.size(), 18u);
+  const float want_d[6] = {0.25f, 0, 0, 0, 0, 0.75f};
+  for (std::size_t k = 0; k < 6; ++k)
+    for (std::size_t c = 0; c < 3; ++c) {  // grey spreads to the three channels
+      EXPECT_EQ(d.rgb[k * 3 + c], want_d[k]) << "texel " << k;
+      EXPECT_EQ(u.rgb[k * 3 + c], static_cast<float>(integers[k] / 4294967295.0)) << "texel " << k;
+    }
+  // 6 samples of 8 bytes and 18 floats of texels: 120 bytes.
+  EXPECT_NO_THROW((void)read_texture_file(dir_ / "u.tif", 120));
+  EXPECT_THROW((void)read_texture_file(dir_ / "u.tif", 119), std::runtime_error);
 }
 
 TEST_F(MeshTexture, ObjMapKdShowsOnTheRenderedSurface) {

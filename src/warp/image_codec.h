@@ -21,7 +21,8 @@ namespace deflect::warp {
 struct ImageHeader {
   int width = 0, height = 0, channels = 0;
   int alpha_channel = -1;              // -1: none
-  SampleType type = SampleType::U8;    // in memory: 8 and 16 bits stay, anything else is float
+  SampleType type = SampleType::U8;    // in memory: 8 and 16 bits stay, 32-bit integers and doubles
+                                       // make double, anything else is float
   bool deep = false;
   int depth = 1;                       // > 1: a volume image
   bool png = false;                    // a PNG, which png_reader may decode directly
@@ -98,7 +99,7 @@ class ImageCodec {
 
 // The module's one exported symbol; the version guards against a stale
 // module left next to a newer binary.
-inline constexpr int kImageCodecVersion = 2;  // 2: ImageHeader::strip_rows
+inline constexpr int kImageCodecVersion = 3;  // 2: ImageHeader::strip_rows; 3: SampleType::F64
 inline constexpr const char* kImageCodecFactory = "deflect_image_codec";
 using ImageCodecFactory = ImageCodec* (*)(int version);
 

@@ -7,9 +7,12 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "warp/image_codec.h"
 
@@ -44,15 +47,85 @@ OIIO::TypeDesc oiio_type(SampleType t) {
   return OIIO::TypeDesc::FLOAT;
 }
 
+// Types that float cannot hold exactly and double can: 32-bit integers and
+// doubles. (64-bit integers stay float: double would not hold them either.)
+bool needs_double(OIIO::TypeDesc t) {
+  return t.basetype == OIIO::TypeDesc::UINT || t.basetype == OIIO::TypeDesc::INT ||
+         t.basetype == OIIO::TypeDesc::DOUBLE;
+}
+
 // The in-memory type for a file: integers of 8 and 16 bits stay integers
-// (only when every channel has that type), anything else becomes float.
+// (only when every channel has that type), a file with any 32-bit integer or
+// double channel becomes double, anything else float.
 SampleType memory_type(const OIIO::ImageSpec& spec) {
   bool all_same = true;
   for (const auto& t : spec.channelformats) all_same = all_same && t == spec.format;
   if (all_same && spec.format == OIIO::TypeDesc::UINT8) return SampleType::U8;
   if (all_same && spec.format == OIIO::TypeDesc::UINT16) return SampleType::U16;
+  for (int c = 0; c < spec.nchannels; ++c)
+    if (needs_double(spec.channelformat(c))) return SampleType::F64;
   return SampleType::F32;
 }
+
+// OpenImageIO converts between two types neither of which is float through
+// float, so a uint32 read as double kept float's 24 bits. Samples of double
+// images are therefore moved in the file's own types, converted here: 32-bit
+// integers to v / their maximum (OpenImageIO's own mapping of integers to
+// float, so that 1 is opaque as in float images) and back, rounded to nearest
+// and clamped to the type's range (NaN, which integers never give, as 0), and
+// doubles as they are; other types, which float holds exactly, through
+// OpenImageIO.
+template <typename I>
+double from_integer(const unsigned char* p) {
+  I v;
+  std::memcpy(&v, p, sizeof v);
+  return static_cast<double>(v) / static_cast<double>(std::numeric_limits<I>::max());
+}
+template <typename I>
+void to_integer(double v, unsigned char* p) {
+  constexpr auto lo = static_cast<double>(std::numeric_limits<I>::min());
+  constexpr auto hi = static_cast<double>(std::numeric_limits<I>::max());
+  double s = v == v ? v * hi : 0.0;
+  s += s < 0 ? -0.5 : 0.5;  // to nearest, halves away from zero (as OpenImageIO rounds)
+  const I out = static_cast<I>(std::clamp(s, lo, hi));
+  std::memcpy(p, &out, sizeof out);
+}
+double sample_to_double(OIIO::TypeDesc t, const unsigned char* p) {
+  double v = 0;
+  switch (t.basetype) {
+    case OIIO::TypeDesc::UINT: return from_integer<std::uint32_t>(p);
+    case OIIO::TypeDesc::INT: return from_integer<std::int32_t>(p);
+    case OIIO::TypeDesc::DOUBLE: std::memcpy(&v, p, sizeof v); return v;
+    default: OIIO::convert_pixel_values(t, p, OIIO::TypeDesc::DOUBLE, &v, 1); return v;
+  }
+}
+void double_to_sample(double v, OIIO::TypeDesc t, unsigned char* p) {
+  switch (t.basetype) {
+    case OIIO::TypeDesc::UINT: to_integer<std::uint32_t>(v, p); return;
+    case OIIO::TypeDesc::INT: to_integer<std::int32_t>(v, p); return;
+    case OIIO::TypeDesc::DOUBLE: std::memcpy(p, &v, sizeof v); return;
+    default: OIIO::convert_pixel_values(OIIO::TypeDesc::DOUBLE, &v, t, p, 1); return;
+  }
+}
+
+// Where each channel lies in a pixel of a spec's own (per-channel) types.
+struct NativeLayout {
+  std::vector<OIIO::TypeDesc> types;
+  std::vector<std::size_t> offsets;
+  std::size_t pixel_bytes = 0;
+  bool all_double = true;
+  bool any_exact = false;  // a type that must not go through float
+  explicit NativeLayout(const OIIO::ImageSpec& spec) {
+    for (int c = 0; c < spec.nchannels; ++c) {
+      const OIIO::TypeDesc t = spec.channelformat(c);
+      types.push_back(t);
+      offsets.push_back(pixel_bytes);
+      pixel_bytes += t.size();
+      all_double = all_double && t == OIIO::TypeDesc::DOUBLE;
+      any_exact = any_exact || needs_double(t);
+    }
+  }
+};
 
 class OiioSource final : public ImageSource {
  public:
@@ -112,15 +185,42 @@ class OiioSource final : public ImageSource {
 
   bool read_rows(int y0, int y1, SampleType type, std::byte* data, std::size_t pixel_stride, std::size_t row_stride,
                  std::string& error) override {
-    const auto xs = static_cast<OIIO::stride_t>(pixel_stride), ys = static_cast<OIIO::stride_t>(row_stride);
+    if (type != SampleType::F64 || native_.all_double)
+      return read_as(y0, y1, oiio_type(type), data, static_cast<OIIO::stride_t>(pixel_stride),
+                     static_cast<OIIO::stride_t>(row_stride), error);
+    // A double image with other types in it: read as the file has them (so
+    // no conversion through float), then converted here.
+    const std::size_t native_row = native_.pixel_bytes * static_cast<std::size_t>(spec_.width);
+    scratch_.resize(native_row * static_cast<std::size_t>(y1 - y0));
+    if (!read_as(y0, y1, OIIO::TypeDesc::UNKNOWN, reinterpret_cast<std::byte*>(scratch_.data()),
+                 static_cast<OIIO::stride_t>(native_.pixel_bytes), static_cast<OIIO::stride_t>(native_row), error))
+      return false;
+    for (int y = 0; y < y1 - y0; ++y)
+      for (int x = 0; x < spec_.width; ++x) {
+        const unsigned char* in = scratch_.data() + static_cast<std::size_t>(y) * native_row +
+                                  static_cast<std::size_t>(x) * native_.pixel_bytes;
+        std::byte* out = data + static_cast<std::size_t>(y) * row_stride + static_cast<std::size_t>(x) * pixel_stride;
+        for (std::size_t c = 0; c < native_.types.size(); ++c) {
+          const double v = sample_to_double(native_.types[c], in + native_.offsets[c]);
+          std::memcpy(out + c * sizeof v, &v, sizeof v);
+        }
+      }
+    return true;
+  }
+  void close() override { input_->close(); }
+
+ private:
+  // Rows [y0, y1) as `format` (UNKNOWN: the file's own types, packed).
+  bool read_as(int y0, int y1, OIIO::TypeDesc format, std::byte* data, OIIO::stride_t xs, OIIO::stride_t ys,
+               std::string& error) {
     // Tiled files by tiles (whole rows of them: header_.strip_rows): their
     // scanlines divide by zero in OpenImageIO 2.4 (SIGFPE, for any tiled TIFF or EXR).
     const bool read =
         tiled() ? input_->read_tiles(0, 0, spec_.x, spec_.x + spec_.width, spec_.y + y0, spec_.y + y1, spec_.z,
-                                     spec_.z + std::max(1, spec_.depth), 0, spec_.nchannels, oiio_type(type), data,
-                                     xs, ys, OIIO::AutoStride)
-                : input_->read_scanlines(0, 0, spec_.y + y0, spec_.y + y1, spec_.z, 0, spec_.nchannels,
-                                         oiio_type(type), data, xs, ys);
+                                     spec_.z + std::max(1, spec_.depth), 0, spec_.nchannels, format, data, xs, ys,
+                                     OIIO::AutoStride)
+                : input_->read_scanlines(0, 0, spec_.y + y0, spec_.y + y1, spec_.z, 0, spec_.nchannels, format, data,
+                                         xs, ys);
     // A reader can succeed and still leave a message: libjpeg's "Premature
     // end of JPEG file" (a cut file, its missing rows filled with grey) is a
     // warning to it. Those rows are not the file's, so that fails the read;
@@ -132,13 +232,13 @@ class OiioSource final : public ImageSource {
     error = one_line(message);
     return false;
   }
-  void close() override { input_->close(); }
 
- private:
   std::unique_ptr<OIIO::ImageInput> input_;
   OIIO::ImageSpec spec_;
+  NativeLayout native_{spec_};
   ImageHeader header_;
   bool wide_tiff_ = false;  // a TIFF of 64-bit samples
+  std::vector<unsigned char> scratch_;  // one read's rows in the file's types (a double image of mixed types)
 };
 
 // The output spec: the file's own type where the format can hold it (8 and
@@ -148,7 +248,7 @@ OIIO::ImageSpec output_spec(const SinkRequest& r, const OIIO::ImageSpec& in, boo
   const PixelLayout& layout = r.layout;
   OIIO::TypeDesc type = oiio_type(layout.type);
   std::vector<OIIO::TypeDesc> channel_types;
-  if (layout.type == SampleType::F32) {
+  if (layout.type == SampleType::F32 || layout.type == SampleType::F64) {
     type = in.format;
     channel_types = in.channelformats;
     if (r.format == "png") type = OIIO::TypeDesc::UINT16, channel_types.clear();
@@ -225,8 +325,33 @@ class OiioSink final : public ImageSink {
   }
   bool write_rows(int y0, int y1, SampleType type, const std::byte* data, std::size_t row_stride,
                   std::string& error) override {
-    if (output_->write_scanlines(y0, y1, 0, oiio_type(type), data, OIIO::AutoStride,
-                                 static_cast<OIIO::stride_t>(row_stride)))
+    // A double image goes to types float holds exactly (8/16-bit, half,
+    // float) through OpenImageIO; to 32-bit integers (through float, they
+    // lost digits) converted here into the writer's own types, as its spec
+    // says once open.
+    const NativeLayout native(output_->spec());
+    const bool convert_here = type == SampleType::F64 && native.any_exact && !native.all_double;
+    if (!convert_here) {
+      if (output_->write_scanlines(y0, y1, 0, oiio_type(type), data, OIIO::AutoStride,
+                                   static_cast<OIIO::stride_t>(row_stride)))
+        return true;
+      error = one_line(output_->geterror());
+      return false;
+    }
+    const std::size_t width = static_cast<std::size_t>(output_->spec().width), native_row = native.pixel_bytes * width;
+    std::vector<unsigned char> rows(native_row * static_cast<std::size_t>(y1 - y0));
+    for (int y = 0; y < y1 - y0; ++y)
+      for (std::size_t x = 0; x < width; ++x) {
+        const std::byte* in = data + static_cast<std::size_t>(y) * row_stride + x * native.types.size() * sizeof(double);
+        unsigned char* out = rows.data() + static_cast<std::size_t>(y) * native_row + x * native.pixel_bytes;
+        for (std::size_t c = 0; c < native.types.size(); ++c) {
+          double v;
+          std::memcpy(&v, in + c * sizeof v, sizeof v);
+          double_to_sample(v, native.types[c], out + native.offsets[c]);
+        }
+      }
+    if (output_->write_scanlines(y0, y1, 0, OIIO::TypeDesc::UNKNOWN, rows.data(), OIIO::AutoStride,
+                                 static_cast<OIIO::stride_t>(native_row)))
       return true;
     error = one_line(output_->geterror());
     return false;
