@@ -100,6 +100,13 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
     if (u >= 0.5 * h && u + 0.5 * h <= leg.length) return rate;
     return ray_length_of_cell(legs, j, s_arc, h) / h;
   };
+  // A ray of one straight leg (most of them): s is t there, and only the
+  // samples within a step of the box's faces stand for other than one step.
+  const bool chained = legs.size() > 1;
+  const auto at_an_end = [&](double t) {
+    if (!inside) inside = arc_lengths_in_box({{}, grid.index_extent()}, legs, ray, grid.world_to_index());
+    return t - h < inside->lo || t + h >= inside->hi;
+  };
   constexpr int kSize = SampleBatch::kSize;
   // Two passes over a batch of samples in cells that can show: (1) their
   // values and transfer entries, keeping those of non-zero opacity (the list
@@ -168,8 +175,10 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
         const RayLeg& leg = *s.leg[q];
         // A sample standing for a ray-space length other than one step (paper, 4.3).
         float alpha = table.entry(i).alpha;
-        const double ratio = length_over_step(leg, s.t[q]);
-        if (leg.curved || ratio != 1.0) alpha = -std::expm1(-table.optical_depth(i) * static_cast<float>(ratio));
+        if (leg.curved || chained || at_an_end(s.t[q])) {
+          const double ratio = length_over_step(leg, s.t[q]);
+          if (leg.curved || ratio != 1.0) alpha = -std::expm1(-table.optical_depth(i) * static_cast<float>(ratio));
+        }
         if (a == 0) out.t_first = s.t[q];
         const float w = (1.0f - a) * alpha;
         r += w * cr[l], g += w * cg[l], b += w * cb[l];
