@@ -21,6 +21,8 @@ struct Result {
   std::string out, err;
 };
 
+struct Stopped;
+
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -49,6 +51,8 @@ class Cli : public ::testing::Test {
     const int status = std::system(cmd.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_ / "stdout.txt"), slurp(dir_ / "stderr.txt")};
   }
+  Stopped render_then_signal(const fs::path& scene, const fs::path& out, const std::string& flags,
+                             const std::string& signal = "TERM");
   std::vector<std::string> files() const {
     std::vector<std::string> names;
     for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
@@ -368,6 +372,37 @@ TEST_F(Cli, TransformPrintsTheCompositeAndItsInverse) {
 const std::string kWaitForHandler =
     "until [ $(( 0x$(awk \"/^SigCgt/ {print \\$2}\" /proc/$pid/status) & 0x4000 )) -ne 0 ]; do sleep 0.05; done; ";
 
+// One pixel whose samples each cross 1,200 overlapping fields (some 40 ms a
+// sample, half a minute the pixel).
+std::string slow_pixel_scene() {
+  std::string pile;
+  for (int k = 0; k < 1200; ++k)
+    pile += fmt::format(R"({}{{"center": [{}, 0, 0], "gravity": [0, 0.01, 0], "radius": 2}})", k ? ", " : "",
+                        0.0001 * k);
+  return R"({"film": {"width": 1, "height": 1, "spp": 1024},
+    "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}], "deflectors": [)" + pile + "]}";
+}
+
+// `render SCENE -o OUT FLAGS` in the background, sent SIG (TERM, HUP) a second
+// after its handler is in: its exit code, and how many milliseconds it took to
+// stop after the signal.
+struct Stopped {
+  int code = -1, millis = 0;
+  Result run;
+};
+
+Stopped Cli::render_then_signal(const fs::path& scene, const fs::path& out, const std::string& flags,
+                                const std::string& signal) {
+  const std::string script = std::string(DEFLECT_BINARY) + " render " + scene.string() + " -o " + out.string() +
+                             " " + flags + " & pid=$!; " + kWaitForHandler + "sleep 1; start=$(date +%s%N); kill -" +
+                             signal + " $pid; wait $pid; echo $? $(( ($(date +%s%N) - start) / 1000000 ))";
+  Stopped stopped;
+  stopped.run = run("--version >/dev/null; sh -c '" + script + "'");
+  std::istringstream words(stopped.run.out.substr(stopped.run.out.find_last_of('\n', stopped.run.out.size() - 2) + 1));
+  words >> stopped.code >> stopped.millis;
+  return stopped;
+}
+
 TEST_F(Cli, InterruptStopsQuicklyAndWritesNothing) {
   // A render far too large to finish in the test's time.
   // SIGTERM only: a background job of a non-interactive shell starts with SIGINT
@@ -377,61 +412,32 @@ TEST_F(Cli, InterruptStopsQuicklyAndWritesNothing) {
     "deflectors": [{"center": [1, 0, 0], "gravity": [-0.5, 0, 0], "radius": 0.8}]})");
   const fs::path out = write("keep.png", "previous image");
   for (const auto& [signal, code] : {std::pair{"TERM", 143}, std::pair{"HUP", 129}}) {
-    const std::string script = std::string(DEFLECT_BINARY) + " render " + scene.string() + " -o " + out.string() +
-                               " -q & pid=$!; " + kWaitForHandler + "sleep 1; start=$(date +%s%N); kill -" + signal +
-                               " $pid; wait $pid; echo $? $(( ($(date +%s%N) - start) / 1000000 ))";
-    const Result r = run("--version >/dev/null; sh -c '" + script + "'");
-    std::istringstream words(r.out.substr(r.out.find_last_of('\n', r.out.size() - 2) + 1));
-    int exit_code = 0, millis = 0;
-    words >> exit_code >> millis;
-    EXPECT_EQ(exit_code, code) << r.out << r.err;
-    EXPECT_LT(millis, 1500) << "stopping took too long";
+    const Stopped r = render_then_signal(scene, out, "-q", signal);
+    EXPECT_EQ(r.code, code) << r.run.out << r.run.err;
+    EXPECT_LT(r.millis, 1500) << "stopping took too long";
     EXPECT_EQ(slurp(out), "previous image");
   }
   EXPECT_EQ(files(), (std::vector<std::string>{"big.json", "keep.png", "stderr.txt", "stdin.txt", "stdout.txt"}));
 }
 
-// One tile that takes long (16 x 16 pixels, one tile, at 65536 curved samples
-// a pixel: some 8 s here): the stop comes after the pixel in flight, not after the tile.
-// One pixel whose samples each cross 1,200 overlapping fields (some 40 ms a
-// sample, half a minute the pixel): a render stops after the sample in flight.
+// A render stops after the sample in flight (slow_pixel_scene: half a minute a pixel).
 TEST_F(Cli, InterruptStopsWithinAPixel) {
-  std::string pile;
-  for (int k = 0; k < 1200; ++k)
-    pile += fmt::format(R"({}{{"center": [{}, 0, 0], "gravity": [0, 0.01, 0], "radius": 2}})", k ? ", " : "",
-                        0.0001 * k);
-  const auto scene = write("slow.json", R"({"film": {"width": 1, "height": 1, "spp": 1024},
-    "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}],
-    "deflectors": [)" + pile + "]}");
-  const std::string script = std::string(DEFLECT_BINARY) + " render " + scene.string() + " -o " +
-                             (dir_ / "slow.png").string() + " -q & pid=$!; " + kWaitForHandler +
-                             "sleep 1; start=$(date +%s%N); kill -TERM $pid; wait $pid; echo $? "
-                             "$(( ($(date +%s%N) - start) / 1000000 ))";
-  const Result r = run("--version >/dev/null; sh -c '" + script + "'");
-  std::istringstream words(r.out.substr(r.out.find_last_of('\n', r.out.size() - 2) + 1));
-  int exit_code = 0, millis = 0;
-  words >> exit_code >> millis;
-  EXPECT_EQ(exit_code, 143) << r.out << r.err;
-  EXPECT_LT(millis, 1500) << "stopping took too long";
+  const auto scene = write("slow.json", slow_pixel_scene());
+  const Stopped r = render_then_signal(scene, dir_ / "slow.png", "-q");
+  EXPECT_EQ(r.code, 143) << r.run.out << r.run.err;
+  EXPECT_LT(r.millis, 1500) << "stopping took too long";
   EXPECT_FALSE(fs::exists(dir_ / "slow.png"));
 }
 
 // --write-partial when no pixel is finished yet (the one pixel of a slow
 // scene): an empty image would only replace the earlier output, so nothing is written.
 TEST_F(Cli, WritePartialWithNothingFinishedLeavesTheEarlierOutput) {
-  std::string pile;
-  for (int k = 0; k < 1200; ++k)
-    pile += fmt::format(R"({}{{"center": [{}, 0, 0], "gravity": [0, 0.01, 0], "radius": 2}})", k ? ", " : "",
-                        0.0001 * k);
-  const auto scene = write("slow.json", R"({"film": {"width": 1, "height": 1, "spp": 1024},
-    "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}], "deflectors": [)" + pile + "]}");
+  const auto scene = write("slow.json", slow_pixel_scene());
   const fs::path out = write("earlier.png", "previous image");
-  const std::string script = std::string(DEFLECT_BINARY) + " render " + scene.string() + " -o " + out.string() +
-                             " -q --write-partial & pid=$!; " + kWaitForHandler +
-                             "sleep 1; kill -TERM $pid; wait $pid; echo $?";
-  const Result r = run("--version >/dev/null; sh -c '" + script + "'");
-  EXPECT_EQ(r.out.substr(r.out.find_last_of('\n', r.out.size() - 2) + 1), "143\n") << r.out << r.err;
-  EXPECT_NE(r.err.find("interrupted before any pixel was finished; nothing written"), std::string::npos) << r.err;
+  const Stopped r = render_then_signal(scene, out, "-q --write-partial");
+  EXPECT_EQ(r.code, 143) << r.run.out << r.run.err;
+  EXPECT_NE(r.run.err.find("interrupted before any pixel was finished; nothing written"), std::string::npos)
+      << r.run.err;
   EXPECT_EQ(slurp(out), "previous image");
   EXPECT_EQ(files(), (std::vector<std::string>{"earlier.png", "slow.json", "stderr.txt", "stdin.txt", "stdout.txt"}));
 }
@@ -441,12 +447,9 @@ TEST_F(Cli, WritePartialKeepsTheFinishedTilesAndSaysSoInTheMetadata) {
     "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}],
     "deflectors": [{"center": [1, 0, 0], "gravity": [-0.5, 0, 0], "radius": 0.8}]})");
   const fs::path out = write("part.png", "previous image");
-  const std::string script = std::string(DEFLECT_BINARY) + " render " + scene.string() + " -o " + out.string() +
-                             " -q --write-partial & pid=$!; " + kWaitForHandler +
-                             "sleep 1; kill -TERM $pid; wait $pid; echo $?";
-  const Result r = run("--version >/dev/null; sh -c '" + script + "'");
-  EXPECT_EQ(r.out.substr(r.out.find_last_of('\n', r.out.size() - 2) + 1), "143\n") << r.out << r.err;
-  EXPECT_NE(r.err.find("wrote the partial image"), std::string::npos) << r.err;
+  const Stopped r = render_then_signal(scene, out, "-q --write-partial");
+  EXPECT_EQ(r.code, 143) << r.run.out << r.run.err;
+  EXPECT_NE(r.run.err.find("wrote the partial image"), std::string::npos) << r.run.err;
   const auto in = OIIO::ImageInput::open(out.string());
   ASSERT_TRUE(in) << "the partial image is a readable PNG";
   const OIIO::ImageSpec& spec = in->spec();

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "test_folder.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -32,9 +34,7 @@ std::vector<float> pixels_of(const fs::path& file, int* width, int* height) {
 class LibraryExample : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("deflect_library_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = deflect::test::fresh_test_folder("deflect_library");
   }
   void TearDown() override { fs::remove_all(dir_); }
   fs::path dir_;

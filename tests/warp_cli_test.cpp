@@ -18,6 +18,7 @@
 
 #include "scene/json/input_error.h"
 #include "warp/warp_deflectors.h"
+#include "test_folder.h"
 
 namespace deflect::warp {
 namespace {
@@ -77,13 +78,7 @@ TEST(WarpDeflectorArg, FoldoverIsRefusedUnlessAllowed) {
 class WarpCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::string name = "deflect_warp_cli_";
-    name += std::to_string(::getpid());
-    name += '_';
-    name += ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir_ = fs::temp_directory_path() / name;
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = test::fresh_test_folder("deflect_warp_cli");
     // A 24x16 RGB picture as binary PPM, which OpenImageIO reads.
     std::ofstream ppm(dir_ / "in.ppm", std::ios::binary);
     ppm << "P6\n24 16\n255\n";

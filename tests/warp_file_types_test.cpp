@@ -21,6 +21,7 @@
 
 #include "scene/json/input_error.h"
 #include "warp/warp_job.h"
+#include "test_folder.h"
 
 namespace deflect::warp {
 namespace {
@@ -203,13 +204,7 @@ std::map<int, Tag> tiff_tags(const fs::path& path) {
 class WarpFileTypes : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::string name = "deflect_warp_types_";
-    name += std::to_string(::getpid());
-    name += '_';
-    name += ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir_ = fs::temp_directory_path() / name;
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = test::fresh_test_folder("deflect_warp_types");
   }
   void TearDown() override { fs::remove_all(dir_); }
 

@@ -20,6 +20,7 @@
 
 #include "scene/json/input_error.h"
 #include "warp/warp_job.h"
+#include "test_folder.h"
 
 namespace deflect::warp {
 namespace {
@@ -33,12 +34,7 @@ const Deflector2 kPull{Vec2{{20, 15}}, Vec2{{4, -3}}, 12};
 class WarpIo : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::string name = "deflect_warp_io_";
-    name += std::to_string(::getpid());
-    name += '_';
-    name += ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir_ = fs::temp_directory_path() / name;
-    fs::remove_all(dir_);
+    dir_ = test::fresh_test_folder("deflect_warp_io");
     fs::create_directories(dir_ / "out");
     fs::create_directories(dir_ / "w");
   }

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "test_folder.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -22,11 +24,7 @@ namespace fs = std::filesystem;
 class WarpModule : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("deflect_warp_module_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = deflect::test::fresh_test_folder("deflect_warp_module");
   }
   void TearDown() override { fs::remove_all(dir_); }
 

@@ -39,6 +39,7 @@ int run_validate(const SceneArgs& args) {
     const Scene& s = loaded.scene;
     double strongest = 0;
     for (const auto& d : s.field.deflectors()) strongest = std::max(strongest, d.strength());
+    const StrengthText text = strength_text(strongest);
     std::cout << fmt::format("{}: valid\n", args.scene)
               << fmt::format("  camera      {} at ({:g}, {:g}, {:g})\n",
                              s.camera.type == Camera::Type::Perspective ? "perspective" : "orthographic",
@@ -49,8 +50,7 @@ int run_validate(const SceneArgs& args) {
               << fmt::format("  lights      {}\n", s.lights.size())
               << (s.field.empty() ? std::string("  deflectors  0\n")
                                   : fmt::format("  deflectors  {} (strongest |G|/R = {}, bound {})\n",
-                                                s.field.size(), strength_text(strongest).strength,
-                                                strength_text(strongest).bound))
+                                                s.field.size(), text.strength, text.bound))
               << (s.tolerance ? fmt::format("  tolerance   {:g} world units\n", *s.tolerance)
                               : std::string("  tolerance   default: a quarter of a pixel's footprint\n"));
     return kExitOk;

@@ -45,7 +45,8 @@ std::optional<unsigned long long> parse_count(const std::string& token, bool& ov
 // OFF: [ST][C][N][4][n]OFF, for nOFF a dimension, then "vertices faces edges".
 // Each vertex needs at least "0 0 0\n" (6 bytes), each face at least 2. Then
 // the data of ASCII files are walked against the counts (off_body.h).
-void check_off(const std::filesystem::path& file, const std::string& start, std::uintmax_t size) {
+DeclaredCounts check_off(const std::filesystem::path& file, const std::string& start, std::uintmax_t size,
+                         bool walk_data) {
   std::vector<std::string> tokens;
   std::vector<std::size_t> line_of;  // the line each token is on
   std::size_t body = 0;  // where the line after the counts starts
@@ -57,13 +58,13 @@ void check_off(const std::filesystem::path& file, const std::string& start, std:
     for (std::string w; words >> w;) tokens.push_back(w), line_of.push_back(number);
     body = end + 1;
     if (!tokens.empty()) {
-      if (tokens[0].size() < 3 || tokens[0].compare(tokens[0].size() - 3, 3, "OFF") != 0) return;
+      if (tokens[0].size() < 3 || tokens[0].compare(tokens[0].size() - 3, 3, "OFF") != 0) return {};
       k = tokens[0].find('n') != std::string::npos ? 2 : 1;  // nOFF: skip the dimension
-      if (tokens.size() > k && tokens[k] == "BINARY") return;
+      if (tokens.size() > k && tokens[k] == "BINARY") return {};
       if (tokens.size() >= k + 2) break;
     }
   }
-  if (tokens.size() < k + 2) return;
+  if (tokens.size() < k + 2) return {};
   bool overflow_v = false, overflow_f = false;
   const auto vertices = parse_count(tokens[k], overflow_v), faces = parse_count(tokens[k + 1], overflow_f);
   // assimp reads the counts from one line and, when they are not counts,
@@ -78,15 +79,17 @@ void check_off(const std::filesystem::path& file, const std::string& start, std:
   }
   if (overflow_v || (vertices && *vertices > size / 6)) refuse(file, tokens[k] + " vertices", size);
   if (overflow_f || (faces && *faces > size / 2)) refuse(file, tokens[k + 1] + " faces", size);
-  if (!vertices || !faces || body > start.size()) return;
-  check_off_body(file, body, *vertices, *faces, k == 1);
+  if (!vertices || !faces) return {};
+  if (walk_data && body <= start.size()) check_off_body(file, body, *vertices, *faces, k == 1);
+  return {*vertices, *faces};
 }
 
 // PLY: "element NAME COUNT" followed by its properties; an element takes at
 // least its scalar sizes (binary) or two bytes per property (ASCII). Then the
 // data are walked against the header (ply_body.h).
-void check_ply(const std::filesystem::path& file, const std::string& start, std::uintmax_t size) {
-  if (start.rfind("ply", 0) != 0) return;
+DeclaredCounts check_ply(const std::filesystem::path& file, const std::string& start, std::uintmax_t size,
+                         bool walk_data) {
+  if (start.rfind("ply", 0) != 0) return {};
   std::istringstream in(start);
   std::string line;
   std::optional<PlyFormat> format;
@@ -163,6 +166,7 @@ void check_ply(const std::filesystem::path& file, const std::string& start, std:
   unsigned long long needed = 0;
   std::vector<PlyElement> declared;
   bool counted = true;
+  DeclaredCounts counts;
   for (const Element& e : elements) {
     bool overflow = false;
     const auto count = parse_count(e.count, overflow);
@@ -176,20 +180,29 @@ void check_ply(const std::filesystem::path& file, const std::string& start, std:
     if (needed > size) refuse(file, fmt::format("{} {} elements", e.count, e.name), size);
     if (count) declared.push_back({e.name, *count, e.properties});
     else counted = false;
+    if (count && e.name == "vertex") counts.vertices = *count;
+    if (count && e.name == "face") counts.faces = *count;
   }
-  if (format && counted) check_ply_body(file, body, *format, declared);  // else assimp will say what is wrong
+  // Else assimp will say what is wrong.
+  if (walk_data && format && counted) check_ply_body(file, body, *format, declared);
+  return counts;
+}
+
+DeclaredCounts check_counts(const std::filesystem::path& file, bool walk_data) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (ec) return {};  // assimp will say what is wrong
+  // By content, not by name: assimp recognises these formats by their first bytes too.
+  const std::string start = read_start(file);
+  const DeclaredCounts off = check_off(file, start, size, walk_data);
+  const DeclaredCounts ply = check_ply(file, start, size, walk_data);
+  return off.vertices + off.faces > 0 ? off : ply;
 }
 
 }  // namespace
 
-void check_declared_counts(const std::filesystem::path& file) {
-  std::error_code ec;
-  const std::uintmax_t size = std::filesystem::file_size(file, ec);
-  if (ec) return;  // assimp will say what is wrong
-  // By content, not by name: assimp recognises these formats by their first bytes too.
-  const std::string start = read_start(file);
-  check_off(file, start, size);
-  check_ply(file, start, size);
-}
+void check_declared_counts(const std::filesystem::path& file) { check_counts(file, true); }
+
+DeclaredCounts declared_counts(const std::filesystem::path& file) { return check_counts(file, false); }
 
 }  // namespace deflect

@@ -9,12 +9,21 @@
 // header (ASCII OFF here, PLY in ply_body.h): assimp makes up missing
 // elements, clamps stray OFF indices and, on garbage binary PLY lists, writes
 // past its buffers. Other formats are left to assimp.
+#include <cstdint>
 #include <filesystem>
 
 namespace deflect {
 
-// Throws MeshImportError (naming the file) for impossible declared counts.
-// The format is recognised by the file's first bytes, as assimp does.
+// Throws MeshImportError (naming the file) for impossible declared counts,
+// and for data that do not match them. The format is recognised by the
+// file's first bytes, as assimp does.
 void check_declared_counts(const std::filesystem::path& file);
+
+// The counts an OFF or PLY header declares (zeros for other files), its
+// impossible counts refused as above; the data are not read.
+struct DeclaredCounts {
+  std::uint64_t vertices = 0, faces = 0;
+};
+DeclaredCounts declared_counts(const std::filesystem::path& file);
 
 }  // namespace deflect

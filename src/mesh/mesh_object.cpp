@@ -38,6 +38,29 @@ MeshTransform read_transform(ObjectReader& r) {
   return transform;
 }
 
+// Each midpoint subdivision (growth 4^n in all) makes 4 triangles of one and,
+// in a closed mesh, about 3 new vertices per 2 old triangles.
+double subdivided_bytes(double triangles, double vertices, double growth, double bytes_per_vertex) {
+  const double made = triangles * growth;
+  return made * kMeshBytesPerTriangle + (vertices + 1.5 * made) * bytes_per_vertex;
+}
+
+// Before assimp reads the file: its reader holds the whole file and allocates
+// what the file declares, long before the mesh is ours to measure.
+void check_file_size(ObjectReader& r, const std::filesystem::path& path, int subdivide, double growth,
+                     std::uint64_t max_memory) {
+  const MeshSizeEstimate estimate = estimate_mesh_size(path);
+  const double bytes = std::max(static_cast<double>(estimate.file_bytes),
+                                subdivided_bytes(static_cast<double>(estimate.triangles),
+                                                 static_cast<double>(estimate.vertices), growth, kMeshBytesPerVertex));
+  const std::string what = estimate.triangles > 0
+                               ? fmt::format("mesh file '{}' ({} faces{})", path.string(), estimate.triangles,
+                                             subdivide > 0 ? fmt::format(", subdivided {} times", subdivide) : "")
+                               : fmt::format("mesh file '{}' ({} bytes)", path.string(), estimate.file_bytes);
+  if (const std::string excess = memory_excess(bytes, max_memory, what); !excess.empty())
+    r.fail(subdivide > 0 && estimate.triangles > 0 ? "subdivide" : "file", excess);
+}
+
 }  // namespace
 
 ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir, std::uint64_t max_memory,
@@ -51,25 +74,11 @@ ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir
   const int subdivide = r.integer("subdivide", 0);
   if (subdivide < 0 || subdivide > 10) r.fail("subdivide", "must lie in 0..10");
 
-  // Before assimp reads it: its reader holds the whole file and allocates
-  // what the file declares, long before the mesh is ours to measure.
-  const MeshSizeEstimate estimate = estimate_mesh_size(path);
   const double growth = std::pow(4.0, subdivide);
-  {
-    const double triangles = static_cast<double>(estimate.triangles) * growth;
-    const double bytes = std::max(static_cast<double>(estimate.file_bytes),
-                                  triangles * kMeshBytesPerTriangle +
-                                      (static_cast<double>(estimate.vertices) + 1.5 * triangles) * kMeshBytesPerVertex);
-    const std::string what = estimate.triangles > 0
-                                 ? fmt::format("mesh file '{}' ({} faces{})", path.string(), estimate.triangles,
-                                               subdivide > 0 ? fmt::format(", subdivided {} times", subdivide) : "")
-                                 : fmt::format("mesh file '{}' ({} bytes)", path.string(), estimate.file_bytes);
-    if (const std::string excess = memory_excess(bytes, max_memory, what); !excess.empty())
-      r.fail(subdivide > 0 && estimate.triangles > 0 ? "subdivide" : "file", excess);
-  }
   TriangleMesh mesh;
   std::vector<std::string> texture_warnings;
   try {
+    check_file_size(r, path, subdivide, growth, max_memory);
     if (inputs) inputs->push_back(path);
     mesh = import_mesh(path, {max_memory, &texture_warnings, inputs});
   } catch (const MeshImportError& e) {
@@ -78,17 +87,16 @@ ShapePtr read_mesh_object(ObjectReader& r, const std::filesystem::path& base_dir
   // The scene's colour wins over the file's: theirs are not kept at all.
   if (const nlohmann::json* material = r.find("material"); material && material->is_object() && material->contains("color"))
     mesh.drop_colors();
-  // Each midpoint subdivision makes 4 triangles of one and, in a closed mesh,
-  // about 3 new vertices per 2 old triangles; bound both before subdividing.
-  const double triangles = static_cast<double>(mesh.triangle_count()) * growth;
-  const double vertices = static_cast<double>(mesh.positions.size()) + 1.5 * triangles;
+  // The mesh as subdivided, bounded before subdividing.
   const auto bytes_for = [&](bool with_textures) {
     double texels = 0;
     if (with_textures)
       for (const auto& t : mesh.textures) texels += static_cast<double>(t->bytes());
     const double per_vertex = kMeshBytesPerVertex + (mesh.has_colors() ? kMeshBytesPerColor : 0.0) +
                               (with_textures && mesh.has_textures() ? kMeshBytesPerColor : 0.0);  // texture coordinates
-    return triangles * kMeshBytesPerTriangle + vertices * per_vertex + texels;
+    return subdivided_bytes(static_cast<double>(mesh.triangle_count()), static_cast<double>(mesh.positions.size()),
+                            growth, per_vertex) +
+           texels;
   };
   const std::string what =
       subdivide == 0 ? fmt::format("mesh '{}' ({} triangles)", path.string(), mesh.triangle_count())

@@ -5,7 +5,8 @@
 // import). What the file itself says, cheaply: a binary STL's triangle count,
 // PLY and OFF headers' face and vertex counts, an OBJ's `f` and `v` lines.
 // Those are lower bounds (a polygon makes one triangle or more); other formats
-// give none. The file's own size counts in any case: assimp holds the whole
+// give none. PLY and OFF headers are read by the mesh guard (mesh_file_guard.h),
+// which refuses counts the file cannot hold. The file's own size counts in any case: assimp holds the whole
 // file in memory while it reads.
 #include <cstdint>
 #include <filesystem>
@@ -18,6 +19,7 @@ struct MeshSizeEstimate {
   std::uint64_t vertices = 0;   // at least this many (0: not known)
 };
 
+// Throws MeshImportError for a PLY or OFF header with impossible counts.
 MeshSizeEstimate estimate_mesh_size(const std::filesystem::path& file);
 
 }  // namespace deflect

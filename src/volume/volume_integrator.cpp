@@ -71,7 +71,11 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
   const double h = volume.world_step();
   // Where the ray is inside the volume's box (arc length), found at the
   // first shown sample: most rays never reach one.
-  std::optional<Interval> inside;
+  std::optional<Interval> inside_;
+  const auto inside = [&]() -> const Interval& {
+    if (!inside_) inside_ = arc_lengths_in_box({{}, grid.index_extent()}, legs, ray, grid.world_to_index());
+    return *inside_;
+  };
   // The sight-ray length a sample stands for, over h. Its cell of the lattice,
   // [s - h/2, s + h/2] in arc length, except at the ends of the stretch
   // inside the box (its faces, or a surface ending the ray there): the first
@@ -87,14 +91,14 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
     const double u = rate > 0 ? (t - leg.t0) / rate : 0.0;  // arc length into the leg
     const double s_arc = leg.s0 + u;
     const std::size_t j = static_cast<std::size_t>(&leg - legs.data());
-    if (!inside) inside = arc_lengths_in_box({{}, grid.index_extent()}, legs, ray, grid.world_to_index());
     // (The range comes from the same clipping as the samples; should rounding
     // ever leave it empty, the cells alone count.)
-    const bool clipped = inside->lo < inside->hi;
-    const bool first = clipped && s_arc - h < inside->lo, last = clipped && s_arc + h >= inside->hi;
+    const Interval& box = inside();
+    const bool clipped = box.lo < box.hi;
+    const bool first = clipped && s_arc - h < box.lo, last = clipped && s_arc + h >= box.hi;
     if (first || last) {
-      const double lo = first ? std::min(inside->lo, s_arc) : s_arc - 0.5 * h;
-      const double hi = last ? std::max(inside->hi, s_arc) : s_arc + 0.5 * h;
+      const double lo = first ? std::min(box.lo, s_arc) : s_arc - 0.5 * h;
+      const double hi = last ? std::max(box.hi, s_arc) : s_arc + 0.5 * h;
       return ray_length_of_span(legs, j, lo, hi) / h;
     }
     if (u >= 0.5 * h && u + 0.5 * h <= leg.length) return rate;
@@ -103,10 +107,7 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
   // A ray of one straight leg (most of them): s is t there, and only the
   // samples within a step of the box's faces stand for other than one step.
   const bool chained = legs.size() > 1;
-  const auto at_an_end = [&](double t) {
-    if (!inside) inside = arc_lengths_in_box({{}, grid.index_extent()}, legs, ray, grid.world_to_index());
-    return t - h < inside->lo || t + h >= inside->hi;
-  };
+  const auto at_an_end = [&](double t) { return t - h < inside().lo || t + h >= inside().hi; };
   constexpr int kSize = SampleBatch::kSize;
   // Two passes over a batch of samples in cells that can show: (1) their
   // values and transfer entries, keeping those of non-zero opacity (the list
