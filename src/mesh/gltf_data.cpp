@@ -17,6 +17,7 @@
 #include "core/utf8.h"
 #include "mesh/large_stack.h"
 #include "mesh/mesh_import.h"
+#include "scene/json/json_nesting.h"
 
 namespace deflect {
 namespace {
@@ -33,26 +34,6 @@ constexpr u64 kLargestBuffer = u64{1} << 32;
 
 // Thrown inside the walk for what it does not understand: assimp judges those.
 struct LeaveToAssimp {};
-
-// How deep the JSON text's arrays and objects nest, strings skipped.
-std::size_t json_depth(std::string_view text) {
-  std::size_t depth = 0, deepest = 0;
-  bool in_string = false;
-  for (std::size_t k = 0; k < text.size(); ++k) {
-    const char c = text[k];
-    if (in_string) {
-      if (c == '\\') ++k;
-      else if (c == '"') in_string = false;
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '[' || c == '{') {
-      deepest = std::max(deepest, ++depth);
-    } else if ((c == ']' || c == '}') && depth > 0) {
-      --depth;
-    }
-  }
-  return deepest;
-}
 
 // A node tree deeper than kMaxMeshFileDepth, or nodes that are not a forest
 // (glTF 2.0, 3.5.2: no node is the child of two, so no cycle), which assimp
@@ -394,7 +375,7 @@ std::optional<std::size_t> check_gltf_data(const std::filesystem::path& file) {
   // stray byte), ours would refuse the whole file and leave it unchecked:
   // the walk reads the text with such bytes as '?', which no key it reads has.
   const std::string utf8 = valid_utf8(text);
-  if (json_depth(utf8) > kMaxMeshFileDepth)  // assimp's JSON reader recurses (large_stack.h)
+  if (first_bracket_deeper_than(utf8, kMaxMeshFileDepth) != std::string_view::npos)  // assimp's JSON reader recurses (large_stack.h)
     refuse(fmt::format("its JSON nests more than {} deep", kMaxMeshFileDepth));
   json doc = json::parse(utf8, nullptr, /*allow_exceptions=*/false);
   if (!doc.is_object()) return std::nullopt;  // assimp will say what is wrong

@@ -14,6 +14,7 @@
 #include "core/printable.h"
 #include "scene/json/did_you_mean.h"
 #include "scene/json/input_error.h"
+#include "scene/json/json_nesting.h"
 #include "scene/json/json_reader.h"
 #include "scene/json/location_scanner.h"
 #include "scene/json/pointer.h"
@@ -82,32 +83,6 @@ bool looks_like_json(std::string_view text) {
          (c >= '0' && c <= '9');
 }
 
-// The offset of the first bracket that opens level kMaxJsonDepth + 1, or npos.
-// Checked before parsing because the parser, the location scanner and the
-// readers all recurse once per level: a file of a million '[' would otherwise
-// overflow the stack. Strings and comments are skipped, so brackets in them
-// do not count.
-std::size_t too_deep_at(std::string_view text) {
-  int depth = 0;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (c == '"') {
-      for (++i; i < text.size() && text[i] != '"'; ++i)
-        if (text[i] == '\\') ++i;
-    } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '/') {
-      i = std::min(text.find('\n', i), text.size());
-    } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '*') {
-      const std::size_t end = text.find("*/", i + 2);
-      i = end == std::string_view::npos ? text.size() : end + 1;
-    } else if (c == '[' || c == '{') {
-      if (++depth > kMaxJsonDepth) return i;
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
-  return std::string_view::npos;
-}
-
 const std::string kTooDeep = fmt::format("nested deeper than {} levels (the limit on JSON nesting)", kMaxJsonDepth);
 
 }  // namespace
@@ -123,7 +98,7 @@ JsonDocument JsonDocument::parse(std::string text, std::string file_name) {
     const TextPos at = position_at(text, nul);
     fail_at({doc.file_name_, at.line, at.column}, "a NUL byte: a scene is JSON text");
   }
-  if (const std::size_t deep = too_deep_at(text); deep != std::string_view::npos) {
+  if (const std::size_t deep = first_bracket_deeper_than(text, kMaxJsonDepth); deep != std::string_view::npos) {
     const TextPos at = position_at(text, deep);
     fail_at({doc.file_name_, at.line, at.column}, kTooDeep);
   }
@@ -246,7 +221,7 @@ void JsonDocument::apply_override(const std::string& assignment, const std::stri
     start = slash + 1;
   }
 
-  if (too_deep_at(value_text) != std::string_view::npos) fail_at(here, path + ": value " + kTooDeep);
+  if (first_bracket_deeper_than(value_text, kMaxJsonDepth) != std::string_view::npos) fail_at(here, path + ": value " + kTooDeep);
   nlohmann::json value;
   try {
     value = nlohmann::json::parse(value_text, nullptr, true, /*ignore_comments=*/true);
