@@ -341,6 +341,18 @@ TEST_F(WarpIo, PngGammaDensityAndTextAreKept) {
   EXPECT_EQ(tiff.spec.get_string_attribute("ImageDescription"), "my picture\ndeflect:command: deflect warp\n");
   EXPECT_EQ(tiff.spec.get_string_attribute("Copyright"), "ACME 2026");
   EXPECT_EQ(tiff.spec.get_string_attribute("Artist"), "Jane");
+
+  // The density, X and Y apart (pHYs: 11811 and 5906 pixels a metre): TIFF
+  // kept only X for both, and EXR's pixel aspect came out inverted.
+  for (const char* name : {"out.tif", "out.exr"}) {
+    j.output = dir_ / name;
+    (void)run_warp_job(j);
+    const OIIO::ImageSpec spec = decode(j.output).spec;
+    const double per_metre = spec.get_string_attribute("ResolutionUnit") == "cm" ? 100.0 : 1.0 / 0.0254;
+    EXPECT_NEAR(spec.get_float_attribute("XResolution") * per_metre, 11811.0, 0.5) << name;
+    EXPECT_NEAR(spec.get_float_attribute("YResolution") * per_metre, 5906.0, 0.5) << name;
+    EXPECT_NEAR(spec.get_float_attribute("PixelAspectRatio"), 5906.0 / 11811.0, 1e-4) << name << ": width / height of a pixel";
+  }
 }
 
 TEST_F(WarpIo, InputAndOutputMustFitTheMemoryBudget) {

@@ -268,7 +268,7 @@ OIIO::ImageSpec output_spec(const SinkRequest& r, const OIIO::ImageSpec& in, boo
   }
   spec.channelformats = channel_types;
   // Colour space and resolution survive; codec settings of the input do not.
-  for (const char* key : {"oiio:ColorSpace", "ICCProfile", "Orientation", "XResolution", "YResolution",
+  for (const char* key : {"oiio:ColorSpace", "ICCProfile", "Orientation", "XResolution", "YResolution", "PixelAspectRatio",
                           "ResolutionUnit", "Copyright", "Artist", "ImageDescription", "DateTime"})
     if (const OIIO::ParamValue* p = in.find_attribute(key)) {
       // OpenImageIO 2.4's JPEG writer asserts on empty strings (IPTC): skip them.
