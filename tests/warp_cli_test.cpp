@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
@@ -217,6 +218,68 @@ TEST_F(WarpCli, ACutJpegIsRefused) {
   EXPECT_NE(r.err.find("cut.jpg: error: cannot decode the image"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("Premature end of JPEG file"), std::string::npos) << r.err;
   EXPECT_EQ(files(), (std::vector<std::string>{"cut.jpg", "in.ppm", "whole.jpg"}));
+}
+
+// A PNG chunk: length, type, data, CRC.
+std::string png_chunk(const std::string& type, const std::string& data) {
+  auto be32 = [](std::uint32_t v) {
+    return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8),
+                       static_cast<char>(v)};
+  };
+  const std::string body = type + data;
+  return be32(static_cast<std::uint32_t>(data.size())) + body +
+         be32(static_cast<std::uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size()))));
+}
+
+// An 8x4 PNG of colour type `type` (2: RGB, 3: palette), its rows filtered
+// with "none", compressed by zlib.
+std::string png_file(int type) {
+  const int channels = type == 2 ? 3 : 1;
+  std::string rows;
+  for (int y = 0; y < 4; ++y) {
+    rows += '\0';
+    for (int x = 0; x < 8 * channels; ++x) rows += static_cast<char>((x * 7 + y * 3) % 8);
+  }
+  std::string packed(compressBound(static_cast<uLong>(rows.size())), '\0');
+  uLongf size = static_cast<uLongf>(packed.size());
+  compress(reinterpret_cast<Bytef*>(packed.data()), &size, reinterpret_cast<const Bytef*>(rows.data()),
+           static_cast<uLong>(rows.size()));
+  packed.resize(size);
+  const std::string ihdr{0, 0, 0, 8, 0, 0, 0, 4, 8, static_cast<char>(type), 0, 0, 0};
+  std::string palette;
+  for (int k = 0; k < 8 * 3; ++k) palette += static_cast<char>(k * 10);
+  return std::string("\x89PNG\r\n\x1a\n", 8) + png_chunk("IHDR", ihdr) + (type == 3 ? png_chunk("PLTE", palette) : "") +
+         png_chunk("IDAT", packed) + png_chunk("IEND", "");
+}
+
+// Broken PNGs are refused in our own words. OpenImageIO's PNG reader, which
+// decodes palette files, printed raw "libpng error: ..." lines before them.
+TEST_F(WarpCli, BrokenPngsAreRefusedInOneMessage) {
+  const std::string rgb = png_file(2), palette = png_file(3);
+  std::ofstream(dir_ / "palette.png", std::ios::binary) << palette;
+  ASSERT_EQ(run("palette.png -o whole.png --deflector 4,2,1,0,3 -q").code, 0) << "the good file warps";
+  std::string bad_data = palette;
+  bad_data[palette.size() - 12 - 10] ^= 0x55;  // a byte inside the compressed rows (CRC fixed below)
+  const std::size_t idat = palette.find("IDAT");
+  const std::uint32_t idat_length = (static_cast<std::uint8_t>(palette[idat - 2]) << 8) | static_cast<std::uint8_t>(palette[idat - 1]);
+  bad_data = palette.substr(0, idat - 4) + png_chunk("IDAT", bad_data.substr(idat + 4, idat_length)) + png_chunk("IEND", "");
+  std::string bad_header_crc = rgb;
+  bad_header_crc[8 + 8 + 13] ^= 0x01;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"palette_data.png", bad_data},
+      {"palette_cut.png", palette.substr(0, palette.size() - 20)},
+      {"header_crc.png", bad_header_crc},
+      {"header_cut.png", rgb.substr(0, 8 + 8 + 6)},
+  };
+  for (const auto& [name, bytes] : cases) {
+    std::ofstream(dir_ / name, std::ios::binary) << bytes;
+    const Result r = run(name + " -o out.png --deflector 4,2,1,0,3 -q");
+    EXPECT_EQ(r.code, 1) << name;
+    EXPECT_EQ(r.err.rfind(name + ": error: ", 0), 0u) << name << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << name << ": one line: " << r.err;
+    EXPECT_EQ(r.err.find("libpng error"), std::string::npos) << name << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out.png")) << name;
+  }
 }
 
 // SIGTERM while frames are being written: exit 143, and none of the frames'

@@ -5,6 +5,7 @@
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -142,7 +143,49 @@ bool read_body(Decode& d, const Rows& r) {
 
 }  // namespace
 
-bool read_png_header(const std::filesystem::path& path, ImageHeader& header) {
+namespace {
+
+// Every row of the file decoded into one scratch row, expanded as
+// OpenImageIO's reader expands it (palette, tRNS, low bit depths), every
+// interlace pass: false at libpng's first error.
+bool decodes_whole(Decode& d, png_bytep& row) {
+  if (setjmp(png_jmpbuf(d.png))) return false;
+  png_read_info(d.png, d.info);
+  png_set_expand(d.png);
+  const int passes = png_set_interlace_handling(d.png);
+  png_read_update_info(d.png, d.info);
+  row = static_cast<png_bytep>(png_malloc(d.png, png_get_rowbytes(d.png, d.info)));
+  const png_uint_32 height = png_get_image_height(d.png, d.info);
+  for (int pass = 0; pass < passes; ++pass)
+    for (png_uint_32 y = 0; y < height; ++y) png_read_row(d.png, row, nullptr);
+  png_read_end(d.png, nullptr);
+  return true;
+}
+
+}  // namespace
+
+std::optional<std::string> png_data_problem(const std::filesystem::path& path) {
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (!file) return std::nullopt;  // OpenImageIO will say why
+  Decode d;
+  d.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &d, on_error, on_warning);
+  d.info = d.png ? png_create_info_struct(d.png) : nullptr;
+  std::optional<std::string> problem;
+  if (d.png && d.info) {
+    png_init_io(d.png, file);
+    png_bytep row = nullptr;
+    if (!decodes_whole(d, row)) {
+      problem = d.message[0] ? d.message : "libpng cannot decode it";
+      if (std::feof(file)) problem = "the file ends early; libpng says: " + *problem;
+    }
+    png_free(d.png, row);
+  }
+  png_destroy_read_struct(d.png ? &d.png : nullptr, d.info ? &d.info : nullptr, nullptr);
+  std::fclose(file);
+  return problem;
+}
+
+bool read_png_header(const std::filesystem::path& path, ImageHeader& header, std::string& broken) {
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (!file) return false;
   png_byte signature[8] = {};
@@ -157,7 +200,11 @@ bool read_png_header(const std::filesystem::path& path, ImageHeader& header) {
   if (ok && d.png && d.info) {
     png_init_io(d.png, file);
     png_set_sig_bytes(d.png, sizeof signature);
-    ok = read_info(d, h) && h.plain;
+    if (!read_info(d, h)) {
+      broken = d.message[0] ? d.message : "libpng cannot read its header";
+      if (std::feof(file)) broken = "it ends inside its header; libpng says: " + broken;
+    }
+    ok = broken.empty() && h.plain;
   } else {
     ok = false;
   }

@@ -7,6 +7,7 @@
 // that such a file never loads the OpenImageIO module (image_codec.h); every
 // other file goes through it (ImageReader).
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "warp/image_codec.h"
@@ -18,9 +19,18 @@ namespace deflect::warp {
 // Fills `header` as OpenImageIO would for a PNG that read_png_rows decodes
 // (signature checked first, so any file name will do): size, channels,
 // alpha, depth, ICC profile and whether the colour space is sRGB. False for
-// every other file, good or bad, which is then left to OpenImageIO and its
-// words for what is wrong.
-bool read_png_header(const std::filesystem::path& path, ImageHeader& header);
+// every other file, which is then left to OpenImageIO. A file that starts as a
+// PNG but whose header libpng cannot read also gives false, with libpng's
+// words in `broken`: OpenImageIO's PNG reader would print raw "libpng error:"
+// lines of its own before our message.
+bool read_png_header(const std::filesystem::path& path, ImageHeader& header, std::string& broken);
+
+// For a PNG that read_png_rows does not take and OpenImageIO decodes: what
+// libpng finds wrong in it, decoding every row once without keeping any, or
+// nothing. OpenImageIO's PNG reader prints raw "libpng error:" lines before
+// it reports a broken file, so such a file is refused before it gets there
+// (the cost: those rarer files are decoded twice).
+std::optional<std::string> png_data_problem(const std::filesystem::path& path);
 
 enum class PngReadResult {
   Done,           // every row decoded into the buffer

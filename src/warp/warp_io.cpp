@@ -59,7 +59,9 @@ ImageReader::ImageReader(const std::filesystem::path& path, bool add_alpha, std:
     fail_file(path, "is not a regular file (a pipe, FIFO or device cannot be warped: save it to a file first)");
   // A plain PNG is read without the module; anything else (and any PNG our
   // reader does not take) goes to OpenImageIO, whose words say what is wrong.
-  if (!read_png_header(path, header_)) {
+  std::string broken_png;
+  if (!read_png_header(path, header_, broken_png)) {
+    if (!broken_png.empty()) fail_file(path, "not a valid PNG file: " + broken_png);
     if (const auto problem = exr_header_problem(path)) fail_file(path, "not a valid OpenEXR file: " + *problem);
     std::string error;
     source_ = image_codec().open(path.string(), error);
@@ -138,8 +140,12 @@ void ImageReader::read(PixelBuffer& out, RowProgress* progress) {
       case PngReadResult::Failed:
         if (progress) progress->fail();
         fail_file(path_, "cannot decode the image (" + error + ")");
-      case PngReadResult::NotApplicable:
-        break;  // OpenImageIO below
+      case PngReadResult::NotApplicable:  // OpenImageIO below, once libpng finds the file whole
+        if (const auto problem = png_data_problem(path_)) {
+          if (progress) progress->fail();
+          fail_file(path_, "cannot decode the image (" + *problem + ")");
+        }
+        break;
     }
   }
   // Small chunks keep the warp close behind the decoder. A source that reads
