@@ -353,6 +353,31 @@ TEST(Render, ScenesBuiltInCodeRenderAsTheirFiles) {
   EXPECT_GT(more, 10);
 }
 
+// A scene built or changed in code is not checked by the loader: the renderer
+// refuses what it cannot take in words (a film of -1 threw std::length_error).
+TEST(Render, ScenesOutsideItsLimitsAreRefusedInWords) {
+  const auto error_of = [](auto change) {
+    Scene scene;
+    scene.film = {8, 6, 1};
+    change(scene);
+    try {
+      (void)render(scene, {});
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("rendered");
+  };
+  EXPECT_EQ(error_of([](Scene&) {}), "rendered");
+  EXPECT_EQ(error_of([](Scene& s) { s.film.width = -1; }),
+            "render: the film is -1x6 pixels; each side must lie in 1..65536, and the film hold at most 2^28 pixels");
+  EXPECT_NE(error_of([](Scene& s) { s.film.height = 0; }).find("the film is 8x0 pixels"), std::string::npos);
+  EXPECT_NE(error_of([](Scene& s) { s.film = {65536, 65536, 1}; }).find("at most 2^28 pixels"), std::string::npos);
+  EXPECT_EQ(error_of([](Scene& s) { s.film.spp = 0; }), "render: film.spp is 0; it must lie in 1..65536");
+  EXPECT_EQ(error_of([](Scene& s) { s.tolerance = 0.0; }), "render: tolerance is 0; it must be a number > 0");
+  EXPECT_NE(error_of([](Scene& s) { s.tolerance = std::nan(""); }).find("must be a number > 0"), std::string::npos);
+  EXPECT_NE(error_of([](Scene& s) { s.max_pieces_per_ray = 0; }).find("at least 1"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace deflect
 

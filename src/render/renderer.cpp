@@ -1,5 +1,6 @@
 #include "render/renderer.h"
 
+#include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -9,6 +10,7 @@
 #include <atomic>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 
 #include "render/interrupt.h"
 #include "render/progress.h"
@@ -29,6 +31,23 @@ std::uint64_t mix(std::uint64_t x) {  // splitmix64 finaliser
 }
 
 double unit(std::uint64_t x) { return static_cast<double>(x >> 11) * 0x1.0p-53; }
+
+// The loader checks a scene read from a file; one built or changed in code
+// comes here unchecked, and a film of -1 pixels threw std::length_error from
+// deep inside, a tolerance of 0 flattened every ray to its piece budget.
+void check_renderable(const Scene& scene) {
+  const Film& f = scene.film;
+  if (f.width < 1 || f.height < 1 || f.width > kMaxFilmSide || f.height > kMaxFilmSide ||
+      static_cast<double>(f.width) * f.height > kMaxFilmPixels)
+    throw std::invalid_argument(fmt::format(
+        "render: the film is {}x{} pixels; each side must lie in 1..{}, and the film hold at most 2^28 pixels", f.width,
+        f.height, kMaxFilmSide));
+  if (f.spp < 1 || f.spp > kMaxSpp)
+    throw std::invalid_argument(fmt::format("render: film.spp is {}; it must lie in 1..{}", f.spp, kMaxSpp));
+  if (scene.tolerance && !(std::isfinite(*scene.tolerance) && *scene.tolerance > 0))
+    throw std::invalid_argument(fmt::format("render: tolerance is {}; it must be a number > 0", *scene.tolerance));
+  if (scene.max_pieces_per_ray < 1) throw std::invalid_argument("render: max_pieces_per_ray is 0; it must be at least 1");
+}
 
 }  // namespace
 
@@ -62,7 +81,8 @@ std::pair<double, double> sample_offset(int i, int j, int s, int spp) {
 }
 
 Image render(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
-  const int W = scene.film.width, H = scene.film.height, spp = std::max(1, scene.film.spp);
+  check_renderable(scene);
+  const int W = scene.film.width, H = scene.film.height, spp = scene.film.spp;
   Image image{W, H, std::vector<float>(static_cast<std::size_t>(W) * H * 4, 0.0f)};
   const Tracer tracer(scene);
   const Tolerance tolerance = scene.flattening_tolerance();

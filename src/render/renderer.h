@@ -21,7 +21,10 @@ struct RenderStats {
   int interrupted_by = 0;  // the signal that stopped a keep_partial render, else 0
 };
 
-// Throws Interrupted when a signal stops it, unless options.keep_partial.
+// Throws Interrupted when a signal stops it, unless options.keep_partial, and
+// std::invalid_argument for a scene outside the renderer's limits (a film side
+// outside 1..kMaxFilmSide, spp outside 1..kMaxSpp, a tolerance not > 0), which
+// only a scene built or changed in code can be: the loader refuses the rest.
 Image render(const Scene& scene, const RenderOptions& options = {}, RenderStats* stats = nullptr);
 
 // Film offset (sx, sy) in [0,1)^2 of sample s of pixel (i, j): the centre for a

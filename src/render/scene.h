@@ -22,6 +22,12 @@ struct SceneObject {
   std::size_t index = 0;
 };
 
+// What the renderer takes; the scene loader refuses anything outside, naming the line.
+inline constexpr int kMaxFilmSide = 65536;
+// 2^28 pixels: 5 GiB of film, and the most the image writers are asked to take.
+inline constexpr double kMaxFilmPixels = 268435456.0;
+inline constexpr int kMaxSpp = 65536;
+
 struct Film {
   int width = 512;
   int height = 512;

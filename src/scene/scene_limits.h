@@ -13,12 +13,9 @@
 
 namespace deflect {
 
-inline constexpr int kMaxFilmSide = 65536;
-// 2^28 pixels: 5 GiB of film, and the most the image writers are asked to take.
-inline constexpr double kMaxFilmPixels = 268435456.0;
+// The film's own limits (kMaxFilmSide, kMaxFilmPixels, kMaxSpp) are in render/scene.h.
 // What one pixel of film costs while rendering and writing: float RGBA plus the 8-bit copy.
 inline constexpr double kFilmBytesPerPixel = 4 * sizeof(float) + 4;
-inline constexpr int kMaxSpp = 65536;
 inline constexpr std::size_t kMaxDeflectors = 1'000'000;
 inline constexpr int kMaxCsgDepth = 64;
 
