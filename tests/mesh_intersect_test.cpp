@@ -5,12 +5,14 @@
 #include <tbb/parallel_for.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "geometry/box.h"
 #include "geometry/sphere.h"
 #include "mesh/mesh_primitives.h"
 #include "mesh/mesh_shape.h"
+#include "render/camera.h"
 #include "render/renderer.h"
 #include "render/tracer.h"
 
@@ -428,6 +430,58 @@ TEST(MeshIntersect, CurvedHitsOnAMeshAreRefinedOntoTheCurve) {
   };
   check(wall, [](const Vec3&) { return 0.0; }, 0.8, 2e-3, 1e-11);
   check(roof, [](const Vec3& q) { return 0.3 - std::abs(q[0]); }, 0.3, 5e-2, 2e-6);
+}
+
+// Where a curve grazes a mesh, the chord that meets it can run within the
+// tolerance of the surface for a long stretch, and cross it far from where the
+// curve first does: the curve dipped in earlier and the hit was where it left,
+// so its shading point lay inside and its shadow rays were all blocked (black
+// pixels on a deflected sphere's silhouette). The hit must be the curve's first
+// crossing: no point of the curve before it lies inside the (convex) mesh by
+// more than a sliver, by a test against every face plane written here.
+TEST(MeshIntersect, CurvedHitsWhereTheCurveGrazesAMeshAreItsFirstCrossing) {
+  const TriangleMesh sphere = icosphere({}, 1.0, 3);
+  std::vector<std::pair<Vec3, Vec3>> planes;  // (point, outward normal) of each face
+  for (const auto& tri : sphere.triangles) {
+    const Vec3 &a = sphere.positions[tri[0]], &b = sphere.positions[tri[1]], &c = sphere.positions[tri[2]];
+    Vec3 n = normalize(cross(b - a, c - a));
+    if (dot(n, a) < 0) n = -n;
+    planes.emplace_back(a, n);
+  }
+  const auto depth_inside = [&](const Vec3& p) {  // > 0 inside, by how far
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const auto& [a, n] : planes) nearest = std::min(nearest, -dot(n, p - a));
+    return nearest;
+  };
+  Scene s;
+  s.camera.position = {{0.5, 0.8, 4.5}};
+  s.camera.fov = 40;
+  s.film = {128, 128, 1};
+  s.objects.push_back({std::make_unique<MeshShape>(TriangleMesh(sphere)), {}});
+  s.field = DeflectorField({Deflector{{{1.1, 0.3, 0.2}}, {{-0.45, 0, 0}}, 0.75}});
+  const Tracer tracer(s);
+  TraceScratch scratch;
+  const Tolerance tolerance{0.02, 0};
+  int grazing = 0, deep = 0;
+  for (int j = 0; j < s.film.height; ++j)
+    for (int i = 0; i < s.film.width; ++i) {
+      const Ray ray = s.camera.generate(i + 0.5, j + 0.5, s.film.width, s.film.height);
+      const auto hit = tracer.first_hit(ray, {}, tolerance, scratch);
+      if (!hit || !hit->curved) continue;
+      // Only hits near the silhouette: the curve runs along the surface there.
+      const Vec3 n = normalize(hit->object_point);
+      if (std::abs(dot(n, hit->object_direction)) > 0.3) continue;
+      ++grazing;
+      double deepest = 0;
+      for (double t = hit->t - 0.4; t < hit->t - 1e-6; t += 2e-4)
+        deepest = std::max(deepest, depth_inside(s.field.transform(ray.at(t))));
+      if (deepest > tolerance.absolute / 16) {
+        ++deep;
+        ADD_FAILURE() << "pixel (" << i << ", " << j << "): the curve is " << deepest << " inside the mesh before its hit";
+      }
+    }
+  EXPECT_GT(grazing, 20);
+  EXPECT_EQ(deep, 0);
 }
 
 // A mesh box and the analytic box it tessellates, rendered through the same

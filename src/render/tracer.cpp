@@ -253,7 +253,56 @@ std::optional<double> refine_on_triangle(const PartFlattener& curve, const std::
   return root;
 }
 
+// Whether a crossing of the curve at t on the triangle `detail` names may
+// come after one the chord missed: where the curve runs nearly along the
+// triangle (within about 14 degrees), or leaves the surface, against its
+// normals (a closed surface seen from outside is first entered).
+bool may_follow_a_missed_crossing(const PartFlattener& curve, const Shape& shape, const HitDetail& detail, double t,
+                                  double window) {
+  const auto tri = shape.hit_triangle(detail);
+  if (!tri) return false;
+  const double dt = 1e-7 * window + 1e-12;
+  const Vec3 tangent = curve.point(t + dt) - curve.point(t - dt);
+  const Vec3 n = cross((*tri)[1] - (*tri)[0], (*tri)[2] - (*tri)[0]);
+  constexpr double kGrazing = 0.25;
+  if (std::abs(dot(tangent, n)) < kGrazing * length(tangent) * length(n)) return true;
+  return dot(tangent, shape.normal_for(detail, Ray{}, 0.0)) > 0;
+}
+
 }  // namespace
+
+// The first place in [lo, hi] where the true curve meets the triangles, along
+// chords of the curve itself a sixteenth as long as the window (1/64 of
+// the error of the chord that covers it) and two rounds more inside the
+// first that meets them; then onto the crossing itself, as refine_on_curve does.
+std::optional<double> Tracer::first_crossing_on_curve(const PartFlattener& curve, const Shape& shape, double lo,
+                                                      double hi, HitDetail& detail) const {
+  constexpr int kPieces = 16;
+  for (int round = 0; round < 3; ++round) {
+    const double h = (hi - lo) / kPieces;
+    bool met = false;
+    Vec3 a = curve.point(lo);
+    for (int k = 0; k < kPieces && !met; ++k) {
+      const double u = k + 1 == kPieces ? hi : lo + (k + 1) * h;
+      const Vec3 b = curve.point(u);
+      if (const auto hit = shape.intersect_segment_hit(a, b, {0.0, 1.0})) {
+        detail = hit->detail;
+        lo = lo + k * h, hi = u;
+        met = true;
+      }
+      a = b;
+    }
+    if (!met) return round == 0 ? std::nullopt : std::optional<double>(0.5 * (lo + hi));
+  }
+  if (const auto tri = shape.hit_triangle(detail)) {
+    HitDetail on_plane = detail;
+    if (const auto root = refine_on_triangle(curve, *tri, lo, hi, on_plane)) {
+      detail = on_plane;
+      return *root;
+    }
+  }
+  return 0.5 * (lo + hi);
+}
 
 // The chord hit is within the tolerance of the curve; move it onto the curve.
 // Shapes with a signed distance: its root along q(t) nearest the chord's
@@ -268,9 +317,29 @@ double Tracer::refine_on_curve(const PartFlattener& curve, std::uint32_t object,
                                HitDetail& detail) const {
   const Shape& shape = *scene_.objects[object].shape;
   if (!shape.has_signed_distance()) {
-    if (const auto tri = shape.hit_triangle(detail))
-      if (const auto root = refine_on_triangle(curve, *tri, t0, t1, detail)) return *root;
-    return refine_by_chords(curve, shape, t, t1 - t0, detail);
+    bool on_surface = false;
+    double found = t;
+    if (const auto tri = shape.hit_triangle(detail)) {
+      HitDetail on_plane = detail;
+      if (const auto root = refine_on_triangle(curve, *tri, t0, t1, on_plane)) {
+        found = *root, detail = on_plane, on_surface = true;
+      }
+    }
+    if (!on_surface) found = refine_by_chords(curve, shape, t, t1 - t0, detail, on_surface);
+    // A chord that runs along the surface, within the tolerance of it for a
+    // long stretch, may meet it far from where the curve first does: the
+    // curve can dip in earlier and leave where the chord met it (then the
+    // shading point lay inside and every shadow ray was blocked), or cross
+    // nowhere near the chord's crossing. There the first crossing is looked
+    // for along short chords of the curve itself.
+    if (!on_surface || may_follow_a_missed_crossing(curve, shape, detail, found, t1 - t0)) {
+      HitDetail first = detail;
+      if (const auto earlier = first_crossing_on_curve(curve, shape, t0, on_surface ? found : t1, first)) {
+        detail = first;
+        return *earlier;
+      }
+    }
+    return found;
   }
   const auto f = [&](double u) { return shape.signed_distance(curve.point(u)); };
   const double f_t = f(t);
@@ -302,7 +371,7 @@ double Tracer::refine_on_curve(const PartFlattener& curve, std::uint32_t object,
 // 1e-6 of it, far below what the shapes' float arithmetic resolves: stop there
 // (a further round would only confirm it).
 double Tracer::refine_by_chords(const PartFlattener& curve, const Shape& shape, double t, double window,
-                                HitDetail& detail) const {
+                                HitDetail& detail, bool& met) const {
   const auto along = [&](double at, double w) -> std::optional<double> {
     const auto s = shape.intersect_segment_hit(curve.point(at - w), curve.point(at + w), {0.0, 1.0});
     if (!s) return std::nullopt;
@@ -316,7 +385,10 @@ double Tracer::refine_by_chords(const PartFlattener& curve, const Shape& shape, 
     if (!moved) break;  // the estimate stands: it is within the flattening tolerance
     const bool settled = round >= 1 && std::abs(*moved - t) < 64e-6 * (1.0 + std::abs(t));
     t = *moved;
-    if (settled) break;
+    if (settled) {
+      met = true;
+      break;
+    }
     w *= 0.125;
   }
   return t;

@@ -70,8 +70,12 @@ class Tracer {
   // the crossing's barycentrics on the hit triangle, or refine_by_chords' last chord's hit.
   double refine_on_curve(const PartFlattener& curve, std::uint32_t object, double t, double t0, double t1,
                          HitDetail& detail) const;
+  // `met`: whether the chords of the curve settled on the shape (else t may be
+  // where a chord, not the curve, meets it).
   double refine_by_chords(const PartFlattener& curve, const Shape& shape, double t, double window,
-                          HitDetail& detail) const;
+                          HitDetail& detail, bool& met) const;
+  std::optional<double> first_crossing_on_curve(const PartFlattener& curve, const Shape& shape, double lo, double hi,
+                                                HitDetail& detail) const;
 
   const Scene& scene_;
   std::vector<Bounds> bounds_;      // the objects' shapes' boxes, in scene order
