@@ -484,6 +484,41 @@ TEST(MeshIntersect, CurvedHitsWhereTheCurveGrazesAMeshAreItsFirstCrossing) {
   EXPECT_EQ(deep, 0);
 }
 
+// A coarse mesh sphere lit like the sphere it tessellates: at its silhouette the
+// interpolated normal can face away from the viewer while the triangle faces
+// it; turning that normal round lit the surface from inside and started its
+// shadow rays there, so rim pixels showed only the ambient light. Straight and
+// through a deflector, no pixel both cover may be dark on the mesh where the
+// sphere is lit.
+TEST(MeshIntersect, CoarseMeshSilhouettesAreLitAsTheSphereTheyTessellate) {
+  const auto scene_with = [](ShapePtr shape, bool deflected) {
+    Scene s;
+    s.camera.position = {{0.5, 0.8, 4.5}};
+    s.camera.fov = 40;
+    s.film = {160, 160, 1};
+    s.objects.push_back({std::move(shape), {}});
+    s.lights.push_back({Light::Type::Directional, {}, {{-0.3, -0.5, -1}}, {{1, 1, 1}}});
+    if (deflected) s.field = DeflectorField({Deflector{{{1.1, 0.3, 0.2}}, {{-0.45, 0, 0}}, 0.75}});
+    return s;
+  };
+  for (const int levels : {2, 3}) {
+    for (const bool deflected : {false, true}) {
+      SCOPED_TRACE(::testing::Message() << levels << " levels, deflected " << deflected);
+      const Image mesh = render(scene_with(std::make_unique<MeshShape>(icosphere({}, 1.0, levels)), deflected), {});
+      const Image sphere = render(scene_with(std::make_unique<Sphere>(Vec3{}, 1.0), deflected), {});
+      const double ambient = Material{}.ambient * Material{}.color[0];
+      int dark = 0, covered = 0;
+      for (std::size_t p = 0; p < mesh.pixel_count(); ++p) {
+        if (mesh.rgba[4 * p + 3] < 1 || sphere.rgba[4 * p + 3] < 1) continue;
+        ++covered;
+        dark += mesh.rgba[4 * p] < ambient + 0.01 && sphere.rgba[4 * p] > ambient + 0.1;
+      }
+      EXPECT_GT(covered, 5000);
+      EXPECT_EQ(dark, 0);
+    }
+  }
+}
+
 // A mesh box and the analytic box it tessellates, rendered through the same
 // deflector, cover the same pixels: curved hits on meshes land where they should.
 TEST(MeshIntersect, DeflectedMeshBoxCoversWhatTheAnalyticBoxCovers) {

@@ -20,11 +20,31 @@ Vec3 apparent_normal(const Scene& scene, const SurfaceHit& hit, const Vec3& obje
   return dot(n, view_direction) > 0 ? -n : n;
 }
 
+SurfaceSides surface_sides(const Scene& scene, const SurfaceHit& hit, const Vec3& object_normal,
+                           const Vec3& view_direction) {
+  const auto triangle = scene.objects[hit.object].shape->hit_triangle(hit.detail);
+  Vec3 facet = triangle ? cross((*triangle)[1] - (*triangle)[0], (*triangle)[2] - (*triangle)[0]) : Vec3{};
+  if (!(length_squared(facet) > 0)) {  // not a mesh, or a degenerate triangle
+    const Vec3 n = apparent_normal(scene, hit, object_normal, view_direction);
+    return {n, n};
+  }
+  Vec3 shading = object_normal;
+  if (hit.curved) {
+    const auto jt = scene.field.jacobian(hit.view_point).transposed();
+    facet = jt * facet, shading = jt * shading;
+  }
+  facet = normalize(facet), shading = normalize(shading);
+  if (dot(facet, view_direction) > 0) facet = -facet;
+  if (dot(shading, facet) < 0) shading = -shading;
+  return {shading, facet};
+}
+
 Vec3 shade(const Scene& scene, const Tracer& tracer, const SurfaceHit& hit, const Vec3& view_direction,
            TraceScratch& scratch) {
   const Material& m = scene.objects[hit.object].material;
   const Vec3 n_object = object_normal(scene, hit);
-  const Vec3 n = apparent_normal(scene, hit, n_object, view_direction);
+  const SurfaceSides sides = surface_sides(scene, hit, n_object, view_direction);
+  const Vec3& n = sides.shading;
   // Look the solid texture up a hair towards +x, +y, +z: a face on a checker
   // boundary (a floor at y = 0, a box face at y = 1) would otherwise flicker
   // cell to cell with the hit's rounding, and this way it shows the cell that
@@ -40,7 +60,7 @@ Vec3 shade(const Scene& scene, const Tracer& tracer, const SurfaceHit& hit, cons
   const Tolerance sight = scene.flattening_tolerance();
   const Tolerance shadow_tolerance{sight.at(hit.t), sight.per_distance};
   const double bias = 64e-6 * (1.0 + length(hit.view_point)) + (hit.curved ? 2.0 * shadow_tolerance.absolute : 0.0);
-  const Vec3 origin = hit.view_point + n * bias;
+  const Vec3 origin = hit.view_point + sides.seen * bias;
 
   Vec3 color = albedo * m.ambient;
   for (const Light& light : scene.lights) {
