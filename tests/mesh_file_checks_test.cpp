@@ -45,6 +45,10 @@ TEST_F(MeshLoader, TruncatedAsciiPlyAndOffAndStrayOffIndicesAreRefused) {
   write("twice.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nelement vertex 4\nproperty float x\n"
                      "property float y\nproperty float z\nelement face 2\nproperty list uchar int vertex_indices\n"
                      "end_header\n0\n" + ply_vertices + "3 0 1 2\n3 0 2 3\n");
+  // Triangle strips: assimp kept each strip's last triangle only, without a word.
+  write("strips.ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                      "property float z\nelement tristrips 1\nproperty list int int vertex_indices\nend_header\n" +
+                          ply_vertices + "4 0 1 3 2\n");
   write("whole.off", "OFF\n# a square\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n");
   write("short.off", "OFF 4 2 0\n0 0 0\n1 0 0\n1 1 0\n");
   write("stray.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 4\n");
@@ -67,6 +71,7 @@ TEST_F(MeshLoader, TruncatedAsciiPlyAndOffAndStrayOffIndicesAreRefused) {
       {"middle.ply", "' is a PLY file of format \"binary_middle_endian\", which PLY does not have"},
       {"quad.ply", "' is a PLY file whose property \"y\" of element \"vertex\" has a type PLY does not have"},
       {"minus.ply", "' is a PLY file whose element \"vertex\" has a count of \"-4\", which is not a whole number"},
+      {"strips.ply", "' is a PLY file of triangle strips (element \"tristrips\"), which its reader cannot take whole"},
       {"short.off", "' declares 4 vertices and 2 faces but holds only 3 lines of data (truncated)"},
       {"stray.off", "': face 2 refers to vertex 4, but the file has 4 vertices (0 to 3)"},
       {"text.off", "': face 2 is not a vertex count and that many vertex indices (it reads \"    <library_cameras>\")"},

@@ -178,6 +178,12 @@ DeclaredCounts check_ply(const std::filesystem::path& file, const std::string& s
       refuse(file, fmt::format("{} {} elements", e.count, e.name), size);
     if (count) needed += *count * e.min_bytes;
     if (needed > size) refuse(file, fmt::format("{} {} elements", e.count, e.name), size);
+    // assimp 5.2 reads each strip of a "tristrips" element as its last
+    // triangle only, without a word: refused rather than shown with holes.
+    if (count && *count > 0 && e.name == "tristrips")
+      throw MeshImportError(fmt::format("mesh file '{}' is a PLY file of triangle strips (element \"tristrips\"), which "
+                                        "its reader cannot take whole; save it with faces instead (element \"face\")",
+                                        file.string()));
     if (count) declared.push_back({e.name, *count, e.properties});
     else counted = false;
     if (count && e.name == "vertex") counts.vertices = *count;
