@@ -429,5 +429,28 @@ TEST_F(MeshLoader, GltfPrimitivesWithoutNormalsAreFlat) {
   }
 }
 
+// glTF buffers are named by URI (RFC 3986), so a file "my data.bin" in a
+// folder "sub dir" is written "sub%20dir/my%20data.bin"; assimp opened the
+// name as written and refused the file. A '%' of the name itself is "%25".
+TEST_F(MeshLoader, GltfBufferUrisArePercentDecoded) {
+  std::string bin;
+  for (const float f : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) bin.append(reinterpret_cast<const char*>(&f), sizeof f);
+  std::filesystem::create_directories(dir_ / "sub dir");
+  write("sub dir/my data.bin", bin);
+  write("100%41.bin", bin);
+  const auto gltf = [](const std::string& uri) {
+    return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+      "buffers": [{"byteLength": 36, "uri": ")" + uri + R"("}], "bufferViews": [{"buffer": 0, "byteLength": 36}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}]})";
+  };
+  write("escaped.gltf", gltf("sub%20dir/my%20d%61ta.bin"));
+  write("literal.gltf", gltf("100%2541.bin"));
+  for (const char* file : {"escaped.gltf", "literal.gltf"}) {
+    SCOPED_TRACE(file);
+    EXPECT_EQ(mesh_of(load(fmt::format(R"({{"type": "mesh", "file": "{}"}})", file))).mesh().triangle_count(), 1u);
+  }
+}
+
 }  // namespace
 }  // namespace deflect
