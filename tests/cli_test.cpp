@@ -80,6 +80,35 @@ TEST_F(Cli, RendersPngAndExr) {
   EXPECT_EQ(r.err, "") << "--quiet prints nothing";
 }
 
+// A scene on the standard input, as "-" or /dev/stdin (from a pipe or a
+// file): its relative files are the current folder's (they were looked for
+// in /dev), and its messages name it <stdin>.
+TEST_F(Cli, ScenesFromTheStandardInputFindTheirFilesInTheCurrentFolder) {
+  fs::create_directories(dir_ / "work");
+  std::ofstream(dir_ / "work" / "tri.obj") << "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n";
+  const std::string scene = R"({"film": {"width": 8, "height": 8},
+    "objects": [{"type": "mesh", "file": "tri.obj"}]})";
+  write("scene.txt", scene);
+  const std::string cd = "cd " + (dir_ / "work").string() + " && ";
+  const std::vector<std::string> feeds = {"cat ../scene.txt | " + std::string(DEFLECT_BINARY) + " render - ",
+                                          "cat ../scene.txt | " + std::string(DEFLECT_BINARY) + " render /dev/stdin ",
+                                          std::string(DEFLECT_BINARY) + " render /dev/stdin <../scene.txt "};
+  for (const std::string& feed : feeds) {
+    SCOPED_TRACE(feed);
+    fs::remove(dir_ / "work" / "o.png");
+    EXPECT_EQ(std::system((cd + feed + "-o o.png -q 2>../err.txt").c_str()), 0) << slurp(dir_ / "err.txt");
+    EXPECT_TRUE(fs::exists(dir_ / "work" / "o.png"));
+  }
+  const Result bad = run("render - -o " + (dir_ / "x.png").string(), R"({"film": {"width": -1}})");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_EQ(bad.err.rfind("<stdin>:1:20: error: /film/width: -1 is outside 1..65536", 0), 0u) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+  // transform reads its points there.
+  const Result transform = run("transform -", "0 0 0\n");
+  EXPECT_EQ(transform.code, 2);
+  EXPECT_NE(transform.err.find("transform reads its points on the standard input"), std::string::npos) << transform.err;
+}
+
 TEST_F(Cli, SyntaxErrorNamesLineAndColumn) {
   const auto scene = write("bad.json", "{\n  \"film\": {\"width\": 24,,}\n}\n");
   const Result r = run("render " + scene.string() + " -o " + (dir_ / "o.png").string());

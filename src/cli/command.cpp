@@ -79,7 +79,7 @@ std::vector<std::pair<std::string, std::string>> provenance(const std::string& c
 }
 
 void add_scene_options(CLI::App& app, SceneArgs& args) {
-  app.add_option("scene", args.scene, "Scene file (JSON, comments allowed)")->required();
+  app.add_option("scene", args.scene, "Scene file (JSON, comments allowed; - reads the standard input, whose relative paths are the current folder's)")->required();
   app.add_flag("--allow-foldover", args.allow_foldover,
                "Accept deflectors that break the bound |G| < 0.6495 R (space folds over), with a warning");
   app.add_option("--set", args.overrides,

@@ -37,6 +37,11 @@ LineRead read_line(std::istream& in, std::vector<char>& buffer, std::string& lin
 }
 
 int run_transform(const TransformArgs& args) {
+  if (args.scene.scene == "-") {  // the points come that way
+    std::cerr << "deflect: error: transform reads its points on the standard input, so the scene cannot come "
+                 "there too; give the scene as a file\n";
+    return kExitUsage;
+  }
   return report_errors([&] {
     const LoadedScene loaded = load_scene(args.scene.scene, args.scene.load_options(/*film_memory=*/false));
     print_warnings(loaded.warnings);

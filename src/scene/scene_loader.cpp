@@ -187,8 +187,15 @@ LoadedScene load_scene_text(std::string text, const std::string& name, const std
 
 LoadedScene load_scene(const std::filesystem::path& file, const LoadOptions& options) {
   JsonDocument doc = JsonDocument::load(file);
-  LoadedScene loaded = build(doc, file.parent_path(), options);
-  loaded.inputs.insert(loaded.inputs.begin(), file);
+  // Relative files are the scene file's neighbours; a scene that comes down
+  // a pipe ("-", /dev/stdin) has no folder of its own, so they are the
+  // current folder's (they were looked for in /dev).
+  std::error_code ec;
+  const std::string name = file.string();
+  const bool piped = name == "-" || name.rfind("/dev/", 0) == 0 || name.rfind("/proc/", 0) == 0 ||
+                     !std::filesystem::is_regular_file(file, ec);
+  LoadedScene loaded = build(doc, piped ? std::filesystem::current_path(ec) : file.parent_path(), options);
+  if (file != "-") loaded.inputs.insert(loaded.inputs.begin(), file);
   return loaded;
 }
 

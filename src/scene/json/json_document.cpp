@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <system_error>
 #include <type_traits>
@@ -129,7 +130,30 @@ JsonDocument JsonDocument::parse(std::string text, std::string file_name) {
   return doc;
 }
 
+namespace {
+
+// Read in blocks up to a cap: a scene holds settings and names of data
+// files, and even a million inline deflectors take about 100 MB; without a
+// cap, /dev/zero given as the scene filled the memory.
+constexpr std::size_t kMostBytes = std::size_t{256} << 20;
+constexpr const char* kTooLarge =
+    "scene file is larger than 256 MiB (scenes name their meshes and volumes; they do not hold them)";
+
+std::string read_capped(std::istream& in, const std::string& name) {
+  std::string text;
+  char block[1 << 16];
+  while (in.read(block, sizeof block) || in.gcount() > 0) {
+    text.append(block, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMostBytes) fail_at({name}, kTooLarge);
+  }
+  if (in.bad()) fail_at({name}, "cannot read scene file (read error)");
+  return text;
+}
+
+}  // namespace
+
 JsonDocument JsonDocument::load(const std::filesystem::path& path) {
+  if (path == "-") return parse(read_capped(std::cin, kStdinName), kStdinName);
   const std::string name = path.string();
   std::error_code ec;
   // Opening a folder "succeeds" on Linux and only reading fails; say it plainly.
@@ -143,23 +167,10 @@ JsonDocument JsonDocument::load(const std::filesystem::path& path) {
     fail_at({name}, std::string("cannot open scene file (") +
                         (err != 0 ? std::strerror(err) : "unknown reason") + ")");
   }
-  // Read in blocks up to a cap: a scene holds settings and names of data
-  // files, and even a million inline deflectors take about 100 MB; without a
-  // cap, /dev/zero given as the scene filled the memory.
-  constexpr std::size_t kMostBytes = std::size_t{256} << 20;
-  constexpr const char* kTooLarge =
-      "scene file is larger than 256 MiB (scenes name their meshes and volumes; they do not hold them)";
   // A regular file says its size: refused before a byte of it is read.
   if (std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) > kMostBytes && !ec)
     fail_at({name}, kTooLarge);
-  std::string text;
-  char block[1 << 16];
-  while (in.read(block, sizeof block) || in.gcount() > 0) {
-    text.append(block, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > kMostBytes) fail_at({name}, kTooLarge);
-  }
-  if (in.bad()) fail_at({name}, "cannot read scene file (read error)");
-  return parse(std::move(text), name);
+  return parse(read_capped(in, name), name);
 }
 
 SourceLoc JsonDocument::to_loc(const Mark& mark) const {

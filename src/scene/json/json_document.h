@@ -16,11 +16,15 @@ namespace deflect {
 // Arrays and objects nest at most this deep; deeper text is refused before it is parsed.
 inline constexpr int kMaxJsonDepth = 128;
 
+// What messages call a scene read from the standard input ("-").
+inline constexpr const char* kStdinName = "<stdin>";
+
 class JsonDocument {
  public:
   // Throws InputError "file:line:col: error: <what nlohmann said>".
   static JsonDocument parse(std::string text, std::string file_name);
   // Throws InputError "file: error: cannot open scene file (reason)".
+  // "-" reads the standard input, named kStdinName in messages.
   static JsonDocument load(const std::filesystem::path& path);
 
   const nlohmann::json& json() const { return json_; }
