@@ -22,21 +22,20 @@ Vec3 apparent_normal(const Scene& scene, const SurfaceHit& hit, const Vec3& obje
 
 SurfaceSides surface_sides(const Scene& scene, const SurfaceHit& hit, const Vec3& object_normal,
                            const Vec3& view_direction) {
+  Vec3 shading = object_normal;
+  if (hit.curved) shading = scene.field.jacobian(hit.view_point).transposed() * shading;
+  shading = normalize(shading);
+  // Facing the viewer, as nearly every normal does: that side is the one seen.
+  if (dot(shading, view_direction) <= 0) return {shading, shading};
+  // Facing away: turned round, unless the surface is a mesh whose hit
+  // triangle faces the viewer with it still on that triangle's side.
   const auto triangle = scene.objects[hit.object].shape->hit_triangle(hit.detail);
   Vec3 facet = triangle ? cross((*triangle)[1] - (*triangle)[0], (*triangle)[2] - (*triangle)[0]) : Vec3{};
-  if (!(length_squared(facet) > 0)) {  // not a mesh, or a degenerate triangle
-    const Vec3 n = apparent_normal(scene, hit, object_normal, view_direction);
-    return {n, n};
-  }
-  Vec3 shading = object_normal;
-  if (hit.curved) {
-    const auto jt = scene.field.jacobian(hit.view_point).transposed();
-    facet = jt * facet, shading = jt * shading;
-  }
-  facet = normalize(facet), shading = normalize(shading);
+  if (hit.curved) facet = scene.field.jacobian(hit.view_point).transposed() * facet;
+  if (!(length_squared(facet) > 0)) return {-shading, -shading};  // not a mesh, or a degenerate triangle
+  facet = normalize(facet);
   if (dot(facet, view_direction) > 0) facet = -facet;
-  if (dot(shading, facet) < 0) shading = -shading;
-  return {shading, facet};
+  return {dot(shading, facet) < 0 ? -shading : shading, facet};
 }
 
 Vec3 shade(const Scene& scene, const Tracer& tracer, const SurfaceHit& hit, const Vec3& view_direction,

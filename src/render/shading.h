@@ -11,13 +11,13 @@ Vec3 object_normal(const Scene& scene, const SurfaceHit& hit);
 Vec3 apparent_normal(const Scene& scene, const SurfaceHit& hit, const Vec3& object_normal,
                      const Vec3& view_direction);
 
-// The normal that shades a hit and the side of the surface the viewer sees.
-// For most shapes both are apparent_normal. For a mesh, the side is the hit
-// triangle's own (carried through J^T on a curved hit), and the shading
-// normal, the interpolated one, is turned to that side: at a silhouette the
-// interpolated normal can face away from the viewer while the triangle faces
-// it, and turning it towards the viewer lit the surface from inside and
-// started its shadow rays there.
+// The normal that shades a hit and the side of the surface the viewer sees
+// (where shadow rays leave from). Both are apparent_normal, except where the
+// normal faces away from the viewer on a mesh: at a coarse mesh's silhouette
+// the interpolated normal can face away while the hit triangle faces the
+// viewer, and turning it round lit the surface from inside and started its
+// shadow rays there. Then the side is the triangle's (through J^T on a curved
+// hit), and the normal is turned round only if it is not on that side.
 struct SurfaceSides {
   Vec3 shading;
   Vec3 seen;
