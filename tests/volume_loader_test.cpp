@@ -74,6 +74,33 @@ TEST(VolumeLoader, PresetsOverTheDataRangeOrAGivenRange) {
   EXPECT_DOUBLE_EQ(skin.scene.volumes[0].settings().iso_value, 30);
 }
 
+// Data of one value have no range for a preset to spread over: every sample
+// falls on the preset's first point (opacity 0) and nothing shows. Loading
+// says so, and what to give instead; a range or points of its own do show.
+TEST(VolumeLoader, APresetOverDataOfOneValueWarns) {
+  NiftiFields f;
+  f.dim[1] = f.dim[2] = f.dim[3] = 3;
+  const std::string flat = write_file("flat.nii", concat(nifti1_header(f), pack(std::vector<std::int16_t>(27, 7)))).string();
+  const auto warnings_of = [&](const std::string& extra) {
+    return load(R"({"type": "volume", "file": ")" + flat + "\"" + (extra.empty() ? "" : ", " + extra) + "}").warnings;
+  };
+  for (const char* preset : {"", R"("transfer_function": "bone")", R"("transfer_function": {"preset": "skin"})"}) {
+    SCOPED_TRACE(preset);
+    const auto warnings = warnings_of(preset);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("test.json:1:"), std::string::npos) << warnings[0];
+    EXPECT_NE(warnings[0].find("warning: /objects/0: its data hold one value (7) everywhere"), std::string::npos)
+        << warnings[0];
+    EXPECT_NE(warnings[0].find("\"range\": [low, high]"), std::string::npos) << warnings[0];
+  }
+  EXPECT_TRUE(warnings_of(R"("transfer_function": {"preset": "bone", "range": [0, 10]})").empty());
+  EXPECT_TRUE(warnings_of(R"("transfer_function": {"color": [[0, 1, 1, 1]], "opacity": [[0, 0], [10, 1]]})").empty());
+  const LoadedScene ranged = load(R"({"type": "volume", "file": ")" + flat +
+                                  R"(", "transfer_function": {"preset": "bone", "range": [0, 10]}})");
+  EXPECT_NEAR(ranged.scene.volumes[0].settings().transfer.opacity(7), 0.95 * 0.7, 1e-12);
+  EXPECT_TRUE(warnings_of("").size() == 1 && load(volume("")).warnings.empty()) << "data with a range do not warn";
+}
+
 TEST(VolumeLoader, ImportsParaViewColourMaps) {
   write_file("maps.json", text(R"([
     {"Name": "Other", "RGBPoints": [0, 1, 1, 1, 1, 1, 1, 1]},

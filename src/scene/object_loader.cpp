@@ -169,7 +169,7 @@ std::vector<SceneObject> read_objects(const JsonDocument& doc, const std::filesy
         if (t && t->is_string() && *t == "mesh") return read_mesh_object(s, base_dir, max_memory, warnings, inputs);
         return read_shape(doc, s, 0);
       };
-      volumes->push_back(read_volume(r, base_dir, shape_of, max_memory, inputs));
+      volumes->push_back(read_volume(r, base_dir, shape_of, max_memory, inputs, warnings));
       continue;
     }
     if (type && type->is_string() && *type == "mesh") o.shape = read_mesh_object(r, base_dir, max_memory, warnings, inputs);

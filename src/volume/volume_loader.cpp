@@ -137,6 +137,14 @@ void rescale(std::vector<Point>& points, double from_lo, double from_hi, double 
   for (Point& p : points) p.value = lo + (span > 0 ? (p.value - from_lo) / span : 0.0) * (hi - lo);
 }
 
+// Whether the volume's transfer function is a preset over the data's own
+// range: none given, a preset's name, or a preset without "range".
+bool spreads_over_the_data(ObjectReader& r) {
+  const nlohmann::json* value = r.find("transfer_function");
+  return !value || value->is_string() ||
+         (value->is_object() && value->contains("preset") && !value->contains("range") && !value->contains("opacity"));
+}
+
 TransferFunction read_transfer(ObjectReader& r, const VolumeGrid& grid, const std::filesystem::path& base_dir) {
   const char* key = "transfer_function";
   const nlohmann::json* value = r.find(key);
@@ -227,7 +235,8 @@ VolumeShading read_shading(ObjectReader& r, VolumeMode mode) {
 }  // namespace
 
 SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, const ShapeReader& read_shape,
-                        std::uint64_t max_memory, std::vector<std::filesystem::path>* inputs) {
+                        std::uint64_t max_memory, std::vector<std::filesystem::path>* inputs,
+                        std::vector<std::string>* warnings) {
   VolumeSettings settings;
   settings.name = r.string("name", "");
   VolumeReadOptions options;
@@ -281,6 +290,13 @@ SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, 
   settings.iso_value = r.number("iso_value", 0.5 * (grid->min_value() + grid->max_value()));
   if (settings.mode != VolumeMode::Iso && r.has("iso_value")) r.fail("iso_value", "only iso volumes take an iso_value");
   settings.transfer = read_transfer(r, *grid, base_dir);
+  // A preset spreads over the data's range; data of one value have none, and
+  // every sample falls on the preset's first point: nothing shows.
+  if (warnings && grid->min_value() == grid->max_value() && spreads_over_the_data(r))
+    warnings->push_back(fmt::format("{}: warning: {}: its data hold one value ({}) everywhere, so a transfer function "
+                                    "spread over their range shows nothing; give \"transfer_function\": "
+                                    "{{\"preset\": ..., \"range\": [low, high]}} or its own points",
+                                    r.loc("type").str(), r.path(), grid->min_value()));
   r.finish();
   return SceneVolume(std::move(grid), std::move(settings));
 }

@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <string>
+#include <vector>
 
 #include "geometry/shape.h"
 #include "scene/json/json_reader.h"
@@ -21,8 +23,10 @@ using ShapeReader = std::function<ShapePtr(ObjectReader&)>;
 
 // Reads the volume object `r` (whose "type" is "volume") and finishes it.
 // The volume must fit in `max_memory` bytes unless it sets its own "max_memory_mb".
-// Its file, if it has one, is added to `inputs`.
+// Its file, if it has one, is added to `inputs`; what is worth telling but
+// not wrong goes to `warnings`.
 SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, const ShapeReader& read_shape,
-                        std::uint64_t max_memory, std::vector<std::filesystem::path>* inputs = nullptr);
+                        std::uint64_t max_memory, std::vector<std::filesystem::path>* inputs = nullptr,
+                        std::vector<std::string>* warnings = nullptr);
 
 }  // namespace deflect
