@@ -419,6 +419,20 @@ TEST_F(MeshColor, UnnamedGltfMaterialsAreTheFilesOwn) {
   EXPECT_FALSE(color_seen_at(shape, 1.8, 0.3).has_value()) << "the primitive without one";
 }
 
+// KHR_materials_pbrSpecularGlossiness gives its colour as diffuseFactor;
+// assimp adds the default white base colour beside it, which was shown.
+TEST_F(MeshColor, GltfSpecularGlossinessMaterialsShowTheirDiffuseFactor) {
+  std::string gloss = kTwoGltf;
+  const std::string metal = R"("pbrMetallicRoughness": {"baseColorFactor": [0.9, 0.1, 0.1, 1]})";
+  gloss.replace(gloss.find(metal), metal.size(),
+                R"("extensions": {"KHR_materials_pbrSpecularGlossiness": {"diffuseFactor": [0.2, 0.4, 0.6, 1]}})");
+  gloss.insert(1, R"("extensionsUsed": ["KHR_materials_pbrSpecularGlossiness"], )");
+  write("two.bin", std::string(reinterpret_cast<const char*>(kTwoTriangles), sizeof kTwoTriangles));
+  write("gloss.gltf", gloss);
+  const LoadedScene s = load(R"({"type": "mesh", "file": "gloss.gltf"})");
+  expect_near(color_seen_at(mesh_of(s), 0.8, 0.3), Vec3{{0.2, 0.4, 0.6}}, 1e-6, "the diffuse factor");
+}
+
 TEST_F(MeshColor, NonFiniteVertexColoursAreRefused) {
   write("nan.ply",
         "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"

@@ -53,7 +53,12 @@ std::optional<Vec3> file_color(const aiMaterial& material, const std::string& ex
   const bool gltf = ext == ".gltf" || ext == ".glb";
   if ((n.empty() && !gltf) || n == AI_DEFAULT_MATERIAL_NAME) return std::nullopt;
   aiColor4D c;
-  if (aiGetMaterialColor(&material, AI_MATKEY_BASE_COLOR, &c) != AI_SUCCESS &&
+  // A glTF material of the specular-glossiness extension has its colour as
+  // the diffuse factor; assimp gives it the default white base colour too.
+  float glossiness = 0;
+  const bool specular_glossiness = gltf && material.Get(AI_MATKEY_GLOSSINESS_FACTOR, glossiness) == AI_SUCCESS;
+  if (!(specular_glossiness && aiGetMaterialColor(&material, AI_MATKEY_COLOR_DIFFUSE, &c) == AI_SUCCESS) &&
+      aiGetMaterialColor(&material, AI_MATKEY_BASE_COLOR, &c) != AI_SUCCESS &&
       aiGetMaterialColor(&material, AI_MATKEY_COLOR_DIFFUSE, &c) != AI_SUCCESS)
     return std::nullopt;
   const Vec3 color{{c.r, c.g, c.b}};
