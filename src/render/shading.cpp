@@ -12,14 +12,6 @@ Vec3 object_normal(const Scene& scene, const SurfaceHit& hit) {
   return shape.normal_for(hit.detail, {hit.object_point - hit.object_direction * probe, hit.object_direction}, probe);
 }
 
-Vec3 apparent_normal(const Scene& scene, const SurfaceHit& hit, const Vec3& object_normal,
-                     const Vec3& view_direction) {
-  Vec3 n = object_normal;
-  if (hit.curved) n = scene.field.jacobian(hit.view_point).transposed() * object_normal;
-  n = normalize(n);
-  return dot(n, view_direction) > 0 ? -n : n;
-}
-
 SurfaceSides surface_sides(const Scene& scene, const SurfaceHit& hit, const Vec3& object_normal,
                            const Vec3& view_direction) {
   Vec3 shading = object_normal;

@@ -6,18 +6,15 @@ namespace deflect {
 // Outward unit normal of the undeformed surface at the hit's object point.
 Vec3 object_normal(const Scene& scene, const SurfaceHit& hit);
 
-// Normal of the apparent (deformed) surface {p : f(T(p)) = 0} at a hit:
-// J(p)^T grad f(T(p)), normalised, turned to face the viewer.
-Vec3 apparent_normal(const Scene& scene, const SurfaceHit& hit, const Vec3& object_normal,
-                     const Vec3& view_direction);
-
 // The normal that shades a hit and the side of the surface the viewer sees
-// (where shadow rays leave from). Both are apparent_normal, except where the
-// normal faces away from the viewer on a mesh: at a coarse mesh's silhouette
-// the interpolated normal can face away while the hit triangle faces the
-// viewer, and turning it round lit the surface from inside and started its
-// shadow rays there. Then the side is the triangle's (through J^T on a curved
-// hit), and the normal is turned round only if it is not on that side.
+// (where shadow rays leave from). Both are the normal of the apparent
+// (deformed) surface {p : f(T(p)) = 0}, J(p)^T grad f(T(p)) normalised and
+// turned to face the viewer, except where it faces away on a mesh: at a
+// coarse mesh's silhouette the interpolated normal can face away while the
+// hit triangle faces the viewer, and turning it round lit the surface from
+// inside and started its shadow rays there. Then the side is the triangle's
+// (through J^T on a curved hit), and the normal is turned round only if it
+// is not on that side.
 struct SurfaceSides {
   Vec3 shading;
   Vec3 seen;
