@@ -6,9 +6,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <sstream>
 
 #include "image/png_io.h"
@@ -102,6 +104,10 @@ TEST_F(MeshCli, BakesObjAndPlyThatLoadBack) {
     EXPECT_NE(head.find(mark + "deflect:command deflect bake scene.json\n"),
               std::string::npos);
     EXPECT_NE(head.find(mark + "deflect:scene {\"deflectors\":"), std::string::npos);
+    // Near the origin float holds the positions well within the tolerance: PLY stays float.
+    if (mark == "comment ") {
+      EXPECT_NE(head.find("property float x\n"), std::string::npos);
+    }
   }
   // The baked mesh renders with straight rays.
   write("baked.json", R"({"film": {"width": 32, "height": 24}, "objects": [{"type": "mesh", "file": "baked.obj"}]})");
@@ -117,6 +123,107 @@ TEST_F(MeshCli, BadUsageExitsTwoAndWritesNothing) {
   EXPECT_EQ(run("bake scene.json -o out.stl").code, 2);                     // not a bake format
   EXPECT_EQ(run("bake scene.json -o out.obj --max-triangles 0").code, 2);  // no budget
   EXPECT_EQ(files(), (std::vector<std::string>{"ball.obj", "scene.json"}));
+}
+
+// The vertices of an OBJ ("v x y z ...") or of a binary little-endian PLY,
+// read here without the project's code: the header's vertex properties give
+// the record's layout.
+std::vector<Vec3> obj_vertices(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<Vec3> out;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("v ", 0) == 0) {
+      std::istringstream words(line.substr(2));
+      std::string x, y, z;
+      words >> x >> y >> z;
+      out.push_back({{std::strtod(x.c_str(), nullptr), std::strtod(y.c_str(), nullptr), std::strtod(z.c_str(), nullptr)}});
+    }
+  return out;
+}
+std::vector<Vec3> ply_vertices(const fs::path& file, std::string& position_type) {
+  std::ifstream in(file, std::ios::binary);
+  std::size_t count = 0, record = 0, offset[3] = {0, 0, 0};
+  bool in_vertex = false;
+  for (std::string line; std::getline(in, line) && line != "end_header";) {
+    std::istringstream words(line);
+    std::string word, type, name;
+    words >> word;
+    if (word == "element") {
+      std::size_t n = 0;
+      words >> name >> n;
+      in_vertex = name == "vertex";
+      if (in_vertex) count = n;
+    }
+    if (word != "property" || !in_vertex) continue;
+    words >> type >> name;
+    const std::size_t size = type == "double" ? 8 : type == "float" ? 4 : type == "uchar" ? 1 : 0;
+    EXPECT_NE(size, 0u) << line;
+    for (int k = 0; k < 3; ++k)
+      if (name == std::string(1, "xyz"[k])) offset[k] = record, position_type = type;
+    record += size;
+  }
+  std::vector<Vec3> out;
+  std::string bytes(record, '\0');
+  for (std::size_t i = 0; i < count && in.read(bytes.data(), static_cast<std::streamsize>(record)); ++i) {
+    Vec3 p;
+    for (int k = 0; k < 3; ++k) {
+      if (position_type == "double") std::memcpy(&p[k], bytes.data() + offset[k], 8);
+      else {
+        float f;
+        std::memcpy(&f, bytes.data() + offset[k], 4);
+        p[k] = f;
+      }
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+// The largest distance from a point of `got` to the nearest of `want`, and back.
+double mismatch(const std::vector<Vec3>& got, const std::vector<Vec3>& want) {
+  const auto one_way = [](const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+    double worst = 0;
+    for (const Vec3& p : a) {
+      double best = std::numeric_limits<double>::infinity();
+      for (const Vec3& q : b) best = std::min(best, length(p - q));
+      worst = std::max(worst, best);
+    }
+    return worst;
+  };
+  return got.empty() ? std::numeric_limits<double>::infinity() : std::max(one_way(got, want), one_way(want, got));
+}
+
+// Far from the origin (x = 1e6, where floats are 0.0625 apart and %.9g keeps
+// two decimals) the baked positions keep the digits the tolerance needs: an
+// identity bake is the translated mesh to the last bit, in OBJ and PLY, and
+// both still load through the project's importer (in float, as assimp reads).
+TEST_F(MeshCli, BakedPositionsFarFromTheOriginKeepTheirDigits) {
+  // A cube whose corners floats hold exactly, moved by a shift they do not.
+  write("cube.obj",
+        "v -0.5 -0.5 -0.5\nv 0.5 -0.5 -0.5\nv 0.5 0.5 -0.5\nv -0.5 0.5 -0.5\n"
+        "v -0.5 -0.5 0.5\nv 0.5 -0.5 0.5\nv 0.5 0.5 0.5\nv -0.5 0.5 0.5\n"
+        "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 4 7 3\nf 4 8 7\nf 1 5 8\nf 1 8 4\nf 2 3 7\nf 2 7 6\n");
+  write("far.json", R"({"camera": {"type": "orthographic", "position": [1000000.123456789, 0, 5],
+      "look_at": [1000000.123456789, 0, 0], "height": 3}, "tolerance": 0.004,
+      "objects": [{"type": "mesh", "file": "cube.obj", "transform": {"translate": [1000000.123456789, 0, 0]}}]})");
+  std::vector<Vec3> want;
+  for (const double x : {-0.5, 0.5})
+    for (const double y : {-0.5, 0.5})
+      for (const double z : {-0.5, 0.5}) want.push_back({{x + 1000000.123456789, y, z}});
+  ASSERT_EQ(run("bake far.json -o far.obj -q").code, 0);
+  EXPECT_LE(mismatch(obj_vertices(dir_ / "far.obj"), want), 1e-9);
+  ASSERT_EQ(run("bake far.json -o far.ply -q").code, 0);
+  std::string type;
+  const std::vector<Vec3> ply = ply_vertices(dir_ / "far.ply", type);
+  EXPECT_EQ(ply.size(), obj_vertices(dir_ / "far.obj").size());
+  EXPECT_LE(mismatch(ply, want), 1e-9);
+  EXPECT_EQ(type, "double");
+  for (const char* out : {"far.obj", "far.ply"}) {
+    SCOPED_TRACE(out);
+    const TriangleMesh m = import_mesh(dir_ / out);
+    EXPECT_EQ(m.triangle_count(), 12u);
+    EXPECT_LE(mismatch(m.positions, want), 1e6 * 0x1p-24);  // half a float step at 1e6
+  }
 }
 
 TEST_F(MeshCli, OutputsNeverReplaceTheFilesTheSceneReads) {

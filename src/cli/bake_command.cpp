@@ -49,7 +49,8 @@ int run_bake(const BakeArgs& args, const std::string& command_line) {
       if (const int code = refuse_overwriting_inputs(sidecar.string(), loaded)) return code;
     write_meshes_atomically(meshes, output,
                             {fmt::format("deflect {}", DEFLECT_VERSION), "deflect:command " + command_line,
-                             "deflect:scene " + loaded.json});
+                             "deflect:scene " + loaded.json},
+                            PositionTolerance{loaded.scene.flattening_tolerance(), loaded.scene.camera.position});
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (mesh_format_for(output) == MeshFormat::Ply && has_textures(meshes))
       std::cerr << "deflect: warning: PLY holds no textures (write .obj to keep them); textured surfaces show "

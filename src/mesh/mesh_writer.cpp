@@ -82,10 +82,12 @@ void write_obj(std::ofstream& out, const std::vector<NamedMesh>& meshes, const s
   for (std::size_t index = 0; index < meshes.size(); ++index) {
     const NamedMesh& m = meshes[index];
     out << "o " << single_line(m.name) << "\n";
-    // %.9g keeps every float bit; the mesh was float in its file to begin with.
+    // The shortest text that reads back as the same double: baked positions
+    // are T^-1 in double, and far from the origin a float's 9 digits are too
+    // few (at x = 1e6, %.9g rounded to 0.005, beyond a tolerance of 0.004).
     for (std::size_t i = 0; i < m.mesh.positions.size(); ++i) {
       const Vec3& p = m.mesh.positions[i];
-      out << fmt::format("v {:.9g} {:.9g} {:.9g}", p[0], p[1], p[2]);
+      out << fmt::format("v {} {} {}", p[0], p[1], p[2]);
       if (colors) {
         // A textured vertex without a colour of its own shows its texture as it is.
         const bool textured = m.mesh.has_textures() && TriangleMesh::is_color(m.mesh.texcoords[i]);
@@ -168,21 +170,40 @@ void put_le(std::ofstream& out, T value) {
   out.write(reinterpret_cast<const char*>(bytes), sizeof(T));
 }
 
-void write_ply(std::ofstream& out, const std::vector<NamedMesh>& meshes, const std::vector<std::string>& comments) {
+// Whether float would round some position by more than 1/16 of the tolerance
+// there. Most files stay float (half the bytes, and what PLY readers expect
+// most); a mesh far from the origin, where floats are coarse, gets double.
+bool needs_double_positions(const std::vector<NamedMesh>& meshes, const std::optional<PositionTolerance>& positions) {
+  if (!positions) return false;
+  for (const NamedMesh& m : meshes)
+    for (const Vec3& p : m.mesh.positions) {
+      const Vec3 rounded{{static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])}};
+      if (length(rounded - p) > positions->tolerance.at(length(p - positions->eye)) / 16) return true;
+    }
+  return false;
+}
+
+void write_ply(std::ofstream& out, const std::vector<NamedMesh>& meshes, const std::vector<std::string>& comments,
+               const std::optional<PositionTolerance>& positions) {
   std::size_t vertices = 0, faces = 0;
   for (const NamedMesh& m : meshes) vertices += m.mesh.positions.size(), faces += m.mesh.triangles.size();
   const bool colors = any_colors(meshes);
+  const bool doubles = needs_double_positions(meshes, positions);
   if (vertices > UINT32_MAX) throw std::runtime_error("too many vertices for a PLY file");
   out << "ply\nformat binary_little_endian 1.0\n";
   for (const std::string& comment : comments) out << "comment " << single_line(comment) << "\n";
   out << "element vertex " << vertices << "\n"
-      << "property float x\nproperty float y\nproperty float z\n"
+      << (doubles ? "property double x\nproperty double y\nproperty double z\n"
+                  : "property float x\nproperty float y\nproperty float z\n")
       << "property float nx\nproperty float ny\nproperty float nz\n"
       << (colors ? "property uchar red\nproperty uchar green\nproperty uchar blue\n" : "")
       << "element face " << faces << "\nproperty list uchar uint vertex_indices\nend_header\n";
   for (const NamedMesh& m : meshes)
     for (std::size_t i = 0; i < m.mesh.positions.size(); ++i) {
-      for (int k = 0; k < 3; ++k) put_le(out, static_cast<float>(m.mesh.positions[i][k]));
+      for (int k = 0; k < 3; ++k) {
+        if (doubles) put_le(out, m.mesh.positions[i][k]);
+        else put_le(out, static_cast<float>(m.mesh.positions[i][k]));
+      }
       for (int k = 0; k < 3; ++k) put_le(out, static_cast<float>(m.mesh.normals[i][k]));
       if (!colors) continue;
       const Vec3 c = vertex_color(m, i);
@@ -228,7 +249,8 @@ std::vector<std::filesystem::path> texture_files_for(const std::filesystem::path
 bool has_textures(const std::vector<NamedMesh>& meshes) { return !textures_of(meshes).empty(); }
 
 void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::filesystem::path& out,
-                             const std::vector<std::string>& comments) {
+                             const std::vector<std::string>& comments,
+                             const std::optional<PositionTolerance>& positions) {
   const MeshFormat format = mesh_format_for(out);
   const std::filesystem::path folder = out.parent_path().empty() ? "." : out.parent_path();
   std::error_code ec;
@@ -275,7 +297,7 @@ void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::fi
     std::ofstream file(temp.path(), std::ios::binary | std::ios::trunc);
     if (!file) throw LocatedError(fmt::format("{}: error: cannot create '{}'", out.string(), temp.path().string()));
     if (format == MeshFormat::Obj) write_obj(file, meshes, comments, textures, sidecars.empty() ? "" : sidecars[0].filename().string());
-    else write_ply(file, meshes, comments);
+    else write_ply(file, meshes, comments, positions);
     file.flush();
     if (!file) throw LocatedError(fmt::format("{}: error: writing the mesh failed (disk full?)", out.string()));
   }

@@ -1,15 +1,18 @@
 #pragma once
 // Writing baked meshes: Wavefront OBJ (text: v, vn, f v//vn, one "o" per mesh,
 // and with textures vt, f v/vt/vn and a material library)
-// or PLY (binary little-endian: float x y z nx ny nz, uint triangle lists, all
-// meshes merged). When any mesh has file colours, every vertex carries one
+// or PLY (binary little-endian: x y z as float, or as double where float would
+// round them by more than a small part of the tolerance; float nx ny nz, uint
+// triangle lists, all meshes merged). When any mesh has file colours, every vertex carries one
 // (OBJ: "v x y z r g b", as MeshLab and Blender read it; PLY: uchar red green
 // blue). Hand-written rather than assimp's exporter: both are a few lines,
 // and we control precision, names and atomicity.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/tolerance.h"
 #include "mesh/triangle_mesh.h"
 #include "render/material.h"
 
@@ -37,7 +40,19 @@ std::vector<std::filesystem::path> texture_files_for(const std::filesystem::path
 // Whether any of the meshes shows a texture.
 bool has_textures(const std::vector<NamedMesh>& meshes);
 
+// How closely the file must hold the positions: the bake's tolerance, at each
+// vertex's distance from the eye (as BakeSettings evaluates it).
+struct PositionTolerance {
+  Tolerance tolerance;
+  Vec3 eye{};
+};
+
 // `comments` go in the header, one line each (OBJ "#", PLY "comment").
+// OBJ positions are written with the fewest digits that read back as the same
+// double. PLY positions are float unless rounding some vertex to float would
+// move it by more than 1/16 of `positions`' tolerance there (a mesh far from
+// the origin: at x = 1e6 floats are 0.0625 apart); then every position of the
+// file is double. Without `positions` (a mesh not baked), float.
 // OBJ with textured meshes: "vt" per vertex, the textured faces under a
 // material per texture, and the texture_files_for() written beside it
 // (8-bit sRGB PNG, or float EXR; a mirrored axis written twice over, the
@@ -46,6 +61,7 @@ bool has_textures(const std::vector<NamedMesh>& meshes);
 // write (missing folder, full disk) throws std::runtime_error, leaves no file
 // behind and leaves an existing `out` untouched.
 void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::filesystem::path& out,
-                             const std::vector<std::string>& comments);
+                             const std::vector<std::string>& comments,
+                             const std::optional<PositionTolerance>& positions = std::nullopt);
 
 }  // namespace deflect
