@@ -226,6 +226,31 @@ TEST_F(MeshCli, BakedPositionsFarFromTheOriginKeepTheirDigits) {
   }
 }
 
+// A PLY header is ASCII: the scene's and the command line's other characters
+// are written as JSON's \uXXXX (a pair past U+FFFF), a byte that is no UTF-8
+// as '?'. The OBJ keeps them as UTF-8, made valid.
+TEST_F(MeshCli, BakedHeadersAreAsciiInPlyAndUtf8InObj) {
+  fs::create_directories(dir_ / "dir \xc3\xa9\xf0\x9f\x98\x80");
+  fs::copy_file(dir_ / "ball.obj", dir_ / "dir \xc3\xa9\xf0\x9f\x98\x80" / "my mesh.obj");
+  // The scene's own name is Latin-1: no UTF-8.
+  write("s\xe9.json", R"({"objects": [{"type": "mesh", "file": "dir \u00e9\ud83d\ude00/my mesh.obj"}]})");
+  ASSERT_EQ(run("bake 's\xe9.json' -o out.ply -q").code, 0);
+  ASSERT_EQ(run("bake 's\xe9.json' -o out.obj -q").code, 0);
+  std::ifstream ply_in(dir_ / "out.ply", std::ios::binary);
+  const std::string ply((std::istreambuf_iterator<char>(ply_in)), {});
+  const std::string header = ply.substr(0, ply.find("end_header\n"));
+  ASSERT_NE(header.size(), ply.size());
+  EXPECT_TRUE(std::all_of(header.begin(), header.end(), [](char c) { return c >= ' ' ? c < 0x7f : c == '\n'; }))
+      << header;
+  EXPECT_NE(header.find("\"dir \\u00e9\\ud83d\\ude00/my mesh.obj\""), std::string::npos) << header;
+  EXPECT_NE(header.find("comment deflect:command deflect bake 's?.json'\n"), std::string::npos) << header;
+  std::ifstream obj_in(dir_ / "out.obj", std::ios::binary);
+  const std::string obj((std::istreambuf_iterator<char>(obj_in)), {});
+  EXPECT_NE(obj.find("\"dir \xc3\xa9\xf0\x9f\x98\x80/my mesh.obj\""), std::string::npos);
+  EXPECT_NE(obj.find("# deflect:command deflect bake 's?.json'\n"), std::string::npos);
+  EXPECT_EQ(obj.find('\xe9'), std::string::npos) << "a byte that is no UTF-8";
+}
+
 TEST_F(MeshCli, OutputsNeverReplaceTheFilesTheSceneReads) {
   // The mesh itself as the bake's output, by two names, and a texture as the render's.
   write("scene.json", kScene);

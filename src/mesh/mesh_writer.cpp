@@ -10,8 +10,10 @@
 #include <fstream>
 #include <memory>
 #include <stdexcept>
+#include <string_view>
 
 #include "core/located_error.h"
+#include "core/utf8.h"
 #include "image/exr_io.h"
 #include "image/image.h"
 #include "image/png_io.h"
@@ -26,6 +28,34 @@ std::string single_line(std::string s) {
   for (char& c : s)
     if (c == '\n' || c == '\r') c = ' ';
   return s;
+}
+
+// A PLY header is ASCII, but the comments carry the scene and the command
+// line, whose paths may not be ('dir \xc3\xa9/my mesh.obj' went into the header
+// as UTF-8). Each character outside printable ASCII becomes JSON's \uXXXX
+// (a UTF-16 pair above U+FFFF), so the deflect:scene comment is still the
+// same JSON; a byte that is no UTF-8 becomes '?'.
+std::string ascii_line(std::string_view text) {
+  const std::string valid = valid_utf8(single_line(std::string(text)));
+  std::string out;
+  out.reserve(valid.size());
+  for (std::size_t k = 0; k < valid.size();) {
+    const auto b = static_cast<unsigned char>(valid[k]);
+    if (b >= 0x20 && b < 0x7f) {
+      out += valid[k++];
+      continue;
+    }
+    // valid_utf8 leaves whole sequences only: a lead byte and its continuations.
+    const int extra = b < 0x80 ? 0 : b < 0xe0 ? 1 : b < 0xf0 ? 2 : 3;
+    std::uint32_t code = extra == 0 ? b : b & (0x3fu >> extra);
+    for (int i = 1; i <= extra; ++i) code = (code << 6) | (static_cast<unsigned char>(valid[k + i]) & 0x3fu);
+    k += static_cast<std::size_t>(extra) + 1;
+    if (code >= 0x10000)
+      out += fmt::format("\\u{:04x}\\u{:04x}", 0xd800 + ((code - 0x10000) >> 10), 0xdc00 + ((code - 0x10000) & 0x3ff));
+    else
+      out += fmt::format("\\u{:04x}", code);
+  }
+  return out;
 }
 
 // Vertex i's colour in [0, 1]: its material's, as the file gave it, or the object's.
@@ -75,7 +105,10 @@ bool has_plain_faces(const NamedMesh& m, const std::vector<const Texture*>& text
 // first, then those on each texture.
 void write_obj(std::ofstream& out, const std::vector<NamedMesh>& meshes, const std::vector<std::string>& comments,
                const std::vector<const Texture*>& textures, const std::string& material_library) {
-  for (const std::string& comment : comments) out << "# " << single_line(comment) << "\n";
+  // OBJ declares no encoding; Blender and assimp read it as UTF-8 (and their
+  // object names so), so comments stay UTF-8, made valid: a stray byte from a
+  // Latin-1 file name stopped strict UTF-8 readers at the first line.
+  for (const std::string& comment : comments) out << "# " << valid_utf8(single_line(comment)) << "\n";
   if (!textures.empty()) out << "mtllib " << material_library << "\n";
   const bool colors = any_colors(meshes);
   std::size_t base = 1;  // OBJ indices are 1-based and global across objects
@@ -191,7 +224,7 @@ void write_ply(std::ofstream& out, const std::vector<NamedMesh>& meshes, const s
   const bool doubles = needs_double_positions(meshes, positions);
   if (vertices > UINT32_MAX) throw std::runtime_error("too many vertices for a PLY file");
   out << "ply\nformat binary_little_endian 1.0\n";
-  for (const std::string& comment : comments) out << "comment " << single_line(comment) << "\n";
+  for (const std::string& comment : comments) out << "comment " << ascii_line(comment) << "\n";
   out << "element vertex " << vertices << "\n"
       << (doubles ? "property double x\nproperty double y\nproperty double z\n"
                   : "property float x\nproperty float y\nproperty float z\n")

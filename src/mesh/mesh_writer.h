@@ -47,7 +47,9 @@ struct PositionTolerance {
   Vec3 eye{};
 };
 
-// `comments` go in the header, one line each (OBJ "#", PLY "comment").
+// `comments` go in the header, one line each (OBJ "#", PLY "comment"): in a
+// PLY as ASCII (other characters as JSON's \uXXXX), in an OBJ as UTF-8; a
+// byte that is no UTF-8 as '?' in both.
 // OBJ positions are written with the fewest digits that read back as the same
 // double. PLY positions are float unless rounding some vertex to float would
 // move it by more than 1/16 of `positions`' tolerance there (a mesh far from
