@@ -122,7 +122,17 @@ TEST_F(MeshCli, BadUsageExitsTwoAndWritesNothing) {
   EXPECT_EQ(run("bake scene.json").code, 2);                                // no -o
   EXPECT_EQ(run("bake scene.json -o out.stl").code, 2);                     // not a bake format
   EXPECT_EQ(run("bake scene.json -o out.obj --max-triangles 0").code, 2);  // no budget
+  // The budget's range is 1 to 2^53, said as such ("greater than 0" was said of
+  // 2^63 - 1), and 2^53 + 1, which a double rounds to 2^53, is outside it.
+  for (const std::string big : {"9223372036854775807", "9007199254740993", "9.007199254740993e15"}) {
+    const Result r = run("bake scene.json -o out.obj --max-triangles " + big);
+    EXPECT_EQ(r.code, 2) << big;
+    EXPECT_NE(r.err.find("--max-triangles: must be from 1 to 9007199254740992 (2^53), got " + big), std::string::npos)
+        << r.err;
+  }
   EXPECT_EQ(files(), (std::vector<std::string>{"ball.obj", "scene.json"}));
+  EXPECT_EQ(run("bake scene.json -o out.obj -q --max-triangles 9007199254740992").code, 0);
+  EXPECT_EQ(run("bake scene.json -o out.obj -q --max-triangles 9.007199254740992e15").code, 0);
 }
 
 // The vertices of an OBJ ("v x y z ...") or of a binary little-endian PLY,

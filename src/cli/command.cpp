@@ -4,6 +4,8 @@
 
 #include <new>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -161,17 +163,64 @@ std::optional<double> decimal(const std::string& text) {
   return v;
 }
 
-// A validator for an integer option from lo to hi. It rewrites the text as
-// plain decimal before CLI11 converts it: CLI11 reads "010" as octal (8) and
-// refuses "1e3"; here they are 10 and 1000, and "1.5" is no whole number.
+// The exact value of a decimal text ([+-]digits[.digits][e[+-]digits]) that
+// is a whole number; std::nullopt for other texts (a fraction, "inf", hex),
+// and +-kHuge for whole numbers of 10^18 or more. strtod alone rounds: past
+// 2^53, "9007199254740993" read as 2^53 and passed a check against 2^53.
+constexpr long long kHuge = 1'000'000'000'000'000'000LL;
+std::optional<long long> exact_whole(std::string_view text) {
+  std::size_t k = 0;
+  while (k < text.size() && std::isspace(static_cast<unsigned char>(text[k]))) ++k;  // as strtod skips it
+  const bool negative = k < text.size() && text[k] == '-';
+  if (k < text.size() && (text[k] == '-' || text[k] == '+')) ++k;
+  std::string digits;  // the mantissa's digits, without the point
+  long long exponent = 0;  // the value is digits * 10^exponent
+  bool any = false, point = false;
+  for (; k < text.size(); ++k) {
+    const char c = text[k];
+    if (c == '.' && !point) point = true;
+    else if (c >= '0' && c <= '9') {
+      any = true;
+      if (!digits.empty() || c != '0') digits += c;  // leading zeros say nothing
+      if (point) --exponent;
+    } else break;
+  }
+  if (!any) return std::nullopt;
+  if (k < text.size() && (text[k] == 'e' || text[k] == 'E')) {
+    ++k;
+    const bool down = k < text.size() && text[k] == '-';
+    if (k < text.size() && (text[k] == '-' || text[k] == '+')) ++k;
+    if (k == text.size()) return std::nullopt;
+    long long e = 0;
+    for (; k < text.size() && text[k] >= '0' && text[k] <= '9'; ++k) e = std::min(e * 10 + (text[k] - '0'), 1'000'000LL);
+    exponent += down ? -e : e;
+  }
+  if (k != text.size()) return std::nullopt;
+  while (!digits.empty() && digits.back() == '0') digits.pop_back(), ++exponent;
+  if (digits.empty()) return 0;
+  if (exponent < 0) return std::nullopt;  // its last digit is a fraction's
+  if (static_cast<long long>(digits.size()) + exponent > 18) return negative ? -kHuge : kHuge;
+  long long v = 0;  // below 10^18: no overflow
+  for (const char c : digits) v = v * 10 + (c - '0');
+  for (long long e = 0; e < exponent; ++e) v *= 10;
+  return negative ? -v : v;
+}
+
+// A validator for an integer option from lo to hi (|lo|, |hi| < 10^18). It
+// rewrites the text as plain decimal before CLI11 converts it: CLI11 reads
+// "010" as octal (8) and refuses "1e3"; here they are 10 and 1000, and "1.5"
+// is no whole number.
 CLI::Validator whole_number(long long lo, long long hi, std::string wanted, std::string name) {
   return CLI::Validator(
       [lo, hi, wanted](std::string& text) -> std::string {
         const std::optional<double> v = decimal(text);
         if (!v || std::isnan(*v)) return "'" + text + "' is not a number";
-        if (!(*v >= static_cast<double>(lo) && *v <= static_cast<double>(hi))) return "must be " + wanted + ", got " + text;
-        if (*v != std::floor(*v)) return "must be a whole number, got " + text;
-        text = std::to_string(static_cast<long long>(*v));
+        const std::optional<long long> whole = exact_whole(text);
+        const bool in_range = whole ? *whole >= lo && *whole <= hi
+                                    : *v >= static_cast<double>(lo) && *v <= static_cast<double>(hi);
+        if (!in_range) return "must be " + wanted + ", got " + text;
+        if (!whole) return "must be a whole number, got " + text;
+        text = std::to_string(*whole);
         return {};
       },
       std::move(name));
@@ -180,7 +229,9 @@ CLI::Validator whole_number(long long lo, long long hi, std::string wanted, std:
 }  // namespace
 
 const CLI::Validator& positive_whole_number() {
-  static const CLI::Validator check = whole_number(1, 1LL << 53, "greater than 0", "POSITIVE");
+  // 2^53: every count up to it is exact as a double, as the scene's numbers are.
+  static const CLI::Validator check =
+      whole_number(1, 1LL << 53, fmt::format("from 1 to {} (2^53)", 1LL << 53), "POSITIVE");
   return check;
 }
 
