@@ -257,6 +257,87 @@ TEST(MeshBake, SmallFieldInsideOneBigTriangleIsFound) {
   EXPECT_LT(s.output_triangles, 20'000);  // refined near the field only
 }
 
+// A flat grid y = 0 over [-2, 2]^2 of 8 x 8 squares (128 triangles), facing
+// up, each square cut from (x + 1, z) to (x, z + 1), as the audit's grid8.obj.
+TriangleMesh flat_grid() {
+  TriangleMesh grid;
+  for (int j = 0; j <= 8; ++j)
+    for (int i = 0; i <= 8; ++i) grid.positions.push_back({{-2 + i / 2.0, 0, -2 + j / 2.0}});
+  grid.normals.assign(grid.positions.size(), Vec3{{0, 1, 0}});
+  for (std::uint32_t j = 0; j < 8; ++j)
+    for (std::uint32_t i = 0; i < 8; ++i) {
+      const std::uint32_t a = j * 9 + i, b = a + 1, c = a + 9, d = c + 1;  // (x, z), (x + 1, z), (x, z + 1), (x + 1, z + 1)
+      grid.triangles.push_back({a, c, b});
+      grid.triangles.push_back({b, c, d});
+    }
+  return grid;
+}
+
+// For fields whose gravity is vertical, T^-1 maps each vertical line to
+// itself, so T^-1 of the plane y = 0 is the height field y = h(x, z) found
+// here on its own: each field's inverse by bisection on the line (T is
+// increasing along it below the foldover bound), the last field first.
+double true_height(const std::vector<Deflector>& fields, double x, double z) {
+  double y = 0;
+  for (std::size_t k = fields.size(); k-- > 0;) {
+    const Deflector& d = fields[k];
+    const auto forward = [&](double h) {
+      const double r2 = (x - d.center[0]) * (x - d.center[0]) + (h - d.center[1]) * (h - d.center[1]) +
+                        (z - d.center[2]) * (z - d.center[2]);
+      const double w = 1 - r2 / (d.radius * d.radius);
+      return h + (w > 0 ? d.gravity[1] * w * w : 0.0);
+    };
+    double lo = y - std::abs(d.gravity[1]) - 1e-9, hi = y + std::abs(d.gravity[1]) + 1e-9;
+    for (int it = 0; it < 60; ++it) (forward((lo + hi) / 2) < y ? lo : hi) = (lo + hi) / 2;
+    y = (lo + hi) / 2;
+  }
+  return y;
+}
+
+// The largest vertical distance between the baked surface and T^-1 of the
+// plane, over a lattice of points of every baked triangle 0.02 apart or
+// closer (a third of the small field's radius below: a few random points per
+// triangle missed its bump).
+double worst_height_error(const TriangleMesh& baked, const std::vector<Deflector>& fields) {
+  double worst = 0;
+  for (const auto& t : baked.triangles) {
+    const Vec3 &a = baked.positions[t[0]], &b = baked.positions[t[1]], &c = baked.positions[t[2]];
+    const int n = static_cast<int>(std::ceil(std::max({length(b - a), length(c - b), length(a - c)}) / 0.02));
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j) {
+        const Vec3 p = a + (b - a) * (static_cast<double>(i) / n) + (c - a) * (static_cast<double>(j) / n);
+        worst = std::max(worst, std::abs(p[1] - true_height(fields, p[0], p[2])));
+      }
+  }
+  return worst;
+}
+
+// A small field that never touches the undeformed plane but sits on the
+// surface a later, big field lifts it to (the audit's s3g scene: 1.86 times
+// the tolerance off, nothing refined): it is found, through one later field
+// or a chain of two that lift the plane a little each.
+TEST(MeshBake, AFieldMetOnlyThroughLaterFieldsIsFound) {
+  const double tol = 0.01;
+  const Deflector small{{{0.3, 0.0935, 0.2}}, {{0, 0.035, 0}}, 0.06};
+  const std::vector<Deflector> one{small, Deflector{{{0, 0, 0}}, {{0, -0.1, 0}}, 2}};
+  // Two fields lifting by about 0.047 each: neither alone brings the plane within 0.06 of the small field.
+  std::vector<Deflector> two{small, Deflector{{{0, 0, 0}}, {{0, -0.05, 0}}, 2},
+                             Deflector{{{0.2, 0, 0.1}}, {{0, -0.05, 0}}, 2.2}};
+  two[0].center[1] = true_height({two[1], two[2]}, 0.3, 0.2);
+  ASSERT_GT(two[0].center[1], small.radius);
+  for (const auto& fields : {one, two}) {
+    SCOPED_TRACE(fields.size());
+    ASSERT_GT(std::abs(true_height(fields, 0.3, 0.2) - true_height({fields.begin() + 1, fields.end()}, 0.3, 0.2)),
+              2 * tol)
+        << "the small field makes a bump beyond the tolerance";
+    BakeStats s;
+    const TriangleMesh baked = bake_mesh(flat_grid(), DeflectorField(fields), {{tol, 0}, {}, 1'000'000}, &s);
+    EXPECT_FALSE(s.budget_reached);
+    EXPECT_LE(worst_height_error(baked, fields), tol);
+    EXPECT_LT(s.output_triangles, 10'000u);  // refined near the small field, not all over the big one
+  }
+}
+
 TEST(MeshBake, BudgetIsHonouredAndTheResultStaysCrackFree) {
   const TriangleMesh sphere = icosphere({}, 1.0, 2);
   const DeflectorField field(bumps());

@@ -29,12 +29,62 @@ double segment_distance(const Vec3& c, const Vec3& a, const Vec3& b) {
 
 }  // namespace
 
+DeformationError::DeformationError(const DeflectorField& field, const BakeSettings& settings)
+    : field_(field), settings_(settings) {
+  const std::vector<Deflector>& d = field_.deflectors();
+  const auto n = static_cast<std::uint32_t>(d.size());
+  // D_i = max over later fields j meeting field i of |G_j| + D_j, from the
+  // last field down; and the groups of overlapping fields (union-find).
+  carried_.assign(n, 0.0);
+  group_.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) group_[i] = i;
+  const auto root = [&](std::uint32_t i) {
+    while (group_[i] != i) i = group_[i] = group_[group_[i]];
+    return i;
+  };
+  for (std::uint32_t i = n; i-- > 0;)
+    for (const std::uint32_t j : field_.later_overlaps(i)) {
+      carried_[i] = std::max(carried_[i], length(d[j].gravity) + carried_[j]);
+      const std::uint32_t a = root(i), b = root(j);
+      if (a != b) group_[std::max(a, b)] = std::min(a, b);
+    }
+  for (std::uint32_t i = 0; i < n; ++i) group_[i] = root(i);
+  std::vector<BallBVH<3>::Ball> balls;
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (carried_[i] > 0) {
+      balls.push_back({d[i].center, d[i].radius + carried_[i]});
+      reach_field_.push_back(i);
+    }
+  reach_ = BallBVH<3>(std::move(balls));
+}
+
 template <typename Distance>
 double DeformationError::smallest_field_near(const Vec3& lo, const Vec3& hi, const Distance& distance_to) const {
+  const std::vector<Deflector>& fields = field_.deflectors();
+  // The fields that meet the piece itself. Only they can move its points
+  // first: a piece they all miss is never moved.
+  thread_local std::vector<std::uint32_t> direct;
+  direct.clear();
   double r = kInf;
   field_.bvh().for_each_overlapping_box(lo, hi, [&](std::uint32_t i) {
-    const Deflector& d = field_.deflectors()[i];
-    if (distance_to(d.center) < d.radius) r = std::min(r, d.radius);
+    const Deflector& d = fields[i];
+    if (distance_to(d.center) < d.radius) r = std::min(r, d.radius), direct.push_back(i);
+  });
+  if (direct.empty() || reach_field_.empty()) return r;
+  // Then the fields later ones can carry its points into. Each counts with its
+  // own radius, as a field meeting the piece does: the samples are spaced by
+  // the field's size where it acts.
+  reach_.for_each_overlapping_box(lo, hi, [&](std::uint32_t k) {
+    const std::uint32_t i = reach_field_[k];
+    const Deflector& d = fields[i];
+    if (d.radius >= r) return;  // a larger field changes nothing
+    const double reach = d.radius + carried_[i];
+    if (!(distance_to(d.center) < reach)) return;
+    for (const std::uint32_t j : direct)
+      if (j > i && group_[j] == group_[i] && length(fields[j].center - d.center) < fields[j].radius + reach) {
+        r = d.radius;
+        return;
+      }
   });
   return r;
 }
