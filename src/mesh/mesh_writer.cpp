@@ -10,8 +10,10 @@
 #include <fstream>
 #include <memory>
 #include <stdexcept>
+#include <string_view>
 
 #include "core/located_error.h"
+#include "core/utf8.h"
 #include "image/exr_io.h"
 #include "image/image.h"
 #include "image/png_io.h"
@@ -26,6 +28,34 @@ std::string single_line(std::string s) {
   for (char& c : s)
     if (c == '\n' || c == '\r') c = ' ';
   return s;
+}
+
+// A PLY header is ASCII, but the comments carry the scene and the command
+// line, whose paths may not be ('dir \xc3\xa9/my mesh.obj' went into the header
+// as UTF-8). Each character outside printable ASCII becomes JSON's \uXXXX
+// (a UTF-16 pair above U+FFFF), so the deflect:scene comment is still the
+// same JSON; a byte that is no UTF-8 becomes '?'.
+std::string ascii_line(std::string_view text) {
+  const std::string valid = valid_utf8(single_line(std::string(text)));
+  std::string out;
+  out.reserve(valid.size());
+  for (std::size_t k = 0; k < valid.size();) {
+    const auto b = static_cast<unsigned char>(valid[k]);
+    if (b >= 0x20 && b < 0x7f) {
+      out += valid[k++];
+      continue;
+    }
+    // valid_utf8 leaves whole sequences only: a lead byte and its continuations.
+    const int extra = b < 0x80 ? 0 : b < 0xe0 ? 1 : b < 0xf0 ? 2 : 3;
+    std::uint32_t code = extra == 0 ? b : b & (0x3fu >> extra);
+    for (int i = 1; i <= extra; ++i) code = (code << 6) | (static_cast<unsigned char>(valid[k + i]) & 0x3fu);
+    k += static_cast<std::size_t>(extra) + 1;
+    if (code >= 0x10000)
+      out += fmt::format("\\u{:04x}\\u{:04x}", 0xd800 + ((code - 0x10000) >> 10), 0xdc00 + ((code - 0x10000) & 0x3ff));
+    else
+      out += fmt::format("\\u{:04x}", code);
+  }
+  return out;
 }
 
 // Vertex i's colour in [0, 1]: its material's, as the file gave it, or the object's.
@@ -75,17 +105,22 @@ bool has_plain_faces(const NamedMesh& m, const std::vector<const Texture*>& text
 // first, then those on each texture.
 void write_obj(std::ofstream& out, const std::vector<NamedMesh>& meshes, const std::vector<std::string>& comments,
                const std::vector<const Texture*>& textures, const std::string& material_library) {
-  for (const std::string& comment : comments) out << "# " << single_line(comment) << "\n";
+  // OBJ declares no encoding; Blender and assimp read it as UTF-8 (and their
+  // object names so), so comments stay UTF-8, made valid: a stray byte from a
+  // Latin-1 file name stopped strict UTF-8 readers at the first line.
+  for (const std::string& comment : comments) out << "# " << valid_utf8(single_line(comment)) << "\n";
   if (!textures.empty()) out << "mtllib " << material_library << "\n";
   const bool colors = any_colors(meshes);
   std::size_t base = 1;  // OBJ indices are 1-based and global across objects
   for (std::size_t index = 0; index < meshes.size(); ++index) {
     const NamedMesh& m = meshes[index];
     out << "o " << single_line(m.name) << "\n";
-    // %.9g keeps every float bit; the mesh was float in its file to begin with.
+    // The shortest text that reads back as the same double: baked positions
+    // are T^-1 in double, and far from the origin a float's 9 digits are too
+    // few (at x = 1e6, %.9g rounded to 0.005, beyond a tolerance of 0.004).
     for (std::size_t i = 0; i < m.mesh.positions.size(); ++i) {
       const Vec3& p = m.mesh.positions[i];
-      out << fmt::format("v {:.9g} {:.9g} {:.9g}", p[0], p[1], p[2]);
+      out << fmt::format("v {} {} {}", p[0], p[1], p[2]);
       if (colors) {
         // A textured vertex without a colour of its own shows its texture as it is.
         const bool textured = m.mesh.has_textures() && TriangleMesh::is_color(m.mesh.texcoords[i]);
@@ -168,21 +203,40 @@ void put_le(std::ofstream& out, T value) {
   out.write(reinterpret_cast<const char*>(bytes), sizeof(T));
 }
 
-void write_ply(std::ofstream& out, const std::vector<NamedMesh>& meshes, const std::vector<std::string>& comments) {
+// Whether float would round some position by more than 1/16 of the tolerance
+// there. Most files stay float (half the bytes, and what PLY readers expect
+// most); a mesh far from the origin, where floats are coarse, gets double.
+bool needs_double_positions(const std::vector<NamedMesh>& meshes, const std::optional<PositionTolerance>& positions) {
+  if (!positions) return false;
+  for (const NamedMesh& m : meshes)
+    for (const Vec3& p : m.mesh.positions) {
+      const Vec3 rounded{{static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])}};
+      if (length(rounded - p) > positions->tolerance.at(length(p - positions->eye)) / 16) return true;
+    }
+  return false;
+}
+
+void write_ply(std::ofstream& out, const std::vector<NamedMesh>& meshes, const std::vector<std::string>& comments,
+               const std::optional<PositionTolerance>& positions) {
   std::size_t vertices = 0, faces = 0;
   for (const NamedMesh& m : meshes) vertices += m.mesh.positions.size(), faces += m.mesh.triangles.size();
   const bool colors = any_colors(meshes);
+  const bool doubles = needs_double_positions(meshes, positions);
   if (vertices > UINT32_MAX) throw std::runtime_error("too many vertices for a PLY file");
   out << "ply\nformat binary_little_endian 1.0\n";
-  for (const std::string& comment : comments) out << "comment " << single_line(comment) << "\n";
+  for (const std::string& comment : comments) out << "comment " << ascii_line(comment) << "\n";
   out << "element vertex " << vertices << "\n"
-      << "property float x\nproperty float y\nproperty float z\n"
+      << (doubles ? "property double x\nproperty double y\nproperty double z\n"
+                  : "property float x\nproperty float y\nproperty float z\n")
       << "property float nx\nproperty float ny\nproperty float nz\n"
       << (colors ? "property uchar red\nproperty uchar green\nproperty uchar blue\n" : "")
       << "element face " << faces << "\nproperty list uchar uint vertex_indices\nend_header\n";
   for (const NamedMesh& m : meshes)
     for (std::size_t i = 0; i < m.mesh.positions.size(); ++i) {
-      for (int k = 0; k < 3; ++k) put_le(out, static_cast<float>(m.mesh.positions[i][k]));
+      for (int k = 0; k < 3; ++k) {
+        if (doubles) put_le(out, m.mesh.positions[i][k]);
+        else put_le(out, static_cast<float>(m.mesh.positions[i][k]));
+      }
       for (int k = 0; k < 3; ++k) put_le(out, static_cast<float>(m.mesh.normals[i][k]));
       if (!colors) continue;
       const Vec3 c = vertex_color(m, i);
@@ -228,7 +282,8 @@ std::vector<std::filesystem::path> texture_files_for(const std::filesystem::path
 bool has_textures(const std::vector<NamedMesh>& meshes) { return !textures_of(meshes).empty(); }
 
 void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::filesystem::path& out,
-                             const std::vector<std::string>& comments) {
+                             const std::vector<std::string>& comments,
+                             const std::optional<PositionTolerance>& positions) {
   const MeshFormat format = mesh_format_for(out);
   const std::filesystem::path folder = out.parent_path().empty() ? "." : out.parent_path();
   std::error_code ec;
@@ -275,7 +330,7 @@ void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::fi
     std::ofstream file(temp.path(), std::ios::binary | std::ios::trunc);
     if (!file) throw LocatedError(fmt::format("{}: error: cannot create '{}'", out.string(), temp.path().string()));
     if (format == MeshFormat::Obj) write_obj(file, meshes, comments, textures, sidecars.empty() ? "" : sidecars[0].filename().string());
-    else write_ply(file, meshes, comments);
+    else write_ply(file, meshes, comments, positions);
     file.flush();
     if (!file) throw LocatedError(fmt::format("{}: error: writing the mesh failed (disk full?)", out.string()));
   }
