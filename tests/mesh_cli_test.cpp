@@ -79,11 +79,16 @@ TEST_F(MeshCli, BakedObjectsAreNamedByTheirPlaceInTheFile) {
   write("scene.json", R"({"objects": [
       {"type": "volume", "file": "ones.raw", "raw": {"dimensions": [3, 3, 3], "type": "uint8"}},
       {"type": "sphere", "center": [3, 0, 0], "radius": 0.5}, {"type": "mesh", "file": "ball.obj"}]})");
-  ASSERT_EQ(run("bake scene.json -o baked.obj -q").code, 0);
+  const auto baked = run("bake scene.json -o baked.obj -q");
+  ASSERT_EQ(baked.code, 0);
   std::ifstream in(dir_ / "baked.obj");
   const std::string text((std::istreambuf_iterator<char>(in)), {});
   EXPECT_NE(text.find("\no object_2\n"), std::string::npos);
   EXPECT_EQ(text.find("\no object_1\n"), std::string::npos);
+  // What is not a mesh is not in the file, and the run says so (even with -q: it is a warning).
+  EXPECT_NE(baked.err.find("deflect: warning: bake writes meshes only; an object (/objects/1) and a volume left out"),
+            std::string::npos)
+      << baked.err;
 }
 
 TEST_F(MeshCli, BakesObjAndPlyThatLoadBack) {

@@ -1,6 +1,7 @@
 // deflect bake SCENE -o OUT.(obj|ply): each mesh as it appears in the deformed
 // space (T_all^-1 of it), refined to the scene's tolerance, written atomically.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <chrono>
@@ -10,6 +11,7 @@
 
 #include "cli/command.h"
 #include "mesh/bake_scene.h"
+#include "mesh/mesh_shape.h"
 #include "mesh/mesh_writer.h"
 #include "scene/json/input_error.h"
 #include "scene/scene_loader.h"
@@ -55,6 +57,17 @@ int run_bake(const BakeArgs& args, const std::string& command_line) {
     if (mesh_format_for(output) == MeshFormat::Ply && has_textures(meshes))
       std::cerr << "deflect: warning: PLY holds no textures (write .obj to keep them); textured surfaces show "
                    "their materials' colours in the baked file\n";
+    // Only meshes have triangles to write; what else the scene holds is not in the file.
+    std::vector<std::string> others, left_out;
+    for (const SceneObject& o : loaded.scene.objects)
+      if (!dynamic_cast<const MeshShape*>(o.shape.get())) others.push_back(fmt::format("/objects/{}", o.index));
+    if (!others.empty())
+      left_out.push_back(fmt::format("{} ({})", others.size() == 1 ? "an object" : fmt::format("{} objects", others.size()),
+                                     fmt::join(others, ", ")));
+    if (const std::size_t n = loaded.scene.volumes.size(); n > 0)
+      left_out.push_back(n == 1 ? "a volume" : fmt::format("{} volumes", n));
+    if (!left_out.empty())
+      std::cerr << fmt::format("deflect: warning: bake writes meshes only; {} left out\n", fmt::join(left_out, " and "));
     if (stats.budget_reached)
       std::cerr << fmt::format(
           "deflect: warning: refinement stopped at the budget of {} triangles (--max-triangles); the baked "
