@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "geometry/box.h"
 #include "render/renderer.h"
+#include "volume/volume_integrator.h"
 
 namespace deflect {
 namespace {
@@ -140,6 +142,71 @@ TEST(VolumeComposite, IsoSurfaceJustInFrontOfASurfaceShows) {
       EXPECT_FLOAT_EQ(centre[3], 1.0f);
       for (int c = 0; c < 3; ++c) EXPECT_NEAR(centre[c], expected[c], 1e-5) << c;
     }
+  }
+}
+
+
+// The first crossing of the iso-value is found wherever it lies inside the
+// box: also in the part of a step between the box's entry and the first
+// sample, and between the last sample and the exit. Values fall linearly
+// with z, v = 8 - z over z in [0, 8], so the iso-surface is the plane
+// z = 8 - iso, and trilinear interpolation of a linear ramp is exact. It
+// must be hit at that depth for every phase of the lattice against the faces
+// (the camera's distance), a fraction of a step inside either face, from
+// outside the box and from an eye inside it, and in both directions along z.
+// (With the first sample's side taken as the start, and nothing searched past
+// the last sample, these showed or not by the camera's distance alone.)
+TEST(VolumeComposite, IsoCrossingsWithinAStepOfTheBoxFacesShow) {
+  const int n = 4, nz = 9;
+  std::vector<float> ramp(static_cast<std::size_t>(n * n * nz));
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) ramp[static_cast<std::size_t>((k * n + j) * n + i)] = static_cast<float>(8 - k);
+  Affine3 a;
+  a.offset = {{-1.5, -1.5, 0.0}};
+  const auto grid = std::make_shared<const VolumeGrid>(GridSize{n, n, nz}, ramp, a);
+  struct Case {
+    double eye, dir, iso;  // the eye's z, the ray's direction along z, the iso-value
+  };
+  std::vector<Case> cases;
+  for (const double phase : {0.0, 0.1, 0.23, 0.37, 0.5, 0.61, 0.88, 0.97}) {
+    for (const double iso : {0.03, 0.2, 7.8, 7.97}) {
+      cases.push_back({20 + phase, -1, iso});   // from the front face down
+      cases.push_back({-12 - phase, 1, iso});   // from the back face up
+    }
+    cases.push_back({4 + phase, 1, 0.2});     // from inside the region v >= iso out through it
+    cases.push_back({4 + phase, -1, 7.8});    // from inside, into the region v >= iso
+    cases.push_back({7.9 + 0.05 * phase, 1, 0.03});  // eye within a step of the far face
+  }
+  VolumeScratch scratch;
+  for (const double step : {0.5, 1.0}) {
+    for (const Case& c : cases) {
+      SCOPED_TRACE(::testing::Message() << "step " << step << ", eye z " << c.eye << ", direction " << c.dir
+                                        << ", iso " << c.iso);
+      VolumeSettings v;
+      v.mode = VolumeMode::Iso;
+      v.iso_value = c.iso;
+      v.step = step;
+      v.transfer = TransferFunction({{0.0, {{1, 1, 1}}}}, {{0.0, 1.0}});
+      Scene scene;
+      scene.volumes.emplace_back(grid, v);
+      const Ray ray{{{0.1, -0.2, c.eye}}, {{0, 0, c.dir}}};
+      const VolumeLayer layer =
+          integrate_volumes(scene, ray, std::numeric_limits<double>::infinity(), {1e-4, 0}, scratch);
+      ASSERT_EQ(layer.alpha, 1.0);
+      EXPECT_NEAR(ray.at(layer.t_first)[2], 8 - c.iso, 1e-5);
+    }
+  }
+  // A face is no iso-surface: a value beyond all the volume's is never hit.
+  VolumeSettings v;
+  v.mode = VolumeMode::Iso;
+  v.iso_value = 8.5;
+  v.transfer = TransferFunction({{0.0, {{1, 1, 1}}}}, {{0.0, 1.0}});
+  Scene scene;
+  scene.volumes.emplace_back(grid, v);
+  for (const double dir : {-1.0, 1.0}) {
+    const Ray ray{{{0.1, -0.2, 4 - 16 * dir}}, {{0, 0, dir}}};
+    EXPECT_EQ(integrate_volumes(scene, ray, std::numeric_limits<double>::infinity(), {1e-4, 0}, scratch).alpha, 0.0);
   }
 }
 

@@ -11,14 +11,13 @@ double rate_of(const RayLeg& leg) {
   return leg.curved ? (leg.length > 0 ? (leg.t1 - leg.t0) / leg.length : 0.0) : 1.0;
 }
 
-// t at arc length s, the search for its leg starting at legs[j].
+}  // namespace
+
 double t_at_arc_length(const std::vector<RayLeg>& legs, std::size_t j, double s) {
   while (j > 0 && s < legs[j].s0) --j;
   while (j + 1 < legs.size() && s > legs[j].s0 + legs[j].length) ++j;
   return legs[j].t0 + (s - legs[j].s0) * rate_of(legs[j]);
 }
-
-}  // namespace
 
 double ray_length_of_cell(const std::vector<RayLeg>& legs, std::size_t j, double s, double h) {
   return ray_length_of_span(legs, j, s - 0.5 * h, s + 0.5 * h);

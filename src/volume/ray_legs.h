@@ -36,6 +36,9 @@ struct RayLegStats {
 double ray_length_of_cell(const std::vector<RayLeg>& legs, std::size_t j, double s, double h);
 // The sight-ray length of the arc lengths [s_lo, s_hi], the search starting at legs[j].
 double ray_length_of_span(const std::vector<RayLeg>& legs, std::size_t j, double s_lo, double s_hi);
+// The sight-ray parameter t at arc length s, the search for its leg starting
+// at legs[j] (beyond the chain's ends the end legs' rates go on).
+double t_at_arc_length(const std::vector<RayLeg>& legs, std::size_t j, double s);
 
 // The legs of `ray` (unit direction) over [0, t_end). Curved parts are
 // flattened within `tolerance`, at most `max_pieces` chords for the whole ray.

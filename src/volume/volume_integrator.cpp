@@ -230,8 +230,19 @@ VolumeLayer integrate_iso(const Scene& scene, const SceneVolume& volume, const s
     for (int a = 0; a < 3; ++a) p[a] = std::clamp(p[a], 0.0, extent[a]);
     return p;
   };
-  int side = -1;  // unknown; then 0 below the iso-value, 1 at or above
-  double t_prev = 0, t_hit = 0;
+  // The stretch of the ray inside the box (arc length): the volume covers the
+  // box alone, so that is where a crossing can lie, from the entry to the
+  // exit (or a surface ending the ray inside it), not only between samples.
+  const Interval in_box = arc_lengths_in_box({{}, extent}, legs, ray, grid.world_to_index());
+  if (!(in_box.lo < in_box.hi)) return {};
+  const double t_entry = t_at_arc_length(legs, 0, in_box.lo);
+  const double t_exit = t_at_arc_length(legs, legs.size() - 1, in_box.hi);
+  // The side the ray starts on is the value where it enters the box (on its
+  // face, or at the eye inside it), not at the first sample: a crossing
+  // between the two would be skipped. Outside the box there is no volume, so
+  // a face is no iso-surface of its own.
+  int side = grid.sample(index_point(t_entry)) >= iso ? 1 : 0;  // 0 below the iso-value, 1 at or above
+  double t_prev = t_entry, t_hit = 0;
   bool found = false, curved = false;  // curved: whether to carry the gradient through J^T
   // Whether the curve crosses the iso-value between sight-ray parameters lo
   // and hi (samples on different sides: `now` is hi's), not past `limit`; if
@@ -249,7 +260,7 @@ VolumeLayer integrate_iso(const Scene& scene, const SceneVolume& volume, const s
     for (int k = 0; k < 4 && (f_lo >= 0) == (f_hi >= 0); ++k) {
       if ((f_lo >= 0) == (now == 1)) {  // the curve is past the iso-value already at lo
         hi = lo, f_hi = f_lo;
-        lo = std::max(0.0, lo - spacing), f_lo = f(lo);
+        lo = std::max(t_entry, lo - spacing), f_lo = f(lo);  // no volume before the entry
       } else if (hi < limit) {  // not yet at hi
         lo = hi, f_lo = f_hi;
         hi = std::min(hi + spacing, limit), f_hi = f(hi);
@@ -276,25 +287,23 @@ VolumeLayer integrate_iso(const Scene& scene, const SceneVolume& volume, const s
     curved = !scene.field.empty();  // J is the identity outside the fields
     return true;
   };
-  const double t_end = legs.empty() ? 0.0 : legs.back().t1;  // a surface's hit, or infinity
   march_volume(
       volume, volume.region(), legs, ray,
-      [&](std::size_t brick) { return side == 0 ? bricks.max(brick) < iso : side == 1 && bricks.min(brick) >= iso; },
+      [&](std::size_t brick) { return side == 0 ? bricks.max(brick) < iso : bricks.min(brick) >= iso; },
       [&](const MarchSample& s) __attribute__((always_inline)) {
         const int now = grid.sample(s.x, s.y, s.z) >= iso ? 1 : 0;
-        if (side >= 0 && now != side && crossing(t_prev, s.t, now, t_end)) return false;
+        if (now != side && crossing(t_prev, s.t, now, t_exit)) return false;
         side = now;
         t_prev = s.t;
         return true;
       });
-  // A surface inside the volume ends the march: the iso-surface may lie
-  // between the last sample and it, in front of the surface.
-  if (!found && side >= 0 && std::isfinite(t_end) && t_end > t_prev) {
-    const Vec3 p = grid.world_to_index().apply(scene.field.transform(ray.at(t_end)));
-    const bool inside = p[0] >= 0 && p[1] >= 0 && p[2] >= 0 && p[0] <= extent[0] && p[1] <= extent[1] &&
-                        p[2] <= extent[2];
-    const int now = inside && grid.sample(p) >= iso ? 1 : 0;
-    if (inside && now != side) crossing(t_prev, t_end, now, t_end);
+  // The stretch from the last sample to where the ray leaves the box (or
+  // meets a surface inside it, which ends the march) is searched too, against
+  // the value there: an iso-surface within a step of the far face, or just in
+  // front of a surface, shows.
+  if (!found && t_exit > t_prev) {
+    const int now = grid.sample(index_point(t_exit)) >= iso ? 1 : 0;
+    if (now != side) crossing(t_prev, t_exit, now, t_exit);
   }
   VolumeLayer out;
   if (!found) return out;
