@@ -141,9 +141,9 @@ TEST(March, ClampToExtentMatchesTheStandardOne) {
 
 TEST(TransferTable, FollowsASharpRampOverASixteenBitSpan) {
   // Colours over 0..64000, opacity rising from 0 to 0.5 between 1000 and
-  // 1100: the table's nearest entry must follow the ramp, written out here,
-  // to a small part of its height (a 4096-entry table over the span has
-  // 15.6 values an entry, and missed it by up to 0.08).
+  // 1100: the table must follow the ramp, written out here, to a small part
+  // of its height (a 4096-entry table over the span has 15.6 values an
+  // entry, and its nearest entry missed it by up to 0.08).
   const TransferFunction tf({{0.0, {{0, 0, 0}}}, {1000.0, {{0, 0, 0}}}, {1100.0, {{1, 1, 1}}}, {64000.0, {{1, 1, 1}}}},
                             {{0.0, 0.0}, {1000.0, 0.0}, {1100.0, 0.5}, {64000.0, 0.5}});
   const auto ramp = [](double v) { return v <= 1000 ? 0.0 : v >= 1100 ? 1.0 : (v - 1000) / 100; };
@@ -152,14 +152,48 @@ TEST(TransferTable, FollowsASharpRampOverASixteenBitSpan) {
   EXPECT_GT(table.size(), TransferTable::kMinSize);
   EXPECT_LE(table.size(), TransferTable::kMaxSize);
   for (double v = 900; v <= 1200; v += 0.37) {
-    const TransferTable::Entry& e = table.entry(table.index(static_cast<float>(v)));
+    const TransferTable::Entry e = table.entry(table.place(static_cast<float>(v)));
     const double alpha = 1 - std::pow(1 - 0.5 * ramp(v), step);
-    EXPECT_NEAR(e.alpha, alpha, 2e-3) << "at " << v;
-    EXPECT_NEAR(e.r, ramp(v), 4e-3) << "at " << v;
+    EXPECT_NEAR(e.alpha, alpha, 1e-4) << "at " << v;
+    EXPECT_NEAR(e.r, ramp(v), 1e-4) << "at " << v;
   }
-  // The common 8-bit maps keep the small table (and their frames their bits).
+  // The common 8-bit maps keep a small table.
   const TransferFunction mri({{20.0, {{1, 1, 1}}}, {140.0, {{1, 1, 1}}}}, {{22.0, 0.0}, {34.0, 0.2}, {48.0, 0.0}, {120.0, 0.8}});
-  EXPECT_EQ(TransferTable(mri, step).size(), TransferTable::kMinSize);
+  EXPECT_LE(TransferTable(mri, step).size(), 2 * TransferTable::kMinSize);
+}
+
+// A ramp one value wide in a map over a 16-bit range (opacity 0 at 1000, 0.8
+// at 1001): the table, at the most entries it may have, is linear between
+// entries a quarter apart, with 1000 and 1001 on entries, so it follows the
+// ramp written out here up to the curvature of the step correction
+// 1 - (1 - a)^step between entries. Its nearest entry gave opacity 0 for a
+// voxel of 1000.1 (exactly 0.08 a voxel). Points far off with no opacity,
+// which only widen the span, change it little: the 1-wide ramp then spans two
+// entries, not four (nearest entries changed alpha by up to 0.5 so).
+TEST(TransferTable, FollowsARampOneValueWideOverASixteenBitSpan) {
+  const auto opacity = [](double v) { return v <= 1000 ? 0.0 : v >= 1001 ? 0.8 : 0.8 * (v - 1000); };
+  const double step = 0.5;
+  for (const double far : {0.0, -65535.0}) {
+    SCOPED_TRACE(::testing::Message() << "a point at " << far);
+    const TransferFunction tf({{far, {{1, 0, 0}}}, {65535.0, {{1, 0, 0}}}},
+                              {{far, 0.0}, {1000.0, 0.0}, {1001.0, 0.8}, {65535.0, 0.8}});
+    const TransferTable table(tf, step);
+    EXPECT_LE(table.size(), TransferTable::kMaxSize);
+    double worst = 0;
+    for (double v = 998; v <= 1003; v += 0.01) {
+      const double exact = 1 - std::pow(1 - opacity(v), step);
+      const float alpha = table.alpha(table.place(static_cast<float>(v)));
+      worst = std::max(worst, std::abs(alpha - exact));
+      EXPECT_NEAR(table.entry(table.place(static_cast<float>(v))).alpha, alpha, 1e-7);
+    }
+    EXPECT_LT(worst, far == 0 ? 1e-2 : 3e-2);
+    // The auditor's voxel of 1000.1.
+    EXPECT_NEAR(table.alpha(table.place(1000.1f)), 1 - std::pow(1 - 0.08, step), far == 0 ? 2e-3 : 5e-3);
+    // Where the opacity is zero it stays exactly zero (empty space is skipped by that).
+    EXPECT_EQ(table.alpha(table.place(999.999f)), 0.0f);
+    EXPECT_FALSE(table.any_opacity(0.0f, 999.99f));
+    EXPECT_TRUE(table.any_opacity(0.0f, 1000.01f));
+  }
 }
 
 }  // namespace

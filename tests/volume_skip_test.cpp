@@ -82,7 +82,7 @@ TEST(CellMask, ClearCellsHoldOnlyZeroOpacity) {
           if (std::min(static_cast<int>(x), kN - 2) != i || std::min(static_cast<int>(y), kN - 2) != j ||
               std::min(static_cast<int>(z), kN - 2) != k)
             continue;
-          ASSERT_EQ(table.entry(table.index(grid->sample(x, y, z))).alpha, 0.0f) << x << " " << y << " " << z;
+          ASSERT_EQ(table.alpha(table.place(grid->sample(x, y, z))), 0.0f) << x << " " << y << " " << z;
         }
       }
   // The test means something only if both kinds are common.

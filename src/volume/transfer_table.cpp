@@ -23,19 +23,34 @@ TransferTable::TransferTable(const TransferFunction& tf, double step) {
   const double segment = shortest_segment(tf.opacity_points(), shortest_segment(tf.color_points(), hi - lo));
   const double wanted = std::ceil((hi - lo) / segment * kPerSegment);
   // Points spanning past the double range make `wanted` NaN: the small table then.
-  const int size = wanted >= kMaxSize ? kMaxSize : wanted >= kMinSize ? static_cast<int>(wanted) : kMinSize;
-  entries_.assign(static_cast<std::size_t>(size), Entry{});
-  depth_.assign(static_cast<std::size_t>(size), 0.0f);
-  opaque_before_.assign(static_cast<std::size_t>(size) + 1, 0);
-  lo_ = static_cast<float>(lo);
+  int size = wanted >= kMaxSize ? kMaxSize : wanted >= kMinSize ? static_cast<int>(wanted) : kMinSize;
+  double start = lo, spacing = (hi - lo) / (size - 1);
+  // The spacing rounded down to a power of two, entries at its multiples:
+  // points at such values then fall on entries (between them the linear
+  // interpolation is exact, and across one it smooths a kink over a spacing;
+  // a 1-wide ramp over 0..65535 came out 0.08 off at nearest entries). Where
+  // that needs more than kMaxSize entries, twice the power.
+  if (std::isfinite(spacing) && spacing > 0) {
+    for (double p = std::exp2(std::floor(std::log2(spacing))); std::isfinite(p); p *= 2) {
+      const double s = std::floor(lo / p) * p, count = std::ceil((hi - s) / p) + 1;
+      if (count <= kMaxSize) {
+        start = s, spacing = p, size = static_cast<int>(count);
+        break;
+      }
+    }
+  }
+  entries_.assign(static_cast<std::size_t>(size) + 1, Entry{});
+  depth_.assign(static_cast<std::size_t>(size) + 1, 0.0f);
+  opaque_before_.assign(static_cast<std::size_t>(size) + 2, 0);
+  lo_ = static_cast<float>(start);
   last_ = static_cast<float>(size - 1);
-  scale_ = static_cast<float>((size - 1) / (hi - lo));
+  scale_ = static_cast<float>(1.0 / spacing);
   // Capped just below 1 so the optical depth stays finite (27.6 a voxel). A
   // step of half a voxel then still stops all but 1e-6 of the light, as a
   // fully opaque voxel should (1 - 1e-6 let 0.1% through: alpha 0.999).
   constexpr double kMaxAlpha = 1.0 - 1e-12;
-  for (int i = 0; i < size; ++i) {
-    const double v = lo + (hi - lo) * i / (size - 1);
+  for (int i = 0; i <= size; ++i) {
+    const double v = start + spacing * std::min(i, size - 1);  // the extra entry repeats the last
     const Vec3 c = tf.color(v);
     const double a = std::min(tf.opacity(v), kMaxAlpha);
     const double depth = -std::log1p(-a) * step;

@@ -117,7 +117,8 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
     return !skip_empty || mask.visible(x, y, z);
   };
   const auto flush = [&](const SampleBatch& s) {
-    int shown[kSize], entry[kSize];
+    int shown[kSize];
+    TransferTable::Place place[kSize];
     ShadingVolume::Float4 voxel[kSize];  // shaded: value and gradient of the shown samples
     int n = 0;
     if (shaded) {
@@ -127,15 +128,15 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
       // value (the same operations on the same floats, lane by lane).
       for (int q = 0; q < s.count; ++q) {
         const ShadingVolume::Float4 v = shaded->sample(s.x[q], s.y[q], s.z[q]);
-        const int i = table.index(v[0]);
-        shown[n] = q, entry[n] = i, voxel[n] = v;
-        n += table.entry(i).alpha > 0 ? 1 : 0;
+        const TransferTable::Place p = table.place(v[0]);
+        shown[n] = q, place[n] = p, voxel[n] = v;
+        n += table.alpha(p) > 0 ? 1 : 0;
       }
     } else {
       for (int q = 0; q < s.count; ++q) {
-        const int i = table.index(grid.sample(s.x[q], s.y[q], s.z[q]));
-        shown[n] = q, entry[n] = i;
-        n += table.entry(i).alpha > 0 ? 1 : 0;
+        const TransferTable::Place p = table.place(grid.sample(s.x[q], s.y[q], s.z[q]));
+        shown[n] = q, place[n] = p;
+        n += table.alpha(p) > 0 ? 1 : 0;
       }
     }
     // (2) In groups of four: colours and normals gathered into lanes, lit at
@@ -146,7 +147,7 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
       Float4 cr, cg, cb, nx{}, ny{}, nz{};
       for (int l = 0; l < 4; ++l) {
         const int c = c0 + std::min(l, m - 1);  // spare lanes repeat the last sample
-        const TransferTable::Entry& e = table.entry(entry[c]);
+        const TransferTable::Entry e = table.entry(place[c]);
         cr[l] = e.r, cg[l] = e.g, cb[l] = e.b;
         if (!shaded) continue;
         const ShadingVolume::Float4& v = voxel[c];
@@ -172,13 +173,14 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
         }
       }
       for (int l = 0; l < m; ++l) {
-        const int q = shown[c0 + l], i = entry[c0 + l];
+        const int q = shown[c0 + l];
+        const TransferTable::Place p = place[c0 + l];
         const RayLeg& leg = *s.leg[q];
         // A sample standing for a ray-space length other than one step (paper, 4.3).
-        float alpha = table.entry(i).alpha;
+        float alpha = table.alpha(p);
         if (leg.curved || chained || at_an_end(s.t[q])) {
           const double ratio = length_over_step(leg, s.t[q]);
-          if (leg.curved || ratio != 1.0) alpha = -std::expm1(-table.optical_depth(i) * static_cast<float>(ratio));
+          if (leg.curved || ratio != 1.0) alpha = -std::expm1(-table.optical_depth(p) * static_cast<float>(ratio));
         }
         if (a == 0) out.t_first = s.t[q];
         const float w = (1.0f - a) * alpha;
