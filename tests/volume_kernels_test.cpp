@@ -143,7 +143,10 @@ TEST(TransferTable, FollowsASharpRampOverASixteenBitSpan) {
   // Colours over 0..64000, opacity rising from 0 to 0.5 between 1000 and
   // 1100: the table must follow the ramp, written out here, to a small part
   // of its height (a 4096-entry table over the span has 15.6 values an
-  // entry, and its nearest entry missed it by up to 0.08).
+  // entry, and its nearest entry missed it by up to 0.08). The ramp spans 256
+  // entries or more, so a value takes its nearest one: within half an entry
+  // of a 256-entry segment, 1/512 of the colour's rise and of the step
+  // opacity's steepest rise (0.5 / sqrt(0.5) per unit of the ramp).
   const TransferFunction tf({{0.0, {{0, 0, 0}}}, {1000.0, {{0, 0, 0}}}, {1100.0, {{1, 1, 1}}}, {64000.0, {{1, 1, 1}}}},
                             {{0.0, 0.0}, {1000.0, 0.0}, {1100.0, 0.5}, {64000.0, 0.5}});
   const auto ramp = [](double v) { return v <= 1000 ? 0.0 : v >= 1100 ? 1.0 : (v - 1000) / 100; };
@@ -151,11 +154,12 @@ TEST(TransferTable, FollowsASharpRampOverASixteenBitSpan) {
   const TransferTable table(tf, step);
   EXPECT_GT(table.size(), TransferTable::kMinSize);
   EXPECT_LE(table.size(), TransferTable::kMaxSize);
+  EXPECT_FALSE(table.blends());
   for (double v = 900; v <= 1200; v += 0.37) {
     const TransferTable::Entry e = table.entry(table.place(static_cast<float>(v)));
     const double alpha = 1 - std::pow(1 - 0.5 * ramp(v), step);
-    EXPECT_NEAR(e.alpha, alpha, 1e-4) << "at " << v;
-    EXPECT_NEAR(e.r, ramp(v), 1e-4) << "at " << v;
+    EXPECT_NEAR(e.alpha, alpha, 0.5 * 0.5 / std::sqrt(0.5) / 512) << "at " << v;
+    EXPECT_NEAR(e.r, ramp(v), 1.0 / 512) << "at " << v;
   }
   // The common 8-bit maps keep a small table.
   const TransferFunction mri({{20.0, {{1, 1, 1}}}, {140.0, {{1, 1, 1}}}}, {{22.0, 0.0}, {34.0, 0.2}, {48.0, 0.0}, {120.0, 0.8}});
@@ -179,6 +183,7 @@ TEST(TransferTable, FollowsARampOneValueWideOverASixteenBitSpan) {
                               {{far, 0.0}, {1000.0, 0.0}, {1001.0, 0.8}, {65535.0, 0.8}});
     const TransferTable table(tf, step);
     EXPECT_LE(table.size(), TransferTable::kMaxSize);
+    EXPECT_TRUE(table.blends()) << "a ramp narrower than 256 entries at the table's limit";
     double worst = 0;
     for (double v = 998; v <= 1003; v += 0.01) {
       const double exact = 1 - std::pow(1 - opacity(v), step);

@@ -39,6 +39,7 @@ TransferTable::TransferTable(const TransferFunction& tf, double step) {
       }
     }
   }
+  blends_ = !(segment / spacing >= kPerSegment);
   entries_.assign(static_cast<std::size_t>(size) + 1, Entry{});
   depth_.assign(static_cast<std::size_t>(size) + 1, 0.0f);
   opaque_before_.assign(static_cast<std::size_t>(size) + 2, 0);

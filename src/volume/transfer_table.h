@@ -40,11 +40,37 @@ class TransferTable {
   TransferTable(const TransferFunction& tf, double step);
 
   int size() const { return static_cast<int>(entries_.size()) - 1; }
-  Place place(float value) const {
+  // Whether values blend the two entries around them. Where every segment of
+  // the function spans kPerSegment entries or more, the nearest entry is as
+  // good and a dvr sample cheaper (blending cost the MRI frame some 5%); a
+  // table capped at kMaxSize before that (a ramp one value wide over a
+  // 16-bit span) blends.
+  bool blends() const { return blends_; }
+  Place place(float value) const { return blends_ ? place_as<true>(value) : place_as<false>(value); }
+  // The same, for loops made for one way or the other: the nearest entry's
+  // place has f = 0, and the *_as<false> lookups read that entry alone.
+  template <bool kBlend>
+  Place place_as(float value) const {
     float x = (value - lo_) * scale_;
     x = x < 0.0f ? 0.0f : x > last_ ? last_ : x;
+    if constexpr (!kBlend) return {static_cast<int>(x + 0.5f), 0.0f};
     const int i = static_cast<int>(x);
     return {i, x - static_cast<float>(i)};
+  }
+  template <bool kBlend>
+  float alpha_as(Place p) const {
+    if constexpr (kBlend) return alpha(p);
+    return entries_[static_cast<std::size_t>(p.i)].alpha;
+  }
+  template <bool kBlend>
+  Entry entry_as(Place p) const {
+    if constexpr (kBlend) return entry(p);
+    return entries_[static_cast<std::size_t>(p.i)];
+  }
+  template <bool kBlend>
+  float optical_depth_as(Place p) const {
+    if constexpr (kBlend) return optical_depth(p);
+    return depth_[static_cast<std::size_t>(p.i)];
   }
   // The opacity of one step at a place: the cheap part, for the test whether a sample shows.
   float alpha(Place p) const {
@@ -70,6 +96,7 @@ class TransferTable {
 
  private:
   float lo_ = 0, scale_ = 1, last_ = kMinSize - 1;  // last_: the last entry's index
+  bool blends_ = false;
   // One entry more than size(): a copy of the last, for interpolation at the top.
   std::vector<Entry> entries_ = std::vector<Entry>(kMinSize + 1);
   std::vector<float> depth_ = std::vector<float>(kMinSize + 1);

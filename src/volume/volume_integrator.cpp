@@ -56,6 +56,8 @@ class LegJacobian {
   Mat3 j0_, j1_;
 };
 
+// kBlend: the transfer table's way of looking values up (TransferTable::blends).
+template <bool kBlend>
 VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const std::vector<RayLeg>& legs,
                           const Ray& ray, SampleBatch& batch) {
   const VolumeGrid& grid = volume.grid();
@@ -128,15 +130,15 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
       // value (the same operations on the same floats, lane by lane).
       for (int q = 0; q < s.count; ++q) {
         const ShadingVolume::Float4 v = shaded->sample(s.x[q], s.y[q], s.z[q]);
-        const TransferTable::Place p = table.place(v[0]);
+        const TransferTable::Place p = table.place_as<kBlend>(v[0]);
         shown[n] = q, place[n] = p, voxel[n] = v;
-        n += table.alpha(p) > 0 ? 1 : 0;
+        n += table.alpha_as<kBlend>(p) > 0 ? 1 : 0;
       }
     } else {
       for (int q = 0; q < s.count; ++q) {
-        const TransferTable::Place p = table.place(grid.sample(s.x[q], s.y[q], s.z[q]));
+        const TransferTable::Place p = table.place_as<kBlend>(grid.sample(s.x[q], s.y[q], s.z[q]));
         shown[n] = q, place[n] = p;
-        n += table.alpha(p) > 0 ? 1 : 0;
+        n += table.alpha_as<kBlend>(p) > 0 ? 1 : 0;
       }
     }
     // (2) In groups of four: colours and normals gathered into lanes, lit at
@@ -147,7 +149,7 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
       Float4 cr, cg, cb, nx{}, ny{}, nz{};
       for (int l = 0; l < 4; ++l) {
         const int c = c0 + std::min(l, m - 1);  // spare lanes repeat the last sample
-        const TransferTable::Entry e = table.entry(place[c]);
+        const TransferTable::Entry e = table.entry_as<kBlend>(place[c]);
         cr[l] = e.r, cg[l] = e.g, cb[l] = e.b;
         if (!shaded) continue;
         const ShadingVolume::Float4& v = voxel[c];
@@ -177,10 +179,10 @@ VolumeLayer integrate_dvr(const Scene& scene, const SceneVolume& volume, const s
         const TransferTable::Place p = place[c0 + l];
         const RayLeg& leg = *s.leg[q];
         // A sample standing for a ray-space length other than one step (paper, 4.3).
-        float alpha = table.alpha(p);
+        float alpha = table.alpha_as<kBlend>(p);
         if (leg.curved || chained || at_an_end(s.t[q])) {
           const double ratio = length_over_step(leg, s.t[q]);
-          if (leg.curved || ratio != 1.0) alpha = -std::expm1(-table.optical_depth(p) * static_cast<float>(ratio));
+          if (leg.curved || ratio != 1.0) alpha = -std::expm1(-table.optical_depth_as<kBlend>(p) * static_cast<float>(ratio));
         }
         if (a == 0) out.t_first = s.t[q];
         const float w = (1.0f - a) * alpha;
@@ -327,7 +329,8 @@ VolumeLayer integrate_volume(const Scene& scene, const SceneVolume& volume, cons
   switch (volume.settings().mode) {
     case VolumeMode::Dvr: {
       thread_local SampleBatch batch;  // 700 bytes: kept off the stack of every ray
-      return integrate_dvr(scene, volume, legs, ray, batch);
+      return volume.table().blends() ? integrate_dvr<true>(scene, volume, legs, ray, batch)
+                                     : integrate_dvr<false>(scene, volume, legs, ray, batch);
     }
     case VolumeMode::Mip: return integrate_mip(volume, legs, ray);
     case VolumeMode::Iso: return integrate_iso(scene, volume, legs, ray);
