@@ -104,9 +104,12 @@ TEST_F(Cli, ScenesFromTheStandardInputFindTheirFilesInTheCurrentFolder) {
   EXPECT_EQ(bad.err.rfind("<stdin>:1:20: error: /film/width: -1 is outside 1..65536", 0), 0u) << bad.err;
   EXPECT_FALSE(fs::exists(dir_ / "x.png"));
   // transform reads its points there.
-  const Result transform = run("transform -", "0 0 0\n");
-  EXPECT_EQ(transform.code, 2);
-  EXPECT_NE(transform.err.find("transform reads its points on the standard input"), std::string::npos) << transform.err;
+  for (const char* stdin_name : {"-", "/dev/stdin"}) {
+    const Result transform = run(std::string("transform ") + stdin_name, "0 0 0\n");
+    EXPECT_EQ(transform.code, 2) << stdin_name;
+    EXPECT_NE(transform.err.find("transform reads its points on the standard input"), std::string::npos)
+        << transform.err;
+  }
 }
 
 TEST_F(Cli, SyntaxErrorNamesLineAndColumn) {

@@ -446,7 +446,11 @@ TEST_F(MeshLoader, GltfBufferUrisArePercentDecoded) {
   };
   write("escaped.gltf", gltf("sub%20dir/my%20d%61ta.bin"));
   write("literal.gltf", gltf("100%2541.bin"));
-  for (const char* file : {"escaped.gltf", "literal.gltf"}) {
+  // The model's own folder is a path, not a URI: a '%' in its name stays.
+  std::filesystem::create_directories(dir_ / "at 100%25");
+  write("at 100%25/my data.bin", bin);
+  write("at 100%25/inside.gltf", gltf("my%20data.bin"));
+  for (const char* file : {"escaped.gltf", "literal.gltf", "at 100%25/inside.gltf"}) {
     SCOPED_TRACE(file);
     EXPECT_EQ(mesh_of(load(fmt::format(R"({{"type": "mesh", "file": "{}"}})", file))).mesh().triangle_count(), 1u);
   }

@@ -376,6 +376,12 @@ TEST(Render, ScenesOutsideItsLimitsAreRefusedInWords) {
   EXPECT_EQ(error_of([](Scene& s) { s.tolerance = 0.0; }), "render: tolerance is 0; it must be a number > 0");
   EXPECT_NE(error_of([](Scene& s) { s.tolerance = std::nan(""); }).find("must be a number > 0"), std::string::npos);
   EXPECT_NE(error_of([](Scene& s) { s.max_pieces_per_ray = 0; }).find("at least 1"), std::string::npos);
+  EXPECT_EQ(error_of([](Scene& s) { s.camera.fov = 0; }), "render: camera.fov is 0; it must lie between 0 and 180 degrees");
+  EXPECT_NE(error_of([](Scene& s) {
+              s.camera.type = Camera::Type::Orthographic;
+              s.camera.height = std::nan("");
+            }).find("camera.height is nan"),
+            std::string::npos);
 }
 
 }  // namespace

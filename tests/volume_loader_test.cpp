@@ -94,6 +94,7 @@ TEST(VolumeLoader, APresetOverDataOfOneValueWarns) {
     EXPECT_NE(warnings[0].find("\"range\": [low, high]"), std::string::npos) << warnings[0];
   }
   EXPECT_TRUE(warnings_of(R"("transfer_function": {"preset": "bone", "range": [0, 10]})").empty());
+  EXPECT_TRUE(warnings_of(R"("mode": "iso")").empty()) << "iso takes only colours from it";
   EXPECT_TRUE(warnings_of(R"("transfer_function": {"color": [[0, 1, 1, 1]], "opacity": [[0, 0], [10, 1]]})").empty());
   const LoadedScene ranged = load(R"({"type": "volume", "file": ")" + flat +
                                   R"(", "transfer_function": {"preset": "bone", "range": [0, 10]}})");

@@ -37,7 +37,7 @@ LineRead read_line(std::istream& in, std::vector<char>& buffer, std::string& lin
 }
 
 int run_transform(const TransformArgs& args) {
-  if (args.scene.scene == "-") {  // the points come that way
+  if (names_standard_input(args.scene.scene)) {  // the points come that way
     std::cerr << "deflect: error: transform reads its points on the standard input, so the scene cannot come "
                  "there too; give the scene as a file\n";
     return kExitUsage;

@@ -74,7 +74,7 @@ std::optional<Vec3> file_color(const aiMaterial& material, const std::string& ex
 // itself fails or found polygons: then the failure is something else.
 std::optional<std::string> why_no_triangles(const std::string& name) {
   Assimp::Importer importer;
-  importer.SetIOHandler(new UriDecodingIoSystem);  // the importer owns it
+  importer.SetIOHandler(new UriDecodingIoSystem(name));  // the importer owns it
   // Collada and others make a stand-in mesh of the skeleton for files without
   // meshes (and flag the scene incomplete); without it the count is the file's.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
@@ -244,7 +244,7 @@ TriangleMesh import_here(const std::filesystem::path& file, const MeshImportOpti
   const std::optional<std::size_t> gltf_materials = check_gltf_data(file);
 
   Assimp::Importer importer;
-  importer.SetIOHandler(new UriDecodingIoSystem);  // the importer owns it
+  importer.SetIOHandler(new UriDecodingIoSystem(name));  // the importer owns it
   // Points and lines are not surfaces. Degenerate triangles are dropped below,
   // by area alone: assimp's FindDegenerates would also drop every triangle
   // under 1e-6 in area unless told otherwise, which in a file in metres is any

@@ -46,6 +46,13 @@ void check_renderable(const Scene& scene) {
     throw std::invalid_argument(fmt::format("render: film.spp is {}; it must lie in 1..{}", f.spp, kMaxSpp));
   if (scene.tolerance && !(std::isfinite(*scene.tolerance) && *scene.tolerance > 0))
     throw std::invalid_argument(fmt::format("render: tolerance is {}; it must be a number > 0", *scene.tolerance));
+  // Without one, the camera's pixel footprint gives it: a field of view or
+  // height of 0 or NaN would give none.
+  const Camera& c = scene.camera;
+  if (!scene.tolerance && c.type == Camera::Type::Perspective && !(c.fov > 0 && c.fov < 180))
+    throw std::invalid_argument(fmt::format("render: camera.fov is {}; it must lie between 0 and 180 degrees", c.fov));
+  if (!scene.tolerance && c.type == Camera::Type::Orthographic && !(std::isfinite(c.height) && c.height > 0))
+    throw std::invalid_argument(fmt::format("render: camera.height is {}; it must be a number > 0", c.height));
   if (scene.max_pieces_per_ray < 1) throw std::invalid_argument("render: max_pieces_per_ray is 0; it must be at least 1");
 }
 

@@ -23,7 +23,8 @@ struct RenderStats {
 
 // Throws Interrupted when a signal stops it, unless options.keep_partial, and
 // std::invalid_argument for a scene outside the renderer's limits (a film side
-// outside 1..kMaxFilmSide, spp outside 1..kMaxSpp, a tolerance not > 0), which
+// outside 1..kMaxFilmSide, spp outside 1..kMaxSpp, a tolerance not > 0, a
+// field of view outside (0, 180) degrees), which
 // only a scene built or changed in code can be: the loader refuses the rest.
 Image render(const Scene& scene, const RenderOptions& options = {}, RenderStats* stats = nullptr);
 

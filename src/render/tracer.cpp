@@ -255,18 +255,23 @@ std::optional<double> refine_on_triangle(const PartFlattener& curve, const std::
 
 // Whether a crossing of the curve at t on the triangle `detail` names may
 // come after one the chord missed: where the curve runs nearly along the
-// triangle (within about 14 degrees), or leaves the surface, against its
-// normals (a closed surface seen from outside is first entered).
+// triangle (within about 14 degrees), or leaves the surface (against its
+// normals) where it must have entered it on the way: a closed mesh, from a
+// chord that starts outside it; an open one (which has no inside to test),
+// at less than about 49 degrees from the triangle, for a missed dip comes from a
+// curve that runs along the surface, while a back face seen head-on (a wall
+// from behind, a room from inside) is simply a hit, and common.
 bool may_follow_a_missed_crossing(const PartFlattener& curve, const Shape& shape, const HitDetail& detail, double t,
-                                  double window) {
+                                  double t0, double window) {
   const auto tri = shape.hit_triangle(detail);
   if (!tri) return false;
   const double dt = 1e-7 * window + 1e-12;
   const Vec3 tangent = curve.point(t + dt) - curve.point(t - dt);
   const Vec3 n = cross((*tri)[1] - (*tri)[0], (*tri)[2] - (*tri)[0]);
-  constexpr double kGrazing = 0.25;
-  if (std::abs(dot(tangent, n)) < kGrazing * length(tangent) * length(n)) return true;
-  return dot(tangent, shape.normal_for(detail, Ray{}, 0.0)) > 0;
+  const double steepness = std::abs(dot(tangent, n)) / (length(tangent) * length(n));
+  if (!(steepness >= 0.25)) return true;
+  if (!(dot(tangent, shape.normal_for(detail, Ray{}, 0.0)) > 0)) return false;
+  return shape.has_inside() ? !shape.inside(curve.point(t0)) : steepness < 0.75;
 }
 
 }  // namespace
@@ -332,7 +337,7 @@ double Tracer::refine_on_curve(const PartFlattener& curve, std::uint32_t object,
     // shading point lay inside and every shadow ray was blocked), or cross
     // nowhere near the chord's crossing. There the first crossing is looked
     // for along short chords of the curve itself.
-    if (!on_surface || may_follow_a_missed_crossing(curve, shape, detail, found, t1 - t0)) {
+    if (!on_surface || may_follow_a_missed_crossing(curve, shape, detail, found, t0, t1 - t0)) {
       HitDetail first = detail;
       if (const auto earlier = first_crossing_on_curve(curve, shape, t0, on_surface ? found : t1, first)) {
         detail = first;

@@ -185,15 +185,17 @@ LoadedScene load_scene_text(std::string text, const std::string& name, const std
   return build(doc, base_dir, options);
 }
 
+bool names_standard_input(const std::filesystem::path& file) {
+  return file == "-" || file == "/dev/stdin" || file == "/dev/fd/0" || file == "/proc/self/fd/0";
+}
+
 LoadedScene load_scene(const std::filesystem::path& file, const LoadOptions& options) {
   JsonDocument doc = JsonDocument::load(file);
   // Relative files are the scene file's neighbours; a scene that comes down
   // a pipe ("-", /dev/stdin) has no folder of its own, so they are the
   // current folder's (they were looked for in /dev).
   std::error_code ec;
-  const std::string name = file.string();
-  const bool piped = name == "-" || name.rfind("/dev/", 0) == 0 || name.rfind("/proc/", 0) == 0 ||
-                     !std::filesystem::is_regular_file(file, ec);
+  const bool piped = names_standard_input(file) || !std::filesystem::is_regular_file(file, ec);
   LoadedScene loaded = build(doc, piped ? std::filesystem::current_path(ec) : file.parent_path(), options);
   if (file != "-") loaded.inputs.insert(loaded.inputs.begin(), file);
   return loaded;

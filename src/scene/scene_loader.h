@@ -37,6 +37,11 @@ struct LoadedScene {
   std::string json;  // the scene after overrides, compact, for output metadata
 };
 
+// Whether `file` names the standard input: "-", /dev/stdin, /dev/fd/0 or
+// /proc/self/fd/0. load_scene reads such a scene (and any that is not a
+// regular file, a pipe) with its relative files in the current folder.
+bool names_standard_input(const std::filesystem::path& file);
+
 // Throws InputError (a fully formatted message) on any bad input.
 LoadedScene load_scene(const std::filesystem::path& file, const LoadOptions& options = {});
 // The same from text already in memory; `name` is used in messages and

@@ -88,9 +88,9 @@ class TransferTable {
     return d[0] + p.f * (d[1] - d[0]);
   }
   // Whether any value in [lo, hi] has non-zero opacity (an O(1) prefix-count
-  // query over the entries it interpolates between).
+  // query over the entries its lookups read: the one above too where they blend).
   bool any_opacity(float lo, float hi) const {
-    const int a = place(lo).i, b = place(hi).i + 1;
+    const int a = place(lo).i, b = place(hi).i + (blends_ ? 1 : 0);
     return opaque_before_[static_cast<std::size_t>(b) + 1] != opaque_before_[static_cast<std::size_t>(a)];
   }
 

@@ -291,8 +291,10 @@ SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, 
   if (settings.mode != VolumeMode::Iso && r.has("iso_value")) r.fail("iso_value", "only iso volumes take an iso_value");
   settings.transfer = read_transfer(r, *grid, base_dir);
   // A preset spreads over the data's range; data of one value have none, and
-  // every sample falls on the preset's first point: nothing shows.
-  if (warnings && grid->min_value() == grid->max_value() && spreads_over_the_data(r))
+  // every sample falls on the preset's first point: nothing shows. (iso takes
+  // only colours from it, and such data have no iso-surface anyway.)
+  if (warnings && settings.mode != VolumeMode::Iso && grid->min_value() == grid->max_value() &&
+      spreads_over_the_data(r))
     warnings->push_back(fmt::format("{}: warning: {}: its data hold one value ({}) everywhere, so a transfer function "
                                     "spread over their range shows nothing; give \"transfer_function\": "
                                     "{{\"preset\": ..., \"range\": [low, high]}} or its own points",
