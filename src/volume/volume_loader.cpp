@@ -137,16 +137,13 @@ void rescale(std::vector<Point>& points, double from_lo, double from_hi, double 
   for (Point& p : points) p.value = lo + (span > 0 ? (p.value - from_lo) / span : 0.0) * (hi - lo);
 }
 
-// Whether the volume's transfer function is a preset over the data's own
-// range: none given, a preset's name, or a preset without "range".
-bool spreads_over_the_data(ObjectReader& r) {
-  const nlohmann::json* value = r.find("transfer_function");
-  return !value || value->is_string() ||
-         (value->is_object() && value->contains("preset") && !value->contains("range") && !value->contains("opacity"));
-}
-
-TransferFunction read_transfer(ObjectReader& r, const VolumeGrid& grid, const std::filesystem::path& base_dir) {
+// `over_data_range`: set when the function is a preset placed over the data's
+// own range (none given, a preset's name, or a preset without "range" or
+// its own "opacity").
+TransferFunction read_transfer(ObjectReader& r, const VolumeGrid& grid, const std::filesystem::path& base_dir,
+                               bool& over_data_range) {
   const char* key = "transfer_function";
+  over_data_range = true;
   const nlohmann::json* value = r.find(key);
   std::string known;
   for (const char* p : kTransferPresets) known += fmt::format("{}\"{}\"", known.empty() ? "" : ", ", p);
@@ -164,6 +161,7 @@ TransferFunction read_transfer(ObjectReader& r, const VolumeGrid& grid, const st
   ObjectReader t(doc_of(r), r.pointer(key));
   double lo = grid.min_value(), hi = grid.max_value();
   const bool ranged = t.has("range");
+  over_data_range = !ranged && t.has("preset") && !t.has("opacity");
   if (ranged) {
     const auto range = numbers_at(t, t.pointer("range"), 2, "[low, high]");
     lo = range[0], hi = range[1];
@@ -289,12 +287,12 @@ SceneVolume read_volume(ObjectReader& r, const std::filesystem::path& base_dir, 
 
   settings.iso_value = r.number("iso_value", 0.5 * (grid->min_value() + grid->max_value()));
   if (settings.mode != VolumeMode::Iso && r.has("iso_value")) r.fail("iso_value", "only iso volumes take an iso_value");
-  settings.transfer = read_transfer(r, *grid, base_dir);
+  bool over_data_range = false;
+  settings.transfer = read_transfer(r, *grid, base_dir, over_data_range);
   // A preset spreads over the data's range; data of one value have none, and
   // every sample falls on the preset's first point: nothing shows. (iso takes
   // only colours from it, and such data have no iso-surface anyway.)
-  if (warnings && settings.mode != VolumeMode::Iso && grid->min_value() == grid->max_value() &&
-      spreads_over_the_data(r))
+  if (warnings && settings.mode != VolumeMode::Iso && grid->min_value() == grid->max_value() && over_data_range)
     warnings->push_back(fmt::format("{}: warning: {}: its data hold one value ({}) everywhere, so a transfer function "
                                     "spread over their range shows nothing; give \"transfer_function\": "
                                     "{{\"preset\": ..., \"range\": [low, high]}} or its own points",
