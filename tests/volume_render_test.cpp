@@ -224,6 +224,51 @@ TEST(VolumeDeflection, IsoHitsLieOnTheIsoSurface) {
   }
 }
 
+// Whether a pixel shows the iso-surface is decided by the curve, not by its
+// flattening chords: where the curve T_all(L(t)) rises above the iso-value
+// (the test marches it in steps of 1/8 of the renderer's), the ray must find
+// a crossing, and where it stays below, none, for grazing rays at the
+// silhouettes too. Loose chords (3e-2, two thirds of a voxel) used to miss
+// such crossings whenever their samples stayed below the value.
+TEST(VolumeDeflection, IsoCoverageFollowsTheCurveNotItsChords) {
+  Scene scene = base_scene();
+  std::vector<Deflector> field;
+  for (const TestDeflector& d : kDeflectors) field.push_back({d.c, d.g, d.r});
+  scene.field = DeflectorField(field);
+  const std::vector<float> values = coarse_values();
+  auto grid = std::make_shared<const VolumeGrid>(GridSize{kCoarse, kCoarse, kCoarse}, values, box_affine(kCoarse));
+  scene.volumes.emplace_back(grid, settings(VolumeMode::Iso, grid->voxel_length()));
+  const CameraRays camera(scene.camera, scene.film.width, scene.film.height);
+  const double renderer_step = 0.5 * grid->voxel_length();
+  VolumeScratch scratch;
+  // 1e-3 in value: about 5e-4 of the blobs' gradient, far above the depth a
+  // straight march of the renderer's step can miss at these curvatures.
+  constexpr double kMargin = 1e-3;
+  int shown = 0, grazing = 0, wrong = 0;
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const Ray ray = camera.at(2 * x + 0.5, 2 * y + 0.5);
+      double highest = -1;
+      for (double t = 2.0; t < 7.0; t += renderer_step / 8) {
+        const Vec3 q = pull(ray.at(t));
+        highest = std::max(highest, coarse_at(values, q[0], q[1], q[2]));
+      }
+      const VolumeLayer layer =
+          integrate_volumes(scene, ray, std::numeric_limits<double>::infinity(), {3e-2, 0}, scratch);
+      const bool found = layer.alpha > 0;
+      shown += found;
+      if (std::abs(highest - 0.5) < 0.02) ++grazing;
+      if ((highest > 0.5 + kMargin && !found) || (highest < 0.5 - kMargin && found)) {
+        ++wrong;
+        ADD_FAILURE() << "pixel (" << 2 * x << ", " << 2 * y << "): the curve reaches " << highest
+                      << ", the ray " << (found ? "shows" : "misses") << " the iso-surface";
+      }
+    }
+  EXPECT_GT(shown, 400);
+  EXPECT_GT(grazing, 20) << "too few rays graze the surface to test anything";
+  EXPECT_EQ(wrong, 0);
+}
+
 // A constant volume is its own pull-back (V o T = V when the field lies inside
 // the box), so deflecting it must change nothing. A curved ray is longer in
 // volume space than the straight one it stands for: without the opacity

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "volume/volume_lighting.h"
@@ -223,7 +224,7 @@ VolumeLayer integrate_mip(const SceneVolume& volume, const std::vector<RayLeg>& 
 }
 
 VolumeLayer integrate_iso(const Scene& scene, const SceneVolume& volume, const std::vector<RayLeg>& legs,
-                          const Ray& ray) {
+                          const Ray& ray, const Tolerance& chord_error) {
   const VolumeGrid& grid = volume.grid();
   const BrickMap& bricks = volume.bricks();
   const float iso = static_cast<float>(volume.settings().iso_value);
@@ -291,11 +292,30 @@ VolumeLayer integrate_iso(const Scene& scene, const SceneVolume& volume, const s
     curved = !scene.field.empty();  // J is the identity outside the fields
     return true;
   };
+  // Samples on a curved leg lie on its chord, up to chord_error from the
+  // curve, and a curve that grazes the surface can cross it where no chord
+  // sample does (silhouettes came out as background). The side is the curve's
+  // own: a chord sample's value is off from it by at most `slack`, so only a
+  // sample that near the iso-value needs the curve's value (T_all at s.t); a
+  // brick is skipped only when that holds for all of it. Straight legs are
+  // exact.
+  const double per_world = volume.value_change_per_world_unit();
+  const auto slack = [&](double t) {
+    // A little over the bound, for the floats the values are sampled in.
+    const double bound = per_world > 0 ? 1.001 * per_world * chord_error.at(t) : 0.0;
+    return static_cast<float>(bound) + 1e-6f * (std::abs(iso) + 1.0f);
+  };
+  const bool any_curved = std::any_of(legs.begin(), legs.end(), [](const RayLeg& l) { return l.curved; });
+  const float brick_slack = any_curved ? slack(t_exit) : 0.0f;
   march_volume(
       volume, volume.region(), legs, ray,
-      [&](std::size_t brick) { return side == 0 ? bricks.max(brick) < iso : bricks.min(brick) >= iso; },
+      [&](std::size_t brick) {
+        return side == 0 ? bricks.max(brick) + brick_slack < iso : bricks.min(brick) - brick_slack >= iso;
+      },
       [&](const MarchSample& s) __attribute__((always_inline)) {
-        const int now = grid.sample(s.x, s.y, s.z) >= iso ? 1 : 0;
+        const float v = grid.sample(s.x, s.y, s.z);
+        int now = v >= iso ? 1 : 0;
+        if (s.leg->curved && std::abs(v - iso) <= slack(s.t)) now = grid.sample(index_point(s.t)) >= iso ? 1 : 0;
         if (now != side && crossing(t_prev, s.t, now, t_exit)) return false;
         side = now;
         t_prev = s.t;
@@ -325,7 +345,7 @@ VolumeLayer integrate_iso(const Scene& scene, const SceneVolume& volume, const s
 }  // namespace
 
 VolumeLayer integrate_volume(const Scene& scene, const SceneVolume& volume, const std::vector<RayLeg>& legs,
-                             const Ray& ray) {
+                             const Ray& ray, const Tolerance& chord_error) {
   switch (volume.settings().mode) {
     case VolumeMode::Dvr: {
       thread_local SampleBatch batch;  // 700 bytes: kept off the stack of every ray
@@ -333,7 +353,7 @@ VolumeLayer integrate_volume(const Scene& scene, const SceneVolume& volume, cons
                                      : integrate_dvr<false>(scene, volume, legs, ray, batch);
     }
     case VolumeMode::Mip: return integrate_mip(volume, legs, ray);
-    case VolumeMode::Iso: return integrate_iso(scene, volume, legs, ray);
+    case VolumeMode::Iso: return integrate_iso(scene, volume, legs, ray, chord_error);
   }
   return {};
 }
@@ -343,15 +363,19 @@ VolumeLayer integrate_volumes(const Scene& scene, const Ray& ray, double t_end, 
   const bool truncated = build_ray_legs(scene.field, ray, t_end, tolerance, scene.max_pieces_per_ray,
                                         scratch.leg_scratch, scratch.legs, straight)
                              .truncated;
+  // A ray that ran out of pieces has chords coarser than the tolerance: no
+  // bound on how far they stray.
+  const Tolerance chord_error =
+      truncated ? Tolerance{std::numeric_limits<double>::infinity(), 0.0} : tolerance;
   if (scene.volumes.size() == 1) {
-    VolumeLayer layer = integrate_volume(scene, scene.volumes.front(), scratch.legs, ray);
+    VolumeLayer layer = integrate_volume(scene, scene.volumes.front(), scratch.legs, ray, chord_error);
     layer.truncated = truncated;
     return layer;
   }
   auto& layers = scratch.layers;
   layers.clear();
   for (const SceneVolume& v : scene.volumes) {
-    const VolumeLayer layer = integrate_volume(scene, v, scratch.legs, ray);
+    const VolumeLayer layer = integrate_volume(scene, v, scratch.legs, ray, chord_error);
     if (layer.alpha > 0) layers.push_back(layer);
   }
   std::sort(layers.begin(), layers.end(), [](const auto& x, const auto& y) { return x.t_first < y.t_first; });

@@ -30,9 +30,10 @@ struct VolumeScratch {
   std::vector<VolumeLayer> layers;
 };
 
-// One volume along prepared legs of `ray`.
+// One volume along prepared legs of `ray`, whose curved legs stray at most
+// `chord_error` from the curve.
 VolumeLayer integrate_volume(const Scene& scene, const SceneVolume& volume, const std::vector<RayLeg>& legs,
-                             const Ray& ray);
+                             const Ray& ray, const Tolerance& chord_error);
 
 // Every volume of the scene over [0, t_end), composited front to back in the
 // order the ray meets them (exact for volumes that do not overlap along it).
