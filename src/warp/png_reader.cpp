@@ -162,51 +162,64 @@ bool decodes_whole(Decode& d, png_bytep& row) {
   return true;
 }
 
+// A file open for reading with libpng's structures made for it, all released
+// in one place. It never moves: libpng holds the address of its Decode.
+class PngSource {
+ public:
+  explicit PngSource(const std::filesystem::path& path) : file_(std::fopen(path.c_str(), "rb")) {
+    if (!file_) return;
+    d.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &d, on_error, on_warning);
+    d.info = d.png ? png_create_info_struct(d.png) : nullptr;
+    if (ready()) png_init_io(d.png, file_);
+  }
+  ~PngSource() {
+    png_destroy_read_struct(d.png ? &d.png : nullptr, d.info ? &d.info : nullptr, nullptr);
+    if (file_) std::fclose(file_);
+  }
+  PngSource(const PngSource&) = delete;
+  PngSource& operator=(const PngSource&) = delete;
+
+  // The file opened and libpng is set up to read it.
+  bool ready() const { return file_ && d.png && d.info; }
+  std::FILE* file() const { return file_; }
+
+  Decode d;
+
+ private:
+  std::FILE* file_;
+};
+
 }  // namespace
 
 std::optional<std::string> png_data_problem(const std::filesystem::path& path) {
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (!file) return std::nullopt;  // OpenImageIO will say why
-  Decode d;
-  d.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &d, on_error, on_warning);
-  d.info = d.png ? png_create_info_struct(d.png) : nullptr;
+  PngSource source(path);
+  if (!source.ready()) return std::nullopt;  // OpenImageIO will say why
+  Decode& d = source.d;
+  png_bytep row = nullptr;
   std::optional<std::string> problem;
-  if (d.png && d.info) {
-    png_init_io(d.png, file);
-    png_bytep row = nullptr;
-    if (!decodes_whole(d, row)) {
-      problem = d.message[0] ? d.message : "libpng cannot decode it";
-      if (std::feof(file)) problem = "the file ends early; libpng says: " + *problem;
-    }
-    png_free(d.png, row);
+  if (!decodes_whole(d, row)) {
+    problem = d.message[0] ? d.message : "libpng cannot decode it";
+    if (std::feof(source.file())) problem = "the file ends early; libpng says: " + *problem;
   }
-  png_destroy_read_struct(d.png ? &d.png : nullptr, d.info ? &d.info : nullptr, nullptr);
-  std::fclose(file);
+  png_free(d.png, row);
   return problem;
 }
 
 bool read_png_header(const std::filesystem::path& path, ImageHeader& header, std::string& broken) {
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (!file) return false;
+  PngSource source(path);
+  if (!source.ready()) return false;
+  Decode& d = source.d;
   png_byte signature[8] = {};
-  bool ok = std::fread(signature, 1, sizeof signature, file) == sizeof signature &&
+  bool ok = std::fread(signature, 1, sizeof signature, source.file()) == sizeof signature &&
             png_sig_cmp(signature, 0, sizeof signature) == 0;
-  Decode d;
-  if (ok) {
-    d.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &d, on_error, on_warning);
-    d.info = d.png ? png_create_info_struct(d.png) : nullptr;
-  }
   HeaderInfo h;
-  if (ok && d.png && d.info) {
-    png_init_io(d.png, file);
+  if (ok) {
     png_set_sig_bytes(d.png, sizeof signature);
     if (!read_info(d, h)) {
       broken = d.message[0] ? d.message : "libpng cannot read its header";
-      if (std::feof(file)) broken = "it ends inside its header; libpng says: " + broken;
+      if (std::feof(source.file())) broken = "it ends inside its header; libpng says: " + broken;
     }
     ok = broken.empty() && h.plain;
-  } else {
-    ok = false;
   }
   if (ok) {
     header = ImageHeader{};
@@ -234,36 +247,27 @@ bool read_png_header(const std::filesystem::path& path, ImageHeader& header, std
       header.density_per_metre = h.density_unit == PNG_RESOLUTION_METER;
     }
   }
-  png_destroy_read_struct(d.png ? &d.png : nullptr, d.info ? &d.info : nullptr, nullptr);
-  std::fclose(file);
   return ok;
 }
 
 PngReadResult read_png_rows(const std::filesystem::path& path, int file_channels, PixelBuffer& out,
                             RowProgress* progress, std::string& error) {
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (!file) return PngReadResult::NotApplicable;  // let OpenImageIO find the words for it
-  Decode d;
-  d.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &d, on_error, on_warning);
-  d.info = d.png ? png_create_info_struct(d.png) : nullptr;
+  PngSource source(path);
+  if (!source.ready()) return PngReadResult::NotApplicable;  // let OpenImageIO find the words for it
+  Decode& d = source.d;
   PngReadResult result = PngReadResult::NotApplicable;
-  if (d.png && d.info) {
-    png_init_io(d.png, file);
-    bool failed = false;
-    if (read_header(d, file_channels, out.layout(), failed)) {
-      std::vector<png_byte> scratch;
-      if (out.channels() != file_channels)
-        scratch.resize(sample_bytes(out.layout().type) * static_cast<std::size_t>(file_channels) *
-                       static_cast<std::size_t>(out.width()));
-      const Rows rows{&out, progress, file_channels, scratch.empty() ? nullptr : scratch.data()};
-      result = read_body(d, rows) ? PngReadResult::Done : PngReadResult::Failed;
-    } else if (failed) {
-      result = PngReadResult::Failed;
-    }
+  bool failed = false;
+  if (read_header(d, file_channels, out.layout(), failed)) {
+    std::vector<png_byte> scratch;
+    if (out.channels() != file_channels)
+      scratch.resize(sample_bytes(out.layout().type) * static_cast<std::size_t>(file_channels) *
+                     static_cast<std::size_t>(out.width()));
+    const Rows rows{&out, progress, file_channels, scratch.empty() ? nullptr : scratch.data()};
+    result = read_body(d, rows) ? PngReadResult::Done : PngReadResult::Failed;
+  } else if (failed) {
+    result = PngReadResult::Failed;
   }
   if (result == PngReadResult::Failed) error = d.message;
-  png_destroy_read_struct(d.png ? &d.png : nullptr, d.info ? &d.info : nullptr, nullptr);
-  std::fclose(file);
   return result;
 }
 
