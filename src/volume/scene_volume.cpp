@@ -15,27 +15,29 @@ namespace {
 // units (the Frobenius norm bounds the operator norm).
 double steepest_value_change(const VolumeGrid& grid) {
   const GridSize n = grid.size();
-  const std::vector<float>& v = grid.values();
-  const std::ptrdiff_t stride[3] = {1, static_cast<std::ptrdiff_t>(n[0]), static_cast<std::ptrdiff_t>(n[0] * n[1])};
-  double steepest[3] = {0, 0, 0};
+  const float* v = grid.values().data();
+  const std::size_t nx = static_cast<std::size_t>(n[0]), row_step = nx, slice_step = nx * static_cast<std::size_t>(n[1]);
+  // Along one row, against the next one in y and in z: contiguous loops the
+  // compiler vectorises (this reads every voxel once per axis, at load).
+  const auto steepest_between = [nx](const float* a, const float* b, float& m) {
+    for (std::size_t i = 0; i < nx; ++i) m = std::max(m, std::abs(b[i] - a[i]));
+  };
+  float steepest[3] = {0, 0, 0};
   for (std::int64_t k = 0; k < n[2]; ++k)
     for (std::int64_t j = 0; j < n[1]; ++j) {
-      const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(n[0] * (j + n[1] * k));
-      for (std::int64_t i = 0; i < n[0]; ++i) {
-        const std::ptrdiff_t at = row + static_cast<std::ptrdiff_t>(i);
-        const std::int64_t index[3] = {i, j, k};
-        for (int a = 0; a < 3; ++a)
-          if (index[a] + 1 < n[a])
-            steepest[a] = std::max(steepest[a], std::abs(static_cast<double>(v[static_cast<std::size_t>(at + stride[a])]) -
-                                                         static_cast<double>(v[static_cast<std::size_t>(at)])));
-      }
+      const float* row = v + static_cast<std::size_t>(k) * slice_step + static_cast<std::size_t>(j) * row_step;
+      for (std::size_t i = 0; i + 1 < nx; ++i) steepest[0] = std::max(steepest[0], std::abs(row[i + 1] - row[i]));
+      if (j + 1 < n[1]) steepest_between(row, row + row_step, steepest[1]);
+      if (k + 1 < n[2]) steepest_between(row, row + slice_step, steepest[2]);
     }
   double frobenius = 0;
   const Mat3& m = grid.world_to_index().linear;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) frobenius += m(r, c) * m(r, c);
-  return std::sqrt(steepest[0] * steepest[0] + steepest[1] * steepest[1] + steepest[2] * steepest[2]) *
-         std::sqrt(frobenius);
+  // Float differences of floats: exact to half an ulp, which the caller's
+  // margin covers.
+  const double x = steepest[0], y = steepest[1], z = steepest[2];
+  return std::sqrt(x * x + y * y + z * z) * std::sqrt(frobenius);
 }
 
 }  // namespace
