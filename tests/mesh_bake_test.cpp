@@ -87,6 +87,46 @@ TEST(MeshBake, BakedMeshRendersLikeTheDeflectedOne) {
   EXPECT_LT(shading / (3.0 * both), 0.01) << "mean absolute difference per channel";
 }
 
+// Seven bars 0.06 wide (about 5 pixels at 256 x 256), 0.3 apart.
+TriangleMesh thin_bars() {
+  TriangleMesh bars;
+  for (int k = 0; k < 7; ++k) {
+    const double x = -0.9 + 0.3 * k;
+    const TriangleMesh bar = box_mesh({{x - 0.03, -1.0, -0.03}}, {{x + 0.03, 1.0, 0.03}}, 6);
+    const auto first = static_cast<std::uint32_t>(bars.positions.size());
+    bars.positions.insert(bars.positions.end(), bar.positions.begin(), bar.positions.end());
+    bars.normals.insert(bars.normals.end(), bar.normals.begin(), bar.normals.end());
+    for (const auto& t : bar.triangles) bars.triangles.push_back({t[0] + first, t[1] + first, t[2] + first});
+  }
+  return bars;
+}
+
+// The same for a thin model, whose coverage is mostly silhouette: bars bent
+// sideways and pulled forward. Each side's silhouette may move by up to the
+// default tolerance (the render's chords, the bake's triangles); with a
+// quarter of a pixel the IoU here was 0.989; at an eighth, 0.994.
+TEST(MeshBake, ThinBarsBakeToTheCoverageTheyRenderWith) {
+  const std::vector<Deflector> bend = {Deflector{{{0.3, 0.2, 0}}, {{0.25, 0, 0.1}}, 0.6},
+                                       Deflector{{{-0.5, -0.4, 0.2}}, {{0.05, 0.2, 0.15}}, 0.5}};
+  const Scene deflected = sphere_scene(thin_bars(), bend, 256);
+  std::vector<NamedMesh> baked = bake_scene(deflected, 2'000'000, nullptr);
+  ASSERT_EQ(baked.size(), 1u);
+  const Image a = render(deflected, {});
+  const Image b = render(sphere_scene(std::move(baked[0].mesh), {}, 256), {});
+  const Image unbent = render(sphere_scene(thin_bars(), {}, 256), {});
+  int both = 0, either = 0, bent = 0;
+  for (std::size_t p = 0; p < a.pixel_count(); ++p) {
+    const bool ca = a.rgba[4 * p + 3] > 0.5f, cb = b.rgba[4 * p + 3] > 0.5f;
+    both += ca && cb;
+    either += ca || cb;
+    bent += ca != (unbent.rgba[4 * p + 3] > 0.5f);
+  }
+  const double iou = static_cast<double>(both) / either;
+  EXPECT_GE(iou, 0.99);
+  EXPECT_GT(both, 4000) << "the bars fill too little of the frame";
+  EXPECT_GT(bent, 1000) << "the fields barely move the bars: the comparison would prove little";
+}
+
 TEST(MeshBake, NoCracksAcrossSharedEdgesOrCreases) {
   // A closed sphere (shared vertices) and a box whose faces keep their own
   // vertices along the crease edges, a field sitting on one of those edges.

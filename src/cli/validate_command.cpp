@@ -52,7 +52,7 @@ int run_validate(const SceneArgs& args) {
                                   : fmt::format("  deflectors  {} (strongest |G|/R = {}, bound {})\n",
                                                 s.field.size(), text.strength, text.bound))
               << (s.tolerance ? fmt::format("  tolerance   {:g} world units\n", *s.tolerance)
-                              : std::string("  tolerance   default: a quarter of a pixel's footprint\n"));
+                              : std::string("  tolerance   default: an eighth of a pixel's footprint\n"));
     return kExitOk;
   });
 }

@@ -16,7 +16,7 @@ struct SceneBakeStats {
 };
 
 // The tolerance is the renderer's (Scene::flattening_tolerance): the scene's
-// "tolerance" if given, else a quarter of a pixel's footprint, evaluated at
+// "tolerance" if given, else an eighth of a pixel's footprint, evaluated at
 // each edge's distance from the camera for a perspective camera. The budget is
 // shared among the meshes in proportion to their triangle counts, and what
 // some leave unused goes to those that ran out. Objects that are not meshes

@@ -26,12 +26,16 @@ struct Camera {
   // Ray through film position (px, py) = (i + sx, j + sy) on a width x height film.
   Ray generate(double px, double py, int width, int height_px) const;
 
-  // The default flattening tolerance: a quarter of a pixel's footprint at the
+  // The default flattening tolerance: an eighth of a pixel's footprint at the
   // distance where the curve is (perspective), or everywhere (orthographic).
+  // A silhouette may move by up to the tolerance, and a deflected render is
+  // compared with its baked mesh, which may be off by as much again: at a
+  // quarter, thin models (legs, fins) lost more than 1% of their coverage
+  // between the two at 256 x 256.
   Tolerance default_tolerance(int height_px) const {
     const double pixel = 2.0 * half_extent() / height_px;
-    if (type == Type::Orthographic) return {0.25 * pixel, 0.0};
-    return {1e-9, 0.25 * pixel};
+    if (type == Type::Orthographic) return {0.125 * pixel, 0.0};
+    return {1e-9, 0.125 * pixel};
   }
 };
 
