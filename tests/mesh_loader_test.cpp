@@ -214,6 +214,35 @@ TEST_F(MeshLoader, BrokenAndEmptyFilesAreRefusedByName) {
   EXPECT_NE(error_of(R"({"type": "mesh", "file": "huge.ply"})").find("353535235358 vertex elements"), std::string::npos);
 }
 
+// Only the formats the guards check and the fuzz target covers reach assimp:
+// its Half-Life MDL and OpenGEX readers crashed or looped on truncated copies
+// of assimp-testmodels' own files. Others are refused by name, with the
+// formats that are read, whatever the file holds: a valid OBJ renamed too.
+TEST_F(MeshLoader, FormatsOutsideTheReadOnesAreRefusedByName) {
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  write("tri.OBJ", obj);  // the case of the extension does not matter
+  EXPECT_EQ(error_of(R"({"type": "mesh", "file": "tri.OBJ"})"), "");
+  write("tri.3ds", obj);
+  write("tri", obj);
+  std::vector<std::string> files = {"tri.3ds", "tri"};
+  const fs::path mdl = kModels / "MDL/MDL (HL1)/chrome_sphere.mdl";
+  if (fs::exists(mdl)) {  // its first 400 bytes took the release build down with SIGSEGV
+    std::ifstream in(mdl, std::ios::binary);
+    std::string head(400, '\0');
+    in.read(head.data(), 400);
+    write("cut.mdl", head);
+    files.push_back("cut.mdl");
+  }
+  for (const std::string& f : files) {
+    SCOPED_TRACE(f);
+    const std::string e = error_of(R"({"type": "mesh", "file": ")" + f + "\"}");
+    EXPECT_EQ(e.rfind("scene.json:1:", 0), 0u) << e;
+    EXPECT_NE(e.find((dir_ / f).string()), std::string::npos) << e;
+    EXPECT_NE(e.find("not a mesh format deflect reads"), std::string::npos) << e;
+    EXPECT_NE(e.find("OBJ, PLY, STL, OFF, glTF (.gltf, .glb) and Collada (.dae)"), std::string::npos) << e;
+  }
+}
+
 // Files without triangles are refused as empty meshes in deflect's words, saying
 // what they hold instead, not with assimp's post-processing messages
 // ("No meshes remaining", "Validation failed: ...", an incomplete scene).

@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <vector>
 
@@ -37,6 +38,22 @@ namespace {
 
 std::string lower_extension(const std::filesystem::path& file) {
   return ascii_lower(file.extension().string());
+}
+
+// The formats the meshes issue names, which the guards here check and the
+// mesh fuzz target feeds to assimp. assimp has many more readers, but some
+// crash or loop on a damaged file (Half-Life MDL and OpenGEX on a truncated
+// one, found by black-box fuzzing), and a renderer fed files from everywhere
+// must not: the others are refused by name.
+constexpr std::array<std::string_view, 7> kMeshFormats = {".obj", ".ply", ".stl", ".off", ".gltf", ".glb", ".dae"};
+
+void check_mesh_format(const std::filesystem::path& file) {
+  const std::string ext = lower_extension(file);
+  if (std::find(kMeshFormats.begin(), kMeshFormats.end(), ext) != kMeshFormats.end()) return;
+  throw MeshImportError(fmt::format(
+      "mesh file '{}': {} is not a mesh format deflect reads; it reads OBJ, PLY, STL, OFF, glTF (.gltf, .glb) and "
+      "Collada (.dae): convert the model to one of them (Blender or MeshLab can)",
+      file.string(), ext.empty() ? std::string("a name without an extension") : "'" + printable(ext) + "'"));
 }
 
 // The colour a file gives a material, or nothing when assimp invented the
@@ -226,6 +243,7 @@ TriangleMesh import_here(const std::filesystem::path& file, const MeshImportOpti
   if (!std::filesystem::exists(file, ec)) throw MeshImportError(fmt::format("mesh file '{}' does not exist", name));
   if (!std::filesystem::is_regular_file(file, ec))
     throw MeshImportError(fmt::format("mesh file '{}' is not a regular file", name));
+  check_mesh_format(file);
 
   const std::string ext = lower_extension(file);
   check_text_encoding(file);
