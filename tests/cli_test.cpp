@@ -3,6 +3,7 @@
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -265,6 +266,24 @@ TEST_F(Cli, UnwritableOutputIsNamedOnce) {
   EXPECT_EQ(voxels.code, 1);
   EXPECT_NE(voxels.err.find("the output is a folder"), std::string::npos) << voxels.err;
   fs::remove(dir_ / "taken.nrrd");
+  // A pipe (or a device) is not replaced by the finished file, by any command.
+  ASSERT_EQ(::mkfifo((dir_ / "pipe.png").c_str(), 0600), 0);
+  ASSERT_EQ(::mkfifo((dir_ / "pipe.nrrd").c_str(), 0600), 0);
+  ASSERT_EQ(::mkfifo((dir_ / "pipe.obj").c_str(), 0600), 0);
+  for (const std::string& command :
+       {"render " + scene.string() + " -q -o " + (dir_ / "pipe.png").string(),
+        "voxelize " + scene.string() + " --object 0 -o " + (dir_ / "pipe.nrrd").string(),
+        "bake " + scene.string() + " -o " + (dir_ / "pipe.obj").string()}) {
+    SCOPED_TRACE(command);
+    const Result piped = run(command);
+    EXPECT_EQ(piped.code, 1);
+    EXPECT_NE(piped.err.find(": error: the output is not a file (a pipe, device or socket)"), std::string::npos)
+        << piped.err;
+  }
+  for (const char* pipe : {"pipe.png", "pipe.nrrd", "pipe.obj"}) {
+    EXPECT_TRUE(fs::is_fifo(dir_ / pipe)) << pipe;
+    fs::remove(dir_ / pipe);
+  }
   // A file where a folder of the path should be is named as such.
   const Result under = run("render " + scene.string() + " -o " + (dir_ / "good.json" / "x.png").string() + " -q");
   EXPECT_EQ(under.code, 1);

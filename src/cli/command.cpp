@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/utf8.h"
+#include "image/temporary_file.h"
 #include "render/interrupt.h"
 #include "scene/json/input_error.h"
 #include "scene/scene_limits.h"
@@ -146,6 +147,12 @@ int check_output_path(const std::string& output,
   // Said before the work, not after it (a render, a bake) when the rename fails.
   if (std::filesystem::is_directory(path, ec)) {
     std::cerr << output << ": error: the output is a folder; name a file in it\n";
+    return kExitBadInput;
+  }
+  // The finished file is renamed over the target: a pipe or a device there
+  // would be replaced by a file (a FIFO a reader waits on, a node in /dev).
+  if (!replaceable_by_a_file(path)) {
+    std::cerr << output << ": error: the output is not a file (a pipe, device or socket); name a file\n";
     return kExitBadInput;
   }
   return kExitOk;

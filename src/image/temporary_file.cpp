@@ -41,9 +41,19 @@ void TemporaryFile::discard() noexcept {
   std::filesystem::remove(temp_, ec);  // best effort: it may never have been created
 }
 
+bool replaceable_by_a_file(const std::filesystem::path& target) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::symlink_status(target, ec);
+  return !std::filesystem::exists(st) || std::filesystem::is_regular_file(st) || std::filesystem::is_symlink(st);
+}
+
 void TemporaryFile::commit() {
   if (committed_) return;
   const DeferredSignals renaming;
+  if (!replaceable_by_a_file(target_)) {
+    discard();
+    throw LocatedError(target_.string() + ": error: cannot replace it: it is not a file");
+  }
   // Without fsync a crash shortly after the rename can leave the target
   // empty on some file systems: the rename reached the disk, the data not.
   const int fd = ::open(temp_.c_str(), O_RDONLY | O_CLOEXEC);

@@ -12,6 +12,11 @@ namespace deflect {
 // hidden, and easy to recognise (and delete) if a crash leaves one behind.
 std::filesystem::path temporary_sibling(const std::filesystem::path& target);
 
+// Whether a finished file may be renamed over `target`: nothing is there, or
+// a file, or a symbolic link (which the rename replaces, as editors do). Not
+// a folder, pipe, device or socket.
+bool replaceable_by_a_file(const std::filesystem::path& target);
+
 // Owns a temporary sibling path. Nothing is created until the caller writes
 // to path(); the file is removed on destruction unless commit() succeeded,
 // and by the handler of install_cleanup_on_signal() if a signal ends the run.
@@ -27,8 +32,8 @@ class TemporaryFile {
   bool committed() const { return committed_; }
 
   // Flushes the written data to disk, then renames it over the target. On
-  // failure throws std::runtime_error, removes the temporary file and leaves
-  // the target as it was.
+  // failure (a target replaceable_by_a_file refuses among them) throws
+  // LocatedError, removes the temporary file and leaves the target as it was.
   void commit();
 
  private:

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -327,8 +328,13 @@ void write_meshes_atomically(const std::vector<NamedMesh>& meshes, const std::fi
   }
   TemporaryFile temp(out);
   {
+    errno = 0;
     std::ofstream file(temp.path(), std::ios::binary | std::ios::trunc);
-    if (!file) throw LocatedError(fmt::format("{}: error: cannot create '{}'", out.string(), temp.path().string()));
+    if (!file) {  // libstdc++ opens with fopen, which leaves the reason in errno
+      const int err = errno;
+      throw LocatedError(fmt::format("{}: error: cannot create '{}'{}", out.string(), temp.path().string(),
+                                     err ? fmt::format(" ({})", std::strerror(err)) : std::string()));
+    }
     if (format == MeshFormat::Obj) write_obj(file, meshes, comments, textures, sidecars.empty() ? "" : sidecars[0].filename().string());
     else write_ply(file, meshes, comments, positions);
     file.flush();

@@ -65,10 +65,9 @@ std::vector<std::filesystem::path> commit_all(std::vector<std::unique_ptr<FrameW
   const DeferredSignals renaming;  // a signal must not leave targets moved aside
   for (const auto& w : writers) {
     std::error_code ec;
-    const fs::file_status st = fs::symlink_status(w->target(), ec);
-    if (fs::exists(st) && !fs::is_regular_file(st) && !fs::is_symlink(st))
+    if (!replaceable_by_a_file(w->target()))
       throw InputError(fmt::format("{}: error: cannot replace it: it is not a file{}", w->target().string(),
-                                   fs::is_directory(st) ? " but a folder" : ""));
+                                   fs::is_directory(w->target(), ec) ? " but a folder" : ""));
   }
   std::vector<std::pair<fs::path, fs::path>> aside;  // target, where its old file waits
   std::vector<fs::path> written;
