@@ -9,16 +9,17 @@ namespace deflect {
 namespace {
 
 // Within a cell, the trilinear dV/di is a blend of the cell's four i-edge
-// differences, so |dV/di| <= the largest difference between neighbours along
-// i anywhere in the grid, and |grad V| <= the length of those three maxima
-// (per index unit). A world distance d is at most |world_to_index| d index
-// units (the Frobenius norm bounds the operator norm).
+// differences, so |dV/di| <= m_i, the largest difference between neighbours
+// along i anywhere in the grid. The world gradient is A^T grad V (A: world to
+// index), and over the box |dV/di| <= m_i its length peaks at a corner: the
+// bound is the longest of A^T (+-m_x, +-m_y, +-m_z).
 double steepest_value_change(const VolumeGrid& grid) {
   const GridSize n = grid.size();
   const float* v = grid.values().data();
   const std::size_t nx = static_cast<std::size_t>(n[0]), row_step = nx, slice_step = nx * static_cast<std::size_t>(n[1]);
-  // Along one row, against the next one in y and in z: contiguous loops the
-  // compiler vectorises (this reads every voxel once per axis, at load).
+  // Along one row, against the next one in y and in z. (GCC keeps these
+  // scalar: a float max reduction is not vectorised without fast-math. It
+  // runs once, at load, for iso volumes only.)
   const auto steepest_between = [nx](const float* a, const float* b, float& m) {
     for (std::size_t i = 0; i < nx; ++i) m = std::max(m, std::abs(b[i] - a[i]));
   };
@@ -30,14 +31,15 @@ double steepest_value_change(const VolumeGrid& grid) {
       if (j + 1 < n[1]) steepest_between(row, row + row_step, steepest[1]);
       if (k + 1 < n[2]) steepest_between(row, row + slice_step, steepest[2]);
     }
-  double frobenius = 0;
-  const Mat3& m = grid.world_to_index().linear;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) frobenius += m(r, c) * m(r, c);
   // Float differences of floats: exact to half an ulp, which the caller's
   // margin covers.
-  const double x = steepest[0], y = steepest[1], z = steepest[2];
-  return std::sqrt(x * x + y * y + z * z) * std::sqrt(frobenius);
+  const Mat3 at = grid.world_to_index().linear.transposed();
+  double longest = 0;
+  for (int corner = 0; corner < 4; ++corner) {  // the other four are these negated
+    const Vec3 m{{steepest[0], corner & 1 ? -steepest[1] : steepest[1], corner & 2 ? -steepest[2] : steepest[2]}};
+    longest = std::max(longest, length(at * m));
+  }
+  return longest;
 }
 
 }  // namespace

@@ -305,7 +305,11 @@ VolumeLayer integrate_iso(const Scene& scene, const SceneVolume& volume, const s
     const double bound = per_world > 0 ? 1.001 * per_world * chord_error.at(t) : 0.0;
     return static_cast<float>(bound) + 1e-6f * (std::abs(iso) + 1.0f);
   };
-  const bool any_curved = std::any_of(legs.begin(), legs.end(), [](const RayLeg& l) { return l.curved; });
+  // Only curved legs inside the box need the slack: a field between the
+  // camera and the volume leaves its bricks skipped as on a straight ray.
+  const bool any_curved = std::any_of(legs.begin(), legs.end(), [&](const RayLeg& l) {
+    return l.curved && l.s0 < in_box.hi && l.s0 + l.length > in_box.lo;
+  });
   const float brick_slack = any_curved ? slack(t_exit) : 0.0f;
   march_volume(
       volume, volume.region(), legs, ray,

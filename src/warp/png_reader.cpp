@@ -168,22 +168,22 @@ class PngSource {
  public:
   explicit PngSource(const std::filesystem::path& path) : file_(std::fopen(path.c_str(), "rb")) {
     if (!file_) return;
-    d.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &d, on_error, on_warning);
-    d.info = d.png ? png_create_info_struct(d.png) : nullptr;
-    if (ready()) png_init_io(d.png, file_);
+    decode.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &decode, on_error, on_warning);
+    decode.info = decode.png ? png_create_info_struct(decode.png) : nullptr;
+    if (ready()) png_init_io(decode.png, file_);
   }
   ~PngSource() {
-    png_destroy_read_struct(d.png ? &d.png : nullptr, d.info ? &d.info : nullptr, nullptr);
+    png_destroy_read_struct(decode.png ? &decode.png : nullptr, decode.info ? &decode.info : nullptr, nullptr);
     if (file_) std::fclose(file_);
   }
   PngSource(const PngSource&) = delete;
   PngSource& operator=(const PngSource&) = delete;
 
   // The file opened and libpng is set up to read it.
-  bool ready() const { return file_ && d.png && d.info; }
+  bool ready() const { return file_ && decode.png && decode.info; }
   std::FILE* file() const { return file_; }
 
-  Decode d;
+  Decode decode;
 
  private:
   std::FILE* file_;
@@ -194,7 +194,7 @@ class PngSource {
 std::optional<std::string> png_data_problem(const std::filesystem::path& path) {
   PngSource source(path);
   if (!source.ready()) return std::nullopt;  // OpenImageIO will say why
-  Decode& d = source.d;
+  Decode& d = source.decode;
   png_bytep row = nullptr;
   std::optional<std::string> problem;
   if (!decodes_whole(d, row)) {
@@ -208,7 +208,7 @@ std::optional<std::string> png_data_problem(const std::filesystem::path& path) {
 bool read_png_header(const std::filesystem::path& path, ImageHeader& header, std::string& broken) {
   PngSource source(path);
   if (!source.ready()) return false;
-  Decode& d = source.d;
+  Decode& d = source.decode;
   png_byte signature[8] = {};
   bool ok = std::fread(signature, 1, sizeof signature, source.file()) == sizeof signature &&
             png_sig_cmp(signature, 0, sizeof signature) == 0;
@@ -254,7 +254,7 @@ PngReadResult read_png_rows(const std::filesystem::path& path, int file_channels
                             RowProgress* progress, std::string& error) {
   PngSource source(path);
   if (!source.ready()) return PngReadResult::NotApplicable;  // let OpenImageIO find the words for it
-  Decode& d = source.d;
+  Decode& d = source.decode;
   PngReadResult result = PngReadResult::NotApplicable;
   bool failed = false;
   if (read_header(d, file_channels, out.layout(), failed)) {
