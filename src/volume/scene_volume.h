@@ -12,6 +12,7 @@
 #include "volume/shading_volume.h"
 #include "volume/transfer_function.h"
 #include "volume/transfer_table.h"
+#include "volume/value_change_bound.h"
 #include "volume/volume_grid.h"
 #include "volume/specular_table.h"
 
@@ -65,10 +66,9 @@ class SceneVolume {
   const SpecularTable& specular() const { return specular_; }
   // The sample spacing in world units.
   double world_step() const { return settings_.step * grid_->voxel_length(); }
-  // Iso: a bound on how much the trilinear value can change per world unit
-  // of distance (0 for other modes). A sample on a chord within d of the
-  // curve differs from the curve's own value by at most d times this.
-  double value_change_per_world_unit() const { return value_per_world_; }
+  // Iso: how much the trilinear value can change per world unit, brick by
+  // brick (empty for other modes).
+  const ValueChangeBound& value_change() const { return value_change_; }
 
  private:
   std::shared_ptr<const VolumeGrid> grid_;
@@ -80,7 +80,7 @@ class SceneVolume {
   Bounds region_;
   std::shared_ptr<const ShadingVolume> shading_volume_;
   SpecularTable specular_;
-  double value_per_world_ = 0;
+  ValueChangeBound value_change_;
 };
 
 }  // namespace deflect

@@ -299,10 +299,13 @@ VolumeLayer integrate_iso(const Scene& scene, const SceneVolume& volume, const s
   // sample that near the iso-value needs the curve's value (T_all at s.t); a
   // brick is skipped only when that holds for all of it. Straight legs are
   // exact.
-  const double per_world = volume.value_change_per_world_unit();
-  const auto slack = [&](double t) {
-    // A little over the bound, for the floats the values are sampled in.
-    const double bound = per_world > 0 ? 1.001 * per_world * chord_error.at(t) : 0.0;
+  const ValueChangeBound& change = volume.value_change();
+  const auto slack = [&](double t, std::size_t brick) {
+    const double error = chord_error.at(t);
+    const double per_world = std::isfinite(error) ? change.per_world(brick, error) : 0.0;
+    // A little over the bound, for the floats the values are sampled in; an
+    // infinite error (a truncated ray) gives an infinite slack.
+    const double bound = per_world > 0 ? 1.001 * per_world * error : std::isfinite(error) ? 0.0 : error;
     return static_cast<float>(bound) + 1e-6f * (std::abs(iso) + 1.0f);
   };
   // Only curved legs inside the box need the slack: a field between the
@@ -310,16 +313,17 @@ VolumeLayer integrate_iso(const Scene& scene, const SceneVolume& volume, const s
   const bool any_curved = std::any_of(legs.begin(), legs.end(), [&](const RayLeg& l) {
     return l.curved && l.s0 < in_box.hi && l.s0 + l.length > in_box.lo;
   });
-  const float brick_slack = any_curved ? slack(t_exit) : 0.0f;
   march_volume(
       volume, volume.region(), legs, ray,
       [&](std::size_t brick) {
-        return side == 0 ? bricks.max(brick) + brick_slack < iso : bricks.min(brick) - brick_slack >= iso;
+        const float margin = any_curved ? slack(t_exit, brick) : 0.0f;  // the tolerance grows along the ray
+        return side == 0 ? bricks.max(brick) + margin < iso : bricks.min(brick) - margin >= iso;
       },
       [&](const MarchSample& s) __attribute__((always_inline)) {
         const float v = grid.sample(s.x, s.y, s.z);
         int now = v >= iso ? 1 : 0;
-        if (s.leg->curved && std::abs(v - iso) <= slack(s.t)) now = grid.sample(index_point(s.t)) >= iso ? 1 : 0;
+        if (s.leg->curved && std::abs(v - iso) <= slack(s.t, bricks.brick_of(s.x, s.y, s.z)))
+          now = grid.sample(index_point(s.t)) >= iso ? 1 : 0;
         if (now != side && crossing(t_prev, s.t, now, t_exit)) return false;
         side = now;
         t_prev = s.t;
