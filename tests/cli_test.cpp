@@ -480,6 +480,21 @@ TEST_F(Cli, InterruptStopsWithinAPixel) {
   EXPECT_FALSE(fs::exists(dir_ / "slow.png"));
 }
 
+// One sample through 40,000 fields of a long chain along the ray: each part's
+// candidates and every chord's bound walk all of them (5 s the sample, minutes
+// for a few pixels of such rays). A stop request cuts the flattening short.
+TEST_F(Cli, InterruptStopsWithinASampleThroughALongChain) {
+  const auto scene = write("chain.json", R"({"film": {"width": 1, "height": 1, "spp": 1},
+    "camera": {"type": "perspective", "position": [-5, 0.1, 0.05], "look_at": [1, 0.1, 0.05], "up": [0, 1, 0], "fov": 10},
+    "objects": [{"type": "sphere", "center": [30000, 0, 0], "radius": 1}],
+    "deflectors": [{"type": "chain", "points": [[0, 0, 0], [10000, 0.5, 0], [20000, 0, 0]], "radius": 0.4,
+                    "spacing": 0.5}]})");
+  const Stopped r = render_then_signal(scene, dir_ / "chain.png", "-q");
+  EXPECT_EQ(r.code, 143) << r.run.out << r.run.err;
+  EXPECT_LT(r.millis, 1500) << "stopping took too long";
+  EXPECT_FALSE(fs::exists(dir_ / "chain.png"));
+}
+
 // --write-partial when no pixel is finished yet (the one pixel of a slow
 // scene): an empty image would only replace the earlier output, so nothing is written.
 TEST_F(Cli, WritePartialWithNothingFinishedLeavesTheEarlierOutput) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/stop_request.h"
+
 namespace deflect {
 namespace {
 
@@ -83,6 +85,12 @@ CurvedRay::CurvedRay(const DeflectorField& field, const Ray& ray, Interval range
 void CurvedRay::collect_candidates(const RayPart& part) const {
   auto& cand = scratch_.closure;
   cand.clear();
+  // Tens of thousands of fields along one ray take a while here too; on a
+  // stop request the part is taken as straight, and the sample abandoned.
+  if (stop_requested()) {
+    scratch_.candidates.clear();
+    return;
+  }
   if (scratch_.stamp.size() < field_.size()) scratch_.stamp.assign(field_.size(), 0);
   if (++scratch_.epoch == 0) {
     std::fill(scratch_.stamp.begin(), scratch_.stamp.end(), 0);
@@ -280,7 +288,10 @@ Vec3 PartFlattener::point(double t) const {
 bool PartFlattener::next() {
   const double t = vertex_.t;
   if (!(t < part_.range.hi)) return false;
-  const bool last = stats_.pieces + 1 >= max_pieces_;
+  // A stop request (Ctrl-C) spends the budget: the rest of the part is one
+  // chord, so a ray through tens of thousands of fields ends at once; the
+  // renderer then drops the pixel in flight and stops.
+  const bool last = stats_.pieces + 1 >= max_pieces_ || stop_requested();
   if (!last && (t < near_.lo || t >= near_.hi)) {
     // A stretch before or after every target: one clear chord, whatever its curvature.
     const double t1 = t < near_.lo ? near_.lo : part_.range.hi;

@@ -1,15 +1,13 @@
 #include "render/interrupt.h"
 
-#include <atomic>
 #include <csignal>
+
+#include "core/stop_request.h"
 
 namespace deflect {
 namespace {
 
-std::atomic<int> received{0};
-static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs a lock-free atomic");
-
-extern "C" void record_signal(int signal) { received.store(signal, std::memory_order_relaxed); }
+extern "C" void record_signal(int signal) { request_stop(signal); }
 
 }  // namespace
 
@@ -26,8 +24,8 @@ void install_interrupt_handlers() {
   }
 }
 
-int interrupt_signal() { return received.load(std::memory_order_relaxed); }
-bool interrupted() { return interrupt_signal() != 0; }
-void clear_interrupt() { received.store(0, std::memory_order_relaxed); }
+int interrupt_signal() { return stop_signal(); }
+bool interrupted() { return stop_requested(); }
+void clear_interrupt() { clear_stop_request(); }
 
 }  // namespace deflect

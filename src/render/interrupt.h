@@ -1,8 +1,9 @@
 #pragma once
 // Ctrl-C, SIGTERM and SIGHUP during long work: the handler only records the
-// signal; the render loop polls it before every sample and stops after the
-// samples in flight, so the command can remove its temporary file and exit
-// 128 + signal. A program using the library installs the handlers itself
+// signal (core/stop_request.h); the render loop polls it before every sample,
+// the flattening of a curved ray cuts the samples in flight short, and the
+// render stops without finishing their pixels, so the command can remove its
+// temporary file and exit 128 + signal. A program using the library installs the handlers itself
 // (without them a signal does what it does by default), and clears a
 // recorded signal before rendering again.
 #include <stdexcept>

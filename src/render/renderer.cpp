@@ -147,6 +147,9 @@ Image render(const Scene& scene, const RenderOptions& options, RenderStats* stat
           sum += v.color + behind * (1.0 - v.alpha);
           covered += hit ? 1.0 : v.alpha;
         }
+        // A stop request cuts the flattening of the samples in flight short
+        // (core/stop_request.h): their pixel is not finished.
+        if (interrupted()) return;
         float* px = &image.rgba[(static_cast<std::size_t>(j) * W + i) * 4];
         for (int c = 0; c < 3; ++c) px[c] = static_cast<float>(sum[c] / spp);
         px[3] = static_cast<float>(covered) / static_cast<float>(spp);
