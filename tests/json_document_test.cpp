@@ -212,6 +212,23 @@ TEST(JsonOverride, SetsNestedValueAndLocatesIt) {
   EXPECT_EQ(where(doc.location("/film/height")), "--height 48");
 }
 
+// An array of the file with an element set on the command line: a problem
+// with the array as a whole (the fold-over bound, a centre out of range) is
+// named at the override, the last one; its other elements, and objects with
+// members set, keep the file's positions.
+TEST(JsonOverride, AnArrayWithAnElementSetIsLocatedAtTheOverride) {
+  JsonDocument doc = JsonDocument::parse(kDeflectors, "d.json");
+  const std::string object = where(doc.location("/deflectors/1"));
+  const std::string first = where(doc.location("/deflectors/1/gravity/0"));
+  doc.apply_override("deflectors/1/gravity/1=0.9");
+  EXPECT_EQ(where(doc.location("/deflectors/1/gravity")), "--set deflectors/1/gravity/1");
+  EXPECT_EQ(where(doc.location("/deflectors/1/gravity/1")), "--set deflectors/1/gravity/1");
+  EXPECT_EQ(where(doc.location("/deflectors/1/gravity/0")), first);
+  EXPECT_EQ(where(doc.location("/deflectors/1")), object);
+  doc.apply_override("deflectors/1/gravity/2=0.1");
+  EXPECT_EQ(where(doc.location("/deflectors/1/gravity")), "--set deflectors/1/gravity/2");
+}
+
 TEST(JsonOverride, NewKeysAppendsAndPlainStrings) {
   JsonDocument doc = JsonDocument::parse(kDeflectors, "d.json");
   doc.apply_override("film/name=foo");

@@ -177,11 +177,32 @@ SourceLoc JsonDocument::to_loc(const Mark& mark) const {
   return {origins_[mark.origin], mark.line, mark.column};
 }
 
+bool JsonDocument::is_array_at(const std::string& pointer) const {
+  try {  // the pointers are the document's own; a malformed one is simply no array
+    const nlohmann::json::json_pointer at(pointer);
+    return json_.contains(at) && json_.at(at).is_array();
+  } catch (const nlohmann::json::exception&) {
+    return false;
+  }
+}
+
 SourceLoc JsonDocument::location(const std::string& pointer) const {
   std::string p = pointer;
   while (true) {
     const auto it = values_.find(p);
-    if (it != values_.end()) return to_loc(it->second);
+    if (it != values_.end()) {
+      // An array from the file with elements set on the command line
+      // (--set deflectors/0/gravity/1=0.9): a problem with the array as a
+      // whole is most likely the override's, so it is named, the last one.
+      if (it->second.origin == 0 && is_array_at(p)) {
+        std::size_t latest = 0;
+        const std::string prefix = p + "/";
+        for (auto e = values_.lower_bound(prefix); e != values_.end() && e->first.compare(0, prefix.size(), prefix) == 0; ++e)
+          latest = std::max(latest, e->second.origin);
+        if (latest > 0) return {origins_[latest]};
+      }
+      return to_loc(it->second);
+    }
     if (p.empty()) return {file_name_};
     const std::size_t slash = p.rfind('/');
     p.erase(slash == std::string::npos ? 0 : slash);

@@ -61,6 +61,7 @@ class JsonDocument {
   };
 
   SourceLoc to_loc(const Mark& mark) const;
+  bool is_array_at(const std::string& pointer) const;
   void forget_subtree(const std::string& pointer);
 
   nlohmann::json json_;
