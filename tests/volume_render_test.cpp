@@ -189,19 +189,25 @@ INSTANTIATE_TEST_SUITE_P(Modes, DeflectedVolume, ::testing::Values(VolumeMode::D
                            return mode.param == VolumeMode::Dvr ? "Dvr" : mode.param == VolumeMode::Mip ? "Mip" : "Iso";
                          });
 
+// The blobs in iso mode through the test's deflectors.
+Scene deflected_iso_scene(const std::vector<float>& values) {
+  Scene scene = base_scene();
+  std::vector<Deflector> field;
+  for (const TestDeflector& d : kDeflectors) field.push_back({d.c, d.g, d.r});
+  scene.field = DeflectorField(field);
+  auto grid = std::make_shared<const VolumeGrid>(GridSize{kCoarse, kCoarse, kCoarse}, values, box_affine(kCoarse));
+  scene.volumes.emplace_back(grid, settings(VolumeMode::Iso, grid->voxel_length()));
+  return scene;
+}
+
 // An iso hit through deflectors lies on the iso-surface: the value the test's
 // own trilinear interpolation gives at T_all(L(t_first)) is the iso-value, for
 // every ray that finds one, at a loose tolerance (long chords, whose samples
 // may tell the side of the iso-value differently from the curve near a
 // crossing) as at a tight one. With straight rays as the check on the check.
 TEST(VolumeDeflection, IsoHitsLieOnTheIsoSurface) {
-  Scene scene = base_scene();
-  std::vector<Deflector> field;
-  for (const TestDeflector& d : kDeflectors) field.push_back({d.c, d.g, d.r});
-  scene.field = DeflectorField(field);
   const std::vector<float> values = coarse_values();
-  auto grid = std::make_shared<const VolumeGrid>(GridSize{kCoarse, kCoarse, kCoarse}, values, box_affine(kCoarse));
-  scene.volumes.emplace_back(grid, settings(VolumeMode::Iso, grid->voxel_length()));
+  const Scene scene = deflected_iso_scene(values);
   const CameraRays camera(scene.camera, scene.film.width, scene.film.height);
   VolumeScratch scratch;
   for (const double tolerance : {3e-2, 1e-3}) {
@@ -231,15 +237,10 @@ TEST(VolumeDeflection, IsoHitsLieOnTheIsoSurface) {
 // silhouettes too. Loose chords (3e-2, two thirds of a voxel) used to miss
 // such crossings whenever their samples stayed below the value.
 TEST(VolumeDeflection, IsoCoverageFollowsTheCurveNotItsChords) {
-  Scene scene = base_scene();
-  std::vector<Deflector> field;
-  for (const TestDeflector& d : kDeflectors) field.push_back({d.c, d.g, d.r});
-  scene.field = DeflectorField(field);
   const std::vector<float> values = coarse_values();
-  auto grid = std::make_shared<const VolumeGrid>(GridSize{kCoarse, kCoarse, kCoarse}, values, box_affine(kCoarse));
-  scene.volumes.emplace_back(grid, settings(VolumeMode::Iso, grid->voxel_length()));
+  const Scene scene = deflected_iso_scene(values);
   const CameraRays camera(scene.camera, scene.film.width, scene.film.height);
-  const double renderer_step = 0.5 * grid->voxel_length();
+  const double renderer_step = 0.5 * scene.volumes.front().grid().voxel_length();
   VolumeScratch scratch;
   // 1e-3 in value: about 5e-4 of the blobs' gradient, far above the depth a
   // straight march of the renderer's step can miss at these curvatures.
