@@ -302,11 +302,9 @@ VolumeLayer integrate_iso(const Scene& scene, const SceneVolume& volume, const s
   const ValueChangeBound& change = volume.value_change();
   const auto slack = [&](double t, std::size_t brick) {
     const double error = chord_error.at(t);
-    const double per_world = std::isfinite(error) ? change.per_world(brick, error) : 0.0;
-    // A little over the bound, for the floats the values are sampled in; an
-    // infinite error (a truncated ray) gives an infinite slack.
-    const double bound = per_world > 0 ? 1.001 * per_world * error : std::isfinite(error) ? 0.0 : error;
-    return static_cast<float>(bound) + 1e-6f * (std::abs(iso) + 1.0f);
+    if (!std::isfinite(error)) return std::numeric_limits<float>::infinity();  // a truncated ray
+    // A little over the bound, for the floats the values are sampled in.
+    return static_cast<float>(1.001 * change.per_world(brick, error) * error) + 1e-6f * (std::abs(iso) + 1.0f);
   };
   // Only curved legs inside the box need the slack: a field between the
   // camera and the volume leaves its bricks skipped as on a straight ray.
